@@ -1,0 +1,250 @@
+// TOML → OrientdConfig, validating every key against the registry (config/schema.cpp).
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "config/orientd_config.hpp"
+#include "config/schema.hpp"
+
+namespace orientd {
+namespace {
+
+using config_detail::Kind;
+using config_detail::KeySpec;
+
+std::string where(const std::string& name, const toml::source_region& r) {
+  if (r.begin.line == 0) return name;
+  return name + ":" + std::to_string(r.begin.line) + ":" + std::to_string(r.begin.column);
+}
+
+std::string fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.12g", v);
+  return b;
+}
+
+const char* type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::table: return "table";
+    case toml::node_type::array: return "array";
+    case toml::node_type::string: return "string";
+    case toml::node_type::integer: return "integer";
+    case toml::node_type::floating_point: return "float";
+    case toml::node_type::boolean: return "boolean";
+    case toml::node_type::date: return "date";
+    case toml::node_type::time: return "time";
+    case toml::node_type::date_time: return "date-time";
+    default: return "nothing";
+  }
+}
+
+std::string allowed(const KeySpec& s) {
+  switch (s.kind) {
+    case Kind::kBool: return "true or false";
+    case Kind::kInt: return "an integer in [" + fmt(s.min) + ", " + fmt(s.max) + "]";
+    case Kind::kDouble: return "a number in [" + fmt(s.min) + ", " + fmt(s.max) + "] " + std::string(s.unit);
+    case Kind::kDuration: return "seconds in [" + fmt(s.min) + ", " + fmt(s.max) + "]";
+    case Kind::kVec3: return "an array of 3 numbers, each in [" + fmt(s.min) + ", " + fmt(s.max) + "] " + std::string(s.unit);
+    case Kind::kUnitVec3: return "an array of 3 numbers forming a unit vector";
+    case Kind::kQuat: return "an array [q0, q1, q2, q3] of unit norm";
+    case Kind::kEnum: return "one of: " + std::string(s.choices);
+  }
+  return {};
+}
+
+bool number(const toml::node& n, double& v) {
+  if (!n.is_number()) return false;
+  const std::optional<double> x = n.value<double>();
+  if (!x || !std::isfinite(*x)) return false;
+  v = *x;
+  return true;
+}
+
+class Loader {
+ public:
+  Loader(const std::string& name, ConfigResult& r) : name_(name), r_(r) {}
+
+  void walk(const toml::table& t, const std::string& prefix) {
+    for (const auto& [k, node] : t) {
+      const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+      if (const auto* sub = node.as_table()) {
+        if (!is_section(key)) {
+          error(where(name_, k.source()), key, "unknown table");
+          continue;
+        }
+        walk(*sub, key);
+        continue;
+      }
+      const KeySpec* spec = find(key);
+      if (!spec) {
+        error(where(name_, k.source()), key, "unknown key" + suggestion(key));
+        continue;
+      }
+      apply(*spec, node, key);
+    }
+  }
+
+ private:
+  static bool is_section(const std::string& key) {
+    for (const auto& s : config_detail::key_specs())
+      if (s.key.size() > key.size() && s.key.compare(0, key.size(), key) == 0 && s.key[key.size()] == '.') return true;
+    return false;
+  }
+  static const KeySpec* find(const std::string& key) {
+    for (const auto& s : config_detail::key_specs())
+      if (s.key == key) return &s;
+    return nullptr;
+  }
+  static std::string suggestion(const std::string& key) {
+    const auto dot = key.rfind('.');
+    const std::string section = dot == std::string::npos ? "" : key.substr(0, dot);
+    std::string keys;
+    for (const auto& s : config_detail::key_specs()) {
+      const auto sd = s.key.rfind('.');
+      if (s.key.substr(0, sd) == section) keys += (keys.empty() ? "" : ", ") + std::string(s.key.substr(sd + 1));
+    }
+    return keys.empty() ? "" : " (keys of [" + section + "]: " + keys + ")";
+  }
+  void error(const std::string& w, const std::string& key, const std::string& msg) {
+    r_.errors.push_back({w, key, msg});
+  }
+  void bad(const toml::node& n, const KeySpec& s, const std::string& key, const std::string& got) {
+    error(where(name_, n.source()), key, "expected " + allowed(s) + ", got " + got);
+  }
+
+  void apply(const KeySpec& s, const toml::node& n, const std::string& key) {
+    void* f = s.field(r_.config);
+    double v = 0;
+    switch (s.kind) {
+      case Kind::kBool:
+        if (auto b = n.as_boolean()) *static_cast<bool*>(f) = b->get();
+        else bad(n, s, key, type_name(n));
+        return;
+      case Kind::kInt: {
+        const auto i = n.as_integer();
+        if (!i) return bad(n, s, key, type_name(n));
+        const auto iv = i->get();
+        if (static_cast<double>(iv) < s.min || static_cast<double>(iv) > s.max) return bad(n, s, key, std::to_string(iv));
+        *static_cast<int*>(f) = static_cast<int>(iv);
+        return;
+      }
+      case Kind::kDouble:
+      case Kind::kDuration:
+        if (!number(n, v)) return bad(n, s, key, type_name(n));
+        if (v < s.min || v > s.max) return bad(n, s, key, fmt(v));
+        if (s.kind == Kind::kDouble) *static_cast<double*>(f) = v * s.scale;
+        else *static_cast<Duration*>(f) = Duration::from_seconds(v);
+        return;
+      case Kind::kEnum: {
+        const auto str = n.as_string();
+        if (!str) return bad(n, s, key, type_name(n));
+        const std::string val = str->get();
+        std::string_view choices = s.choices;
+        bool found = false;
+        while (!choices.empty()) {
+          const auto bar = choices.find('|');
+          if (choices.substr(0, bar) == val) found = true;
+          choices = bar == std::string_view::npos ? std::string_view{} : choices.substr(bar + 1);
+        }
+        if (!found) return bad(n, s, key, "'" + val + "'");
+        *static_cast<std::string*>(f) = val;
+        return;
+      }
+      case Kind::kVec3:
+      case Kind::kUnitVec3:
+      case Kind::kQuat: {
+        const std::size_t dim = s.kind == Kind::kQuat ? 4 : 3;
+        const auto arr = n.as_array();
+        if (!arr) return bad(n, s, key, type_name(n));
+        if (arr->size() != dim) return bad(n, s, key, "an array of " + std::to_string(arr->size()));
+        double c[4] = {0, 0, 0, 0};
+        for (std::size_t i = 0; i < dim; ++i) {
+          if (!number(*arr->get(i), c[i])) return bad(*arr->get(i), s, key, std::string("element of type ") + type_name(*arr->get(i)));
+          if (c[i] < s.min || c[i] > s.max) return bad(*arr->get(i), s, key, "element " + fmt(c[i]));
+        }
+        if (s.kind == Kind::kVec3) {
+          *static_cast<Vec3*>(f) = Vec3(c[0], c[1], c[2]) * s.scale;
+        } else if (s.kind == Kind::kUnitVec3) {
+          const Vec3 a(c[0], c[1], c[2]);
+          if (std::fabs(a.norm() - 1.0) > 1e-6) return bad(n, s, key, "norm " + fmt(a.norm()));
+          *static_cast<Vec3*>(f) = a.normalized();
+        } else {
+          const Quat q = quat_wxyz(c[0], c[1], c[2], c[3]);
+          if (!is_unit_quaternion(q, 1e-6)) return bad(n, s, key, "norm " + fmt(q.norm()));
+          *static_cast<Quat*>(f) = q.normalized();
+        }
+        return;
+      }
+    }
+  }
+
+  const std::string& name_;
+  ConfigResult& r_;
+};
+
+// Checks that involve more than one key.
+void check_consistency(const std::string& name, ConfigResult& r) {
+  const auto& e = r.config.estimator;
+  auto err = [&](const std::string& key, const std::string& msg) { r.errors.push_back({name, key, msg}); };
+  if (e.predictor.m0 > e.predictor.m_max) err("predictor.m0", "must not exceed predictor.m_max");
+  if (e.predictor.m0 <= e.predictor.order) err("predictor.m0", "must exceed predictor.order (a fit needs order + 1 epochs)");
+  for (int i = 0; i < 3; ++i) {
+    const auto& s = e.gyro.sensors[i];
+    const std::string p = "gyro.sensor" + std::to_string(i + 1);
+    if (s.valid_min >= s.valid_max) err(p + ".valid_min", "must be below " + p + ".valid_max");
+  }
+  Mat3 a;
+  for (int i = 0; i < 3; ++i) a.row(i) = e.gyro.sensors[i].axis_ref.transpose();
+  if (std::fabs(a.determinant()) < 0.1) err("gyro.sensor1.axis", "the three sensitive axes are (nearly) coplanar");
+  if (e.gyro.filter.window <= e.gyro.filter.ma_window) err("gyro.filter.window_s", "must exceed gyro.filter.ma_window_s");
+  if (e.fusion.lambda_min_pairs > e.fusion.lambda_window_pairs)
+    err("fusion.lambda_min_pairs", "must not exceed fusion.lambda_window_pairs");
+  if (e.gyro_history < e.limits.max_tracker_age + e.fusion.max_propagation)
+    err("estimator.gyro_history_s", "must cover limits.max_tracker_age_s + fusion.max_propagation_s");
+  if (e.fusion.pair_tolerance >= e.fusion.max_propagation + Duration::from_ms(1) && e.fusion.max_propagation.ns() > 0)
+    err("fusion.pair_tolerance_s", "must be below fusion.max_propagation_s");
+}
+
+}  // namespace
+
+std::string ConfigError::format() const {
+  return where + ": " + (key.empty() ? "" : key + ": ") + message;
+}
+
+ConfigResult load_config_text(std::string_view text, const std::string& name) {
+  ConfigResult r;
+  if (text.find('\0') != std::string_view::npos) {
+    r.errors.push_back({name, "", "binary data (NUL byte) is not TOML"});
+    return r;
+  }
+  toml::table doc;
+  try {
+    doc = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    r.errors.push_back({where(name, e.source()), "", "syntax error: " + std::string(e.description())});
+    return r;
+  }
+  if (doc.empty()) {
+    r.errors.push_back({name, "", "empty configuration (write the keys you change; see docs/config.md)"});
+    return r;
+  }
+  Loader(name, r).walk(doc, "");
+  if (r.ok()) check_consistency(name, r);
+  return r;
+}
+
+ConfigResult load_config_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    ConfigResult r;
+    r.errors.push_back({path, "", "cannot open file"});
+    return r;
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return load_config_text(ss.str(), path);
+}
+
+}  // namespace orientd

@@ -1,0 +1,125 @@
+#include "config/schema.hpp"
+
+#include <limits>
+
+namespace orientd::config_detail {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kAs = kRadPerArcsec;
+#define FIELD(expr) [](OrientdConfig& c) -> void* { return &(c.expr); }
+#define SENSOR(n)                                                                                              \
+  KeySpec{"gyro.sensor" #n ".scale_per_deg_s", Kind::kDouble, "unit/(deg/s)", 1e-6, 1e9, 1.0 / kRadPerDeg,     \
+          "ground scale factor k of rate sensor " #n " (U = k*omega + b)", FIELD(estimator.gyro.sensors[n - 1].scale_per_rad_s)}, \
+  KeySpec{"gyro.sensor" #n ".offset", Kind::kDouble, "unit", -1e9, 1e9, 1.0,                                   \
+          "ground zero offset b of rate sensor " #n, FIELD(estimator.gyro.sensors[n - 1].offset)},              \
+  KeySpec{"gyro.sensor" #n ".axis", Kind::kUnitVec3, "-", -1.0, 1.0, 1.0,                                      \
+          "sensitive axis of rate sensor " #n " in the reference (tracker 1) frame, unit vector",               \
+          FIELD(estimator.gyro.sensors[n - 1].axis_ref)},                                                       \
+  KeySpec{"gyro.sensor" #n ".valid_min", Kind::kDouble, "unit", -1e9, 1e9, 1.0,                                \
+          "smallest valid raw signal of sensor " #n " (below: rejected, e.g. saturated)",                       \
+          FIELD(estimator.gyro.sensors[n - 1].valid_min)},                                                      \
+  KeySpec{"gyro.sensor" #n ".valid_max", Kind::kDouble, "unit", -1e9, 1e9, 1.0,                                \
+          "largest valid raw signal of sensor " #n, FIELD(estimator.gyro.sensors[n - 1].valid_max)}
+
+}  // namespace
+
+const std::vector<KeySpec>& key_specs() {
+  static const std::vector<KeySpec> specs = {
+      {"estimator.kind", Kind::kEnum, "-", 0, 0, 1, "estimator algorithm", FIELD(estimator.kind), "joint"},
+      {"estimator.q_ref_from_body", Kind::kQuat, "-", -1, 1, 1,
+       "output (body) frame in the reference frame, [q0, q1, q2, q3] Hamilton scalar first", FIELD(estimator.q_ref_from_body)},
+      {"estimator.gyro_history_s", Kind::kDuration, "s", 2.0, 30.0, 1, "rate history kept for pairing and propagation",
+       FIELD(estimator.gyro_history)},
+      {"output.rate_hz", Kind::kDouble, "Hz", 0.1, 100.0, 1, "output rate (instants t_j = j / rate)", FIELD(output.rate_hz)},
+
+      {"gyro.nominal_rate_hz", Kind::kDouble, "Hz", 10.0, 10000.0, 1, "trigger rate of the rate sensors",
+       FIELD(estimator.gyro.nominal_rate_hz)},
+      {"gyro.max_gap_s", Kind::kDuration, "s", 1e-4, 1.0, 1, "a gap between samples longer than this is counted",
+       FIELD(estimator.gyro.max_gap)},
+      {"gyro.filter.window_s", Kind::kDuration, "s", 0.05, 3.0, 1, "rate filter window T", FIELD(estimator.gyro.filter.window)},
+      {"gyro.filter.ma_window_s", Kind::kDuration, "s", 0.005, 1.0, 1, "moving-average stage of filter (c)",
+       FIELD(estimator.gyro.filter.ma_window)},
+      {"gyro.filter.lsq_sigma_arcsec_s", Kind::kDouble, "arcsec/s", 0.01, 1e5, kAs,
+       "1 sigma of the LSQ filter at rest for window T (the switch threshold is k_sigma times this)",
+       FIELD(estimator.gyro.filter.lsq_sigma_rad_s)},
+      {"gyro.filter.switch_k_sigma", Kind::kDouble, "-", 0.5, 20.0, 1, "adaptive switch: use filter (c) when |lsq - mean| > k sigma",
+       FIELD(estimator.gyro.filter.switch_k_sigma)},
+      SENSOR(1), SENSOR(2), SENSOR(3),
+
+      {"tracker.sigma_arcsec", Kind::kVec3, "arcsec", 0.01, 3600.0, kAs, "1 sigma of each tracker about its X, Y, Z (boresight)",
+       FIELD(estimator.tracker.sigma_rad)},
+      {"tracker.sigma_growth_per_deg_s", Kind::kDouble, "1/(deg/s)", 0.0, 100.0, 1,
+       "accuracy growth with rate: sigma(w) = sigma (1 + growth |w|)", FIELD(estimator.tracker.sigma_growth_per_deg_s)},
+
+      {"fusion.lambda_ground", Kind::kQuat, "-", -1, 1, 1, "ground relative orientation Lambda = Q2^-1 Q1 (q_st2_from_st1)",
+       FIELD(estimator.fusion.lambda_ground)},
+      {"fusion.lambda_window_pairs", Kind::kInt, "pairs", 10, 100000, 1, "sliding window for in-flight Lambda",
+       FIELD(estimator.fusion.lambda_window_pairs)},
+      {"fusion.lambda_min_pairs", Kind::kInt, "pairs", 1, 100000, 1, "pairs before the first in-flight Lambda",
+       FIELD(estimator.fusion.lambda_min_pairs)},
+      {"fusion.lambda_update_every", Kind::kInt, "pairs", 1, 100000, 1, "re-estimate Lambda every N pairs",
+       FIELD(estimator.fusion.lambda_update_every)},
+      {"fusion.lambda_accept_arcsec", Kind::kDouble, "arcsec", 0.1, 36000.0, kAs, "accept a new Lambda only this close to the old",
+       FIELD(estimator.fusion.lambda_accept_rad)},
+      {"fusion.pair_gate_sigma", Kind::kDouble, "sigma", 1.0, 100.0, 1, "pair disagreement gate (Mahalanobis)",
+       FIELD(estimator.fusion.pair_gate_sigma)},
+      {"fusion.pair_tolerance_s", Kind::kDuration, "s", 0.0, 0.5, 1, "exposures this close are simultaneous",
+       FIELD(estimator.fusion.pair_tolerance)},
+      {"fusion.pair_wait_s", Kind::kDuration, "s", 0.0, 1.0, 1, "wait for the partner after arrival",
+       FIELD(estimator.fusion.pair_wait)},
+      {"fusion.max_propagation_s", Kind::kDuration, "s", 0.0, 2.0, 1, "longest gyro propagation to form a pair",
+       FIELD(estimator.fusion.max_propagation)},
+
+      {"calibration.enabled", Kind::kBool, "-", 0, 1, 1, "in-flight calibration of k and b", FIELD(estimator.calibration.enabled)},
+      {"calibration.offset_max_rate_arcmin_s", Kind::kDouble, "arcmin/s", 0.0, 600.0, kRadPerDeg / 60.0,
+       "offsets are estimated only below this rate", FIELD(estimator.calibration.offset_max_rate_rad_s)},
+      {"calibration.steady_max_accel_arcsec_s2", Kind::kDouble, "arcsec/s^2", 0.0, 1e5, kAs,
+       "no acceleration detected below this", FIELD(estimator.calibration.steady_max_accel_rad_s2)},
+      {"calibration.offset_interval_s", Kind::kDuration, "s", 1.0, 120.0, 1, "span of one offset estimate",
+       FIELD(estimator.calibration.offset_interval)},
+      {"calibration.scale_min_rate_deg_s", Kind::kDouble, "deg/s", 0.0, 100.0, kRadPerDeg,
+       "scale factors are estimated only above this rate on the sensor's axis", FIELD(estimator.calibration.scale_min_rate_rad_s)},
+      {"calibration.scale_interval_s", Kind::kDuration, "s", 0.5, 10.0, 1, "span of one scale estimate",
+       FIELD(estimator.calibration.scale_interval)},
+      {"calibration.average_count", Kind::kInt, "estimates", 1, 32, 1, "moving mean of this many instantaneous estimates",
+       FIELD(estimator.calibration.average_count)},
+      {"calibration.offset_outlier_arcsec_s", Kind::kDouble, "arcsec/s", 0.1, 1e5, kAs, "offset estimate outlier gate",
+       FIELD(estimator.calibration.offset_outlier_rad_s)},
+      {"calibration.scale_outlier_rel", Kind::kDouble, "-", 1e-5, 1.0, 1, "scale estimate outlier gate (relative)",
+       FIELD(estimator.calibration.scale_outlier_rel)},
+      {"calibration.offset_max_step_arcsec_s", Kind::kDouble, "arcsec/s", 0.001, 1e5, kAs, "largest offset change per update",
+       FIELD(estimator.calibration.offset_max_step_rad_s)},
+      {"calibration.scale_max_step_rel", Kind::kDouble, "-", 1e-6, 1.0, 1, "largest relative scale change per update",
+       FIELD(estimator.calibration.scale_max_step_rel)},
+
+      {"predictor.order", Kind::kInt, "-", 1, 2, 1, "polynomial order of the attitude fit", FIELD(estimator.predictor.order)},
+      {"predictor.m0", Kind::kInt, "epochs", 2, 64, 1, "minimum window M0 (no prediction below)", FIELD(estimator.predictor.m0)},
+      {"predictor.m_max", Kind::kInt, "epochs", 2, 64, 1, "maximum window Mmax", FIELD(estimator.predictor.m_max)},
+      {"predictor.accept_arcsec", Kind::kVec3, "arcsec", 0.01, 36000.0, kAs, "condition (4) threshold xi per axis, fused attitude",
+       FIELD(estimator.predictor.accept_rad)},
+      {"predictor.accept_single_arcsec", Kind::kVec3, "arcsec", 0.01, 36000.0, kAs,
+       "condition (4) threshold with one tracker, in that tracker's axes", FIELD(estimator.predictor.accept_single_rad)},
+      {"predictor.gyro_agree_arcsec", Kind::kDouble, "arcsec", 0.01, 36000.0, kAs, "condition (6) threshold zeta",
+       FIELD(estimator.predictor.gyro_agree_rad)},
+      {"predictor.max_horizon_s", Kind::kDuration, "s", 0.1, 60.0, 1, "no prediction further ahead than this",
+       FIELD(estimator.predictor.max_horizon)},
+      {"predictor.max_epoch_gap_s", Kind::kDuration, "s", 1.0, 600.0, 1, "a tracker gap longer than this restarts the window",
+       FIELD(estimator.predictor.max_epoch_gap)},
+      {"predictor.outlier_arcsec", Kind::kDouble, "arcsec", 1.0, 36000.0, kAs,
+       "a tracker epoch this far from the gyro propagation of the previous one is an outlier", FIELD(estimator.predictor.outlier_rad)},
+
+      {"limits.unit_norm_tol", Kind::kDouble, "-", 1e-12, 0.1, 1, "allowed | |q| - 1 | of tracker quaternions",
+       FIELD(estimator.limits.unit_norm_tol)},
+      {"limits.max_tracker_age_s", Kind::kDuration, "s", 0.1, 30.0, 1, "tracker results older than this on arrival are stale",
+       FIELD(estimator.limits.max_tracker_age)},
+      {"limits.max_tracker_delay_error_s", Kind::kDuration, "s", 0.0, 1.0, 1, "exposure may lead arrival by at most this (clock error)",
+       FIELD(estimator.limits.max_tracker_delay_error)},
+  };
+  return specs;
+}
+
+#undef FIELD
+#undef SENSOR
+
+}  // namespace orientd::config_detail

@@ -1,0 +1,94 @@
+// OrientdConfig → TOML (every key, file units) and the key documentation.
+#include <cmath>
+#include <cstdio>
+
+#include "config/orientd_config.hpp"
+#include "config/schema.hpp"
+
+namespace orientd {
+namespace {
+
+using config_detail::Kind;
+using config_detail::KeySpec;
+
+std::string num(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  std::string s = b;
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+std::string value_text(const KeySpec& s, OrientdConfig& c) {
+  void* f = s.field(c);
+  switch (s.kind) {
+    case Kind::kBool: return *static_cast<bool*>(f) ? "true" : "false";
+    case Kind::kInt: return std::to_string(*static_cast<int*>(f));
+    case Kind::kDouble: return num(*static_cast<double*>(f) / s.scale);
+    case Kind::kDuration: return num(static_cast<Duration*>(f)->to_seconds());
+    case Kind::kEnum: return "\"" + *static_cast<std::string*>(f) + "\"";
+    case Kind::kVec3:
+    case Kind::kUnitVec3: {
+      const Vec3 v = *static_cast<Vec3*>(f) / s.scale;
+      return "[" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + "]";
+    }
+    case Kind::kQuat: {
+      const Quat& q = *static_cast<Quat*>(f);
+      return "[" + num(q.w()) + ", " + num(q.x()) + ", " + num(q.y()) + ", " + num(q.z()) + "]";
+    }
+  }
+  return {};
+}
+
+const char* kind_name(Kind k) {
+  switch (k) {
+    case Kind::kBool: return "bool";
+    case Kind::kInt: return "integer";
+    case Kind::kDouble: return "float";
+    case Kind::kDuration: return "float (s)";
+    case Kind::kEnum: return "string";
+    case Kind::kVec3: return "array of 3 floats";
+    case Kind::kUnitVec3: return "unit vector (3 floats)";
+    case Kind::kQuat: return "quaternion (4 floats)";
+  }
+  return "";
+}
+
+}  // namespace
+
+std::string to_toml(const OrientdConfig& cfg_in) {
+  OrientdConfig cfg = cfg_in;
+  std::string out = "# orientd configuration (effective values; units in comments)\n";
+  std::string section = "\x01";
+  for (const auto& s : config_detail::key_specs()) {
+    const auto dot = s.key.rfind('.');
+    const std::string sec(s.key.substr(0, dot));
+    if (sec != section) {
+      out += "\n[" + sec + "]\n";
+      section = sec;
+    }
+    out += std::string(s.key.substr(dot + 1)) + " = " + value_text(s, cfg) + "  # " + std::string(s.unit) + "\n";
+  }
+  return out;
+}
+
+std::vector<KeyDoc> config_keys() {
+  std::vector<KeyDoc> docs;
+  OrientdConfig defaults;
+  for (const auto& s : config_detail::key_specs()) {
+    KeyDoc d;
+    d.key = s.key;
+    d.type = kind_name(s.kind);
+    d.unit = s.unit;
+    d.default_value = value_text(s, defaults);
+    if (s.kind == Kind::kEnum) d.range = std::string(s.choices);
+    else if (s.kind == Kind::kBool) d.range = "true, false";
+    else if (s.kind == Kind::kQuat || s.kind == Kind::kUnitVec3) d.range = "unit norm";
+    else d.range = "[" + num(s.min) + ", " + num(s.max) + "]";
+    d.help = s.help;
+    docs.push_back(d);
+  }
+  return docs;
+}
+
+}  // namespace orientd

@@ -1,0 +1,231 @@
+#include "io/csv.hpp"
+
+#include <charconv>
+#include <cinttypes>
+#include <cmath>
+#include <fstream>
+#include <memory>
+
+namespace orientd::io {
+namespace {
+
+// Splits a line on commas into at most `max` fields; returns the count (more fields are ignored).
+std::size_t split(std::string_view line, std::string_view* fields, std::size_t max) {
+  std::size_t n = 0;
+  std::size_t start = 0;
+  while (n < max) {
+    const std::size_t comma = line.find(',', start);
+    fields[n++] = line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return n;
+}
+
+bool parse_double(std::string_view s, double& out) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  if (s.empty()) return false;
+  if (s.front() == '+') s.remove_prefix(1);
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), out);
+  return r.ec == std::errc() && r.ptr == s.data() + s.size() && std::isfinite(out);
+}
+
+bool parse_int(std::string_view s, long& out) {
+  while (!s.empty() && (s.back() == '\r' || s.back() == ' ')) s.remove_suffix(1);
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), out);
+  return !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+
+// Reads `path` line by line; checks the header's first columns; calls row(fields, n, err) for
+// each data line. Blank lines are errors too (a truncated file should not pass silently), except
+// a final newline.
+template <class Row>
+std::string read_lines(const std::string& path, std::string_view expected_header, std::size_t columns, Row&& row) {
+  std::ifstream in(path);
+  if (!in) return path + ": cannot open";
+  std::string line;
+  if (!std::getline(in, line)) return path + ":1: empty file (expected header '" + std::string(expected_header) + "')";
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  if (line.compare(0, expected_header.size(), expected_header) != 0 ||
+      (line.size() > expected_header.size() && line[expected_header.size()] != ','))
+    return path + ":1: header must start with '" + std::string(expected_header) + "'";
+  std::string_view fields[16];
+  long lineno = 1;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) return path + ":" + std::to_string(lineno) + ": empty line";
+    const std::size_t n = split(line, fields, 16);
+    if (n < columns)
+      return path + ":" + std::to_string(lineno) + ": expected " + std::to_string(columns) + " columns, got " +
+             std::to_string(n);
+    std::string err;
+    if (!row(fields, err)) return path + ":" + std::to_string(lineno) + ": " + err;
+  }
+  return {};
+}
+
+bool parse_quat(const std::string_view* f, Quat& q, std::string& err) {
+  double v[4];
+  for (int i = 0; i < 4; ++i)
+    if (!parse_double(f[i], v[i])) {
+      err = "q" + std::to_string(i) + " is not a finite number: '" + std::string(f[i]) + "'";
+      return false;
+    }
+  q = quat_wxyz(v[0], v[1], v[2], v[3]);
+  return true;
+}
+
+bool parse_vec3(const std::string_view* f, const char* name, Vec3& w, std::string& err) {
+  for (int i = 0; i < 3; ++i)
+    if (!parse_double(f[i], w[i])) {
+      err = std::string(name) + std::to_string(i + 1) + " is not a finite number: '" + std::string(f[i]) + "'";
+      return false;
+    }
+  return true;
+}
+
+}  // namespace
+
+bool parse_seconds(std::string_view s, Timestamp& out) {
+  while (!s.empty() && (s.front() == ' ')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\r')) s.remove_suffix(1);
+  bool neg = false;
+  if (!s.empty() && (s.front() == '-' || s.front() == '+')) {
+    neg = s.front() == '-';
+    s.remove_prefix(1);
+  }
+  if (s.empty()) return false;
+  const std::size_t dot = s.find('.');
+  const std::string_view ip = s.substr(0, dot);
+  std::string_view fp = dot == std::string_view::npos ? std::string_view{} : s.substr(dot + 1);
+  if (ip.empty() && fp.empty()) return false;
+  std::int64_t sec = 0;
+  if (!ip.empty()) {
+    const auto r = std::from_chars(ip.data(), ip.data() + ip.size(), sec);
+    if (r.ec != std::errc() || r.ptr != ip.data() + ip.size() || sec > 9'000'000'000LL) return false;
+  }
+  std::int64_t frac = 0;
+  int digits = 0;
+  for (char c : fp) {
+    if (c < '0' || c > '9') return false;
+    if (digits < 9) {
+      frac = frac * 10 + (c - '0');
+      ++digits;
+    }
+  }
+  while (digits < 9) {
+    frac *= 10;
+    ++digits;
+  }
+  const std::int64_t ns = sec * 1'000'000'000LL + frac;
+  out = Timestamp::from_ns(neg ? -ns : ns);
+  return true;
+}
+
+std::string format_seconds(Timestamp t) {
+  char buf[40];
+  const std::int64_t ns = t.ns();
+  const std::int64_t a = ns < 0 ? -ns : ns;
+  std::snprintf(buf, sizeof buf, "%s%" PRId64 ".%09" PRId64, ns < 0 ? "-" : "", a / 1000000000, a % 1000000000);
+  return buf;
+}
+
+Parsed<std::vector<GyroSample>> read_gyro_csv(const std::string& path) {
+  Parsed<std::vector<GyroSample>> p;
+  p.error = read_lines(path, "t_s,u1,u2,u3", 4, [&](const std::string_view* f, std::string& err) {
+    GyroSample s;
+    if (!parse_seconds(f[0], s.t)) return err = "t_s is not a time in seconds: '" + std::string(f[0]) + "'", false;
+    for (int i = 0; i < 3; ++i)
+      if (!parse_double(f[1 + i], s.u[i]))
+        return err = "u" + std::to_string(i + 1) + " is not a finite number: '" + std::string(f[1 + i]) + "'", false;
+    p.value.push_back(s);
+    return true;
+  });
+  return p;
+}
+
+Parsed<std::vector<TrackerSample>> read_trackers_csv(const std::string& path) {
+  Parsed<std::vector<TrackerSample>> p;
+  p.error = read_lines(path, "t_exposure_s,t_arrival_s,tracker,q0,q1,q2,q3,valid", 8,
+                       [&](const std::string_view* f, std::string& err) {
+    TrackerSample s;
+    if (!parse_seconds(f[0], s.t_exposure)) return err = "t_exposure_s is not a time: '" + std::string(f[0]) + "'", false;
+    if (!parse_seconds(f[1], s.t_arrival)) return err = "t_arrival_s is not a time: '" + std::string(f[1]) + "'", false;
+    long id = 0, valid = 0;
+    if (!parse_int(f[2], id) || (id != 1 && id != 2)) return err = "tracker must be 1 or 2: '" + std::string(f[2]) + "'", false;
+    s.tracker = static_cast<int>(id);
+    if (!parse_quat(f + 3, s.q_inertial_from_st, err)) return false;
+    if (!parse_int(f[7], valid) || (valid != 0 && valid != 1)) return err = "valid must be 0 or 1: '" + std::string(f[7]) + "'", false;
+    s.valid = valid == 1;
+    p.value.push_back(s);
+    return true;
+  });
+  return p;
+}
+
+Parsed<std::vector<TruthSample>> read_truth_csv(const std::string& path) {
+  Parsed<std::vector<TruthSample>> p;
+  p.error = read_lines(path, "t_s,q0,q1,q2,q3,wx,wy,wz", 8, [&](const std::string_view* f, std::string& err) {
+    TruthSample s;
+    if (!parse_seconds(f[0], s.t)) return err = "t_s is not a time: '" + std::string(f[0]) + "'", false;
+    if (!parse_quat(f + 1, s.q_inertial_from_body, err)) return false;
+    if (!parse_vec3(f + 5, "w", s.omega_body_rad_s, err)) return false;
+    p.value.push_back(s);
+    return true;
+  });
+  return p;
+}
+
+Parsed<std::vector<EstimatorOutput>> read_output_csv(const std::string& path) {
+  Parsed<std::vector<EstimatorOutput>> p;
+  p.error = read_lines(path, "t_s,q0,q1,q2,q3,wx,wy,wz,source,window", 10, [&](const std::string_view* f, std::string& err) {
+    EstimatorOutput o;
+    if (!parse_seconds(f[0], o.t)) return err = "t_s is not a time: '" + std::string(f[0]) + "'", false;
+    if (!parse_quat(f + 1, o.q_inertial_from_body, err)) return false;
+    if (!parse_vec3(f + 5, "w", o.omega_body_rad_s, err)) return false;
+    const std::string_view src = f[8];
+    if (src == "predict") o.source = OutputSource::kPredict;
+    else if (src == "gyro") o.source = OutputSource::kGyro;
+    else if (src == "single") o.source = OutputSource::kSingle;
+    else if (src == "none") o.source = OutputSource::kNone;
+    else return err = "source must be predict|gyro|single|none: '" + std::string(src) + "'", false;
+    long w = 0;
+    if (!parse_int(f[9], w) || w < 0 || w > 1000) return err = "window is not a count: '" + std::string(f[9]) + "'", false;
+    o.window = static_cast<int>(w);
+    p.value.push_back(o);
+    return true;
+  });
+  return p;
+}
+
+void write_gyro_header(std::FILE* f) { std::fputs("t_s,u1,u2,u3\n", f); }
+void write_gyro_row(std::FILE* f, const GyroSample& s) {
+  std::fprintf(f, "%s,%.6f,%.6f,%.6f\n", format_seconds(s.t).c_str(), s.u[0], s.u[1], s.u[2]);
+}
+void write_trackers_header(std::FILE* f) { std::fputs("t_exposure_s,t_arrival_s,tracker,q0,q1,q2,q3,valid\n", f); }
+void write_trackers_row(std::FILE* f, const TrackerSample& s) {
+  const Quat& q = s.q_inertial_from_st;
+  std::fprintf(f, "%s,%s,%d,%.15f,%.15f,%.15f,%.15f,%d\n", format_seconds(s.t_exposure).c_str(),
+               format_seconds(s.t_arrival).c_str(), s.tracker, q.w(), q.x(), q.y(), q.z(), s.valid ? 1 : 0);
+}
+void write_truth_header(std::FILE* f) { std::fputs("t_s,q0,q1,q2,q3,wx,wy,wz\n", f); }
+void write_truth_row(std::FILE* f, const TruthSample& s) {
+  const Quat& q = s.q_inertial_from_body;
+  const Vec3& w = s.omega_body_rad_s;
+  std::fprintf(f, "%s,%.15f,%.15f,%.15f,%.15f,%.12e,%.12e,%.12e\n", format_seconds(s.t).c_str(), q.w(), q.x(), q.y(),
+               q.z(), w.x(), w.y(), w.z());
+}
+void write_output_header(std::FILE* f) {
+  std::fputs("t_s,q0,q1,q2,q3,wx,wy,wz,source,window,flags,epoch_age_s,seq\n", f);
+}
+void write_output_row(std::FILE* f, const EstimatorOutput& o) {
+  const Quat& q = o.q_inertial_from_body;
+  const Vec3& w = o.omega_body_rad_s;
+  std::fprintf(f, "%s,%.15f,%.15f,%.15f,%.15f,%.12e,%.12e,%.12e,%s,%d,%u,%.3f,%u\n", format_seconds(o.t).c_str(), q.w(),
+               q.x(), q.y(), q.z(), w.x(), w.y(), w.z(), to_string(o.source), o.window, o.flags,
+               o.epoch_age.to_seconds(), o.sequence);
+}
+
+}  // namespace orientd::io

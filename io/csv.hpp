@@ -1,0 +1,48 @@
+// The SPEC's CSV files (gyro.csv, trackers.csv, output.csv, truth.csv): one header line, comma
+// separated, SI units, time in seconds on the daemon's monotonic timeline. Extra columns after
+// the named ones are allowed and ignored on reading. Every malformed row is an error that names
+// the file and line; nothing is silently skipped.
+#pragma once
+
+#include <cstdio>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "pipeline/samples.hpp"
+
+namespace orientd::io {
+
+template <class T>
+struct Parsed {
+  T value{};
+  std::string error;  // "file:line: what" when not ok
+  bool ok() const { return error.empty(); }
+};
+
+struct TruthSample {
+  Timestamp t;
+  Quat q_inertial_from_body;
+  Vec3 omega_body_rad_s;
+};
+
+// Exact decimal seconds ("12.3456789") to nanoseconds, without floating-point rounding.
+bool parse_seconds(std::string_view text, Timestamp& out);
+std::string format_seconds(Timestamp t);
+
+Parsed<std::vector<GyroSample>> read_gyro_csv(const std::string& path);
+Parsed<std::vector<TrackerSample>> read_trackers_csv(const std::string& path);
+Parsed<std::vector<TruthSample>> read_truth_csv(const std::string& path);
+Parsed<std::vector<EstimatorOutput>> read_output_csv(const std::string& path);
+
+// Writers: rows go to an already open FILE (the caller owns it); headers are written by *_header.
+void write_gyro_header(std::FILE* f);
+void write_gyro_row(std::FILE* f, const GyroSample& s);
+void write_trackers_header(std::FILE* f);
+void write_trackers_row(std::FILE* f, const TrackerSample& s);
+void write_truth_header(std::FILE* f);
+void write_truth_row(std::FILE* f, const TruthSample& s);
+void write_output_header(std::FILE* f);
+void write_output_row(std::FILE* f, const EstimatorOutput& o);
+
+}  // namespace orientd::io

@@ -1,0 +1,22 @@
+#include "pipeline/estimator.hpp"
+
+#include "pipeline/joint_estimator.hpp"
+
+namespace orientd {
+
+const char* to_string(OutputSource s) {
+  switch (s) {
+    case OutputSource::kPredict: return "predict";
+    case OutputSource::kGyro: return "gyro";
+    case OutputSource::kSingle: return "single";
+    case OutputSource::kNone: break;
+  }
+  return "none";
+}
+
+std::unique_ptr<Estimator> make_estimator(const EstimatorConfig& cfg) {
+  if (cfg.kind == "joint") return std::make_unique<JointEstimator>(cfg);
+  return nullptr;
+}
+
+}  // namespace orientd

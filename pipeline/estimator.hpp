@@ -1,0 +1,36 @@
+// The estimator interface: gyro and tracker samples in, "attitude and rate at t_j" out.
+//
+// Inputs are fed in time order (gyro by sample time, trackers by arrival time); output_at(t_j)
+// may use only what was fed before it. Implementations are pure: no threads, I/O or clocks. A
+// second estimator (e.g. a multiplicative Kalman filter on a delayed horizon) implements this
+// same interface and is selected by `estimator.kind` in the config.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "pipeline/calibration.hpp"
+#include "pipeline/counters.hpp"
+#include "pipeline/estimator_config.hpp"
+#include "pipeline/samples.hpp"
+
+namespace orientd {
+
+class Estimator {
+ public:
+  virtual ~Estimator() = default;
+  virtual void on_gyro(const GyroSample& s) = 0;
+  virtual void on_tracker(const TrackerSample& s) = 0;
+  virtual EstimatorOutput output_at(Timestamp t_j) = 0;
+
+  virtual const EstimatorCounters& counters() const = 0;
+  virtual CalibrationState calibration() const = 0;
+  virtual void import_calibration(const CalibrationState& s) = 0;
+  virtual Quat lambda() const = 0;
+  virtual void set_lambda(const Quat& lambda_st2_from_st1) = 0;
+};
+
+// Builds the estimator named by cfg.kind; nullptr for an unknown kind (the loader rejects those).
+std::unique_ptr<Estimator> make_estimator(const EstimatorConfig& cfg);
+
+}  // namespace orientd

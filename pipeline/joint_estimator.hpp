@@ -1,0 +1,73 @@
+// The paper's estimator (SPEC A–D composed): tracker pair fusion → epochs; epochs feed Λ,
+// calibration and the predictor; rate sensors feed the rate filters and the gyro history; each
+// output instant gets the prediction when conditions (4) and (6) hold, else gyro integration
+// from the newest epoch.
+#pragma once
+
+#include <optional>
+
+#include "pipeline/calibration.hpp"
+#include "pipeline/estimator.hpp"
+#include "pipeline/gyro_history.hpp"
+#include "pipeline/lambda_estimator.hpp"
+#include "pipeline/pair_fusion.hpp"
+#include "pipeline/predictor.hpp"
+#include "pipeline/rate_filters.hpp"
+#include "pipeline/rate_sensors.hpp"
+
+namespace orientd {
+
+class JointEstimator final : public Estimator {
+ public:
+  explicit JointEstimator(const EstimatorConfig& cfg);
+
+  void on_gyro(const GyroSample& s) override;
+  void on_tracker(const TrackerSample& s) override;
+  EstimatorOutput output_at(Timestamp t_j) override;
+
+  const EstimatorCounters& counters() const override { return counters_; }
+  CalibrationState calibration() const override { return calibration_.state(); }
+  void import_calibration(const CalibrationState& s) override { calibration_.import_state(s); }
+  Quat lambda() const override { return lambda_.lambda(); }
+  void set_lambda(const Quat& l) override { lambda_.set_lambda(l); }
+
+ private:
+  enum class EpochKind { kFused, kSingle1, kSingle2 };
+  struct Epoch {
+    Timestamp t;
+    Quat q_ref;          // attitude of the reference (st1) frame
+    Vec3 sigma_rad;      // 1σ per reference axis
+    EpochKind kind;
+  };
+  void resolve_pending(Timestamp now);
+  void resolve_tracker1(const TrackerSample& s1);
+  void resolve_tracker2_alone(const TrackerSample& s2);
+  void fuse(const TrackerSample& s1, const Quat& q2_at_t1, bool propagated);
+  void process_epoch(const Epoch& e);
+  double rate_scale() const;  // tracker accuracy growth factor at the current rate
+  std::optional<Quat> gyro_attitude(Timestamp t) const;
+
+  EstimatorConfig cfg_;
+  RateSensorTriad triad_;
+  RateFilterBank rates_;
+  GyroHistory history_;
+  LambdaEstimator lambda_;
+  Calibration calibration_;
+  Predictor predictor_;
+  EstimatorCounters counters_{};
+
+  std::optional<Timestamp> last_gyro_t_;
+  std::array<std::optional<TrackerSample>, 2> last_valid_{};   // newest valid sample per tracker
+  std::array<std::optional<Timestamp>, 2> last_exposure_{};    // newest exposure per tracker (any)
+  std::array<std::optional<TrackerSample>, 2> pending_{};
+  std::optional<Epoch> last_epoch_;
+  int consecutive_outliers_ = 0;
+  // Anchor of gyro integration: the newest epoch and the cumulative rotation at its time.
+  std::optional<Epoch> anchor_;
+  Quat anchor_cum_ = quat_identity();
+  std::uint32_t sequence_ = 0;
+  std::uint64_t recent_gyro_faults_ = 0;
+  std::uint64_t faults_at_last_output_ = 0;
+};
+
+}  // namespace orientd

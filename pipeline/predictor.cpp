@@ -1,0 +1,95 @@
+#include "pipeline/predictor.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace orientd {
+
+Predictor::Predictor(const PredictorConfig& cfg) : cfg_(cfg) {
+  cfg_.m_max = std::clamp(cfg_.m_max, 1, static_cast<int>(ring_.size()));
+  cfg_.m0 = std::clamp(cfg_.m0, 1, cfg_.m_max);
+}
+
+void Predictor::reset() {
+  head_ = size_ = 0;
+  paused_ = false;
+  fitted_ = false;
+}
+
+const Predictor::Entry& Predictor::at(int i) const {
+  const int cap = static_cast<int>(ring_.size());
+  return ring_[(head_ + cap - size_ + i) % cap];
+}
+
+std::optional<Timestamp> Predictor::newest_time() const {
+  if (size_ == 0) return std::nullopt;
+  return at(size_ - 1).t;
+}
+
+void Predictor::keep_newest(int n) { size_ = std::min(size_, n); }
+
+void Predictor::refit() {
+  fitted_ = false;
+  if (size_ < cfg_.m0) return;
+  const Quat& newest = at(size_ - 1).q;
+  Eigen::Vector4d sum = Eigen::Vector4d::Zero();
+  for (int i = 0; i < size_; ++i) sum += align_hemisphere(at(i).q, newest).coeffs();
+  q_c_.coeffs() = sum.normalized();
+  t_ref_ = at(size_ - 1).t;
+  std::array<double, 64> x{};
+  std::array<Vec3, 64> y{};
+  for (int i = 0; i < size_; ++i) {
+    x[i] = (at(i).t - t_ref_).to_seconds();
+    y[i] = log_rotvec(q_c_.conjugate() * at(i).q);
+  }
+  poly_ = fit_poly3(x.data(), y.data(), static_cast<std::size_t>(size_), cfg_.order);
+  fitted_ = true;
+}
+
+Predictor::AddResult Predictor::add(Timestamp t, const Quat& q, const Vec3& threshold) {
+  AddResult result = AddResult::kBuilding;
+  if (size_ > 0 && t - at(size_ - 1).t > cfg_.max_epoch_gap) {
+    size_ = 0;
+    paused_ = false;
+    result = AddResult::kRestarted;
+  }
+  if (fitted_ && size_ >= cfg_.m0) {
+    const Vec3 alpha = log_rotvec(q_c_.conjugate() * q);
+    const Vec3 fit = poly_.eval((t - t_ref_).to_seconds());
+    const bool same = ((alpha - fit).cwiseAbs().array() < threshold.array()).all();
+    if (same) {
+      result = AddResult::kAccepted;
+      paused_ = false;
+    } else {
+      keep_newest(cfg_.m0 - 1);
+      paused_ = true;
+      result = AddResult::kCut;
+    }
+  }
+  ring_[head_] = Entry{t, q};
+  head_ = (head_ + 1) % static_cast<int>(ring_.size());
+  size_ = std::min(size_ + 1, cfg_.m_max);
+  refit();
+  return result;
+}
+
+void Predictor::cut() {
+  keep_newest(cfg_.m0);
+  paused_ = true;
+  refit();
+}
+
+std::optional<Quat> Predictor::predict(Timestamp t) const {
+  if (!fitted_ || paused_ || size_ < cfg_.m0) return std::nullopt;
+  if (t - t_ref_ > cfg_.max_horizon) return std::nullopt;
+  return (q_c_ * exp_rotvec(poly_.eval((t - t_ref_).to_seconds()))).normalized();
+}
+
+bool Predictor::agrees(const Quat& predicted, const Quat& gyro_attitude) const {
+  // In centred coordinates, as the paper: α̃ − α(t) per axis.
+  const Vec3 a_pred = log_rotvec(q_c_.conjugate() * predicted);
+  const Vec3 a_gyro = log_rotvec(q_c_.conjugate() * gyro_attitude);
+  return ((a_gyro - a_pred).cwiseAbs().array() < cfg_.gyro_agree_rad).all();
+}
+
+}  // namespace orientd

@@ -1,0 +1,60 @@
+// SPEC D: attitude at the output moment by a polynomial fitted to the last M tracker attitudes,
+// checked against the tracker itself (condition 4) and the rate sensors (condition 6).
+//
+// The window holds (t_k, q_k) of accepted epochs. Centring: q_c = normalised Σ q_k (signs aligned
+// to the newest), s_k = q_c⁻¹ ⊗ q_k, α_k = log(s_k). Each axis of α(t) is fitted by a polynomial
+// of the configured order (time in seconds from the newest epoch). A new epoch is "same motion" if
+// |α_n − α(t_n)| < ξ per axis (4): it joins and M grows by one up to M_max; otherwise the window is
+// cut to the newest M0 (the new epoch included) and prediction pauses until an epoch passes (4)
+// again. Below M0 no prediction is made. Prediction: q(t) = q_c ⊗ exp(α(t)).
+#pragma once
+
+#include <array>
+#include <optional>
+
+#include "pipeline/estimator_config.hpp"
+#include "pipeline/polyfit.hpp"
+
+namespace orientd {
+
+class Predictor {
+ public:
+  explicit Predictor(const PredictorConfig& cfg);
+
+  enum class AddResult { kBuilding, kAccepted, kCut, kRestarted };
+  // threshold_rad: ξ per reference axis for this epoch (fused or single, scaled with rate).
+  AddResult add(Timestamp t, const Quat& q_inertial_from_ref, const Vec3& threshold_rad);
+
+  // Prediction for t, or nullopt (window below M0, paused after a cut, beyond the horizon).
+  std::optional<Quat> predict(Timestamp t) const;
+  // Condition (6): does the gyro attitude at t agree with the prediction within ζ per axis?
+  bool agrees(const Quat& predicted, const Quat& gyro_attitude) const;
+  // Cut after a failed condition (6).
+  void cut();
+  void reset();
+
+  int window() const { return size_; }
+  bool paused() const { return paused_; }
+  std::optional<Timestamp> newest_time() const;
+
+ private:
+  struct Entry {
+    Timestamp t;
+    Quat q;
+  };
+  const Entry& at(int i) const;  // 0 = oldest
+  void refit();
+  void keep_newest(int n);
+
+  PredictorConfig cfg_;
+  std::array<Entry, 64> ring_{};
+  int head_ = 0, size_ = 0;
+  bool paused_ = false;
+  // Current fit.
+  bool fitted_ = false;
+  Quat q_c_ = quat_identity();
+  Timestamp t_ref_;
+  Poly3 poly_;
+};
+
+}  // namespace orientd

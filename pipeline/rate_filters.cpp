@@ -1,0 +1,109 @@
+#include "pipeline/rate_filters.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace orientd {
+namespace {
+
+// Least-squares line through (x_i, y_i), value at x = 0. Centred sums for conditioning.
+Vec3 line_value_at_zero(const double* x, const Vec3* y, std::size_t n) {
+  double xm = 0.0;
+  Vec3 ym = Vec3::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    xm += x[i];
+    ym += y[i];
+  }
+  xm /= static_cast<double>(n);
+  ym /= static_cast<double>(n);
+  double sxx = 0.0;
+  Vec3 sxy = Vec3::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = x[i] - xm;
+    sxx += dx * dx;
+    sxy += dx * (y[i] - ym);
+  }
+  if (sxx <= 0.0) return ym;
+  const Vec3 slope = sxy / sxx;
+  return ym - slope * xm;
+}
+
+}  // namespace
+
+RateFilterBank::RateFilterBank(const RateFilterConfig& cfg, std::size_t capacity)
+    : cfg_(cfg), ring_(capacity), tag_s_(capacity), ma_(capacity) {}
+
+void RateFilterBank::reset() {
+  head_ = 0;
+  size_ = 0;
+}
+
+void RateFilterBank::push(const RateSample& s) {
+  ring_[head_] = s;
+  head_ = (head_ + 1) % ring_.size();
+  if (size_ < ring_.size()) ++size_;
+}
+
+const RateSample& RateFilterBank::at(std::size_t i) const {
+  const std::size_t cap = ring_.size();
+  return ring_[(head_ + cap - size_ + i) % cap];
+}
+
+RateEstimate RateFilterBank::evaluate(Timestamp t) const {
+  RateEstimate est;
+  // Last sample with t_k <= t, then the first one inside (t - T, t].
+  std::size_t end = size_;
+  while (end > 0 && at(end - 1).t > t) --end;
+  const Timestamp start_t = t - cfg_.window;
+  std::size_t begin = end;
+  while (begin > 0 && at(begin - 1).t > start_t) --begin;
+  const std::size_t n = end - begin;
+  if (n < 3) return est;
+  est.samples = n;
+
+  // (a) mean and (b) line through raw samples at t.
+  Vec3 sum = Vec3::Zero();
+  for (std::size_t i = begin; i < end; ++i) sum += at(i).omega_rad_s;
+  est.mean_rad_s = sum / static_cast<double>(n);
+  for (std::size_t i = begin; i < end; ++i) {
+    tag_s_[i - begin] = (at(i).t - t).to_seconds();
+    ma_[i - begin] = at(i).omega_rad_s;
+  }
+  est.lsq_rad_s = line_value_at_zero(tag_s_.data(), ma_.data(), n);
+
+  // (c) moving average at every sample of the window, over (t_k - W, t_k], tagged at the middle
+  // of the samples it averaged; running sum over the ring.
+  std::size_t lo = begin;
+  Vec3 run = Vec3::Zero();
+  // Prime the running window for the first sample (may reach before `begin`).
+  const Timestamp first_t = at(begin).t;
+  lo = begin;
+  while (lo > 0 && at(lo - 1).t > first_t - cfg_.ma_window) --lo;
+  for (std::size_t i = lo; i < begin; ++i) run += at(i).omega_rad_s;
+  for (std::size_t k = begin; k < end; ++k) {
+    run += at(k).omega_rad_s;
+    const Timestamp tk = at(k).t;
+    while (at(lo).t <= tk - cfg_.ma_window) {
+      run -= at(lo).omega_rad_s;
+      ++lo;
+    }
+    const std::size_t m = k - lo + 1;
+    ma_[k - begin] = run / static_cast<double>(m);
+    const Timestamp mid = at(lo).t + (tk - at(lo).t) / 2;
+    tag_s_[k - begin] = (mid - t).to_seconds();
+  }
+  est.ma_lsq_rad_s = line_value_at_zero(tag_s_.data(), ma_.data(), n);
+
+  const double delta = cfg_.switch_k_sigma * cfg_.lsq_sigma_rad_s;
+  for (int a = 0; a < 3; ++a) {
+    if (std::fabs(est.lsq_rad_s[a] - est.mean_rad_s[a]) > delta) {
+      est.chosen_rad_s[a] = est.ma_lsq_rad_s[a];
+      est.changing_axes |= 1u << a;
+    } else {
+      est.chosen_rad_s[a] = est.mean_rad_s[a];
+    }
+  }
+  return est;
+}
+
+}  // namespace orientd

@@ -1,0 +1,70 @@
+// SPEC B.2–B.3: angular rate at an output instant from the last T seconds of rate samples.
+//
+// Three linear filters over the window (t − T, t] ending at the output time t:
+//   (a) mean            — lowest noise at constant rate, lags by ≈ a·T/2 under acceleration a;
+//   (b) lsq             — straight line fitted by least squares, evaluated at t (no lag, noisier);
+//   (c) ma_lsq          — a moving average of `ma_window` at every sample, each tagged at the middle
+//                         of its own window (so it does not lag), then (b) on those averages.
+// The adaptive choice (B.3) per axis: if |lsq − mean| > Δ, Δ = k_sigma · σ(lsq), the rate is
+// changing and (c) is used, else (a). σ(lsq) is the configured 1σ of filter (b) at rest for the
+// configured T (Table 1: 28.6 ″/s at 1 s); it is a property of the sensor noise, not estimated here.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "pipeline/quat.hpp"
+#include "pipeline/time.hpp"
+
+namespace orientd {
+
+struct RateSample {
+  Timestamp t;
+  Vec3 omega_rad_s;
+};
+
+struct RateFilterConfig {
+  Duration window = Duration::from_ms(1000);     // T
+  Duration ma_window = Duration::from_ms(100);   // stage 1 of filter (c)
+  double lsq_sigma_rad_s = 28.6 * kRadPerArcsec; // σ(ω_LSQ(T)) at rest, used by the switch
+  double switch_k_sigma = 3.0;                   // Δ = k·σ
+};
+
+struct RateEstimate {
+  Vec3 mean_rad_s = Vec3::Zero();
+  Vec3 lsq_rad_s = Vec3::Zero();
+  Vec3 ma_lsq_rad_s = Vec3::Zero();
+  Vec3 chosen_rad_s = Vec3::Zero();
+  unsigned changing_axes = 0;  // bit i set: axis i used filter (c)
+  std::size_t samples = 0;     // samples in the window (0: no estimate)
+};
+
+// Fixed-capacity history of rate samples; the filters read it. Capacity is set once at
+// construction (start-up) and never changes, so `push` and `evaluate` never allocate.
+class RateFilterBank {
+ public:
+  RateFilterBank(const RateFilterConfig& cfg, std::size_t capacity);
+
+  // Samples must arrive in increasing time (the caller validates); older ones are overwritten.
+  void push(const RateSample& s);
+  void reset();
+
+  // Estimate at time t from samples with t_k ≤ t. With fewer than 3 samples in the window,
+  // samples == 0 and the values are zero.
+  RateEstimate evaluate(Timestamp t) const;
+
+  const RateFilterConfig& config() const { return cfg_; }
+  std::size_t size() const { return size_; }
+
+ private:
+  const RateSample& at(std::size_t i) const;  // i = 0 oldest
+  RateFilterConfig cfg_;
+  std::vector<RateSample> ring_;
+  std::size_t head_ = 0;  // next write
+  std::size_t size_ = 0;
+  // Scratch for filter (c), sized at construction.
+  mutable std::vector<double> tag_s_;
+  mutable std::vector<Vec3> ma_;
+};
+
+}  // namespace orientd

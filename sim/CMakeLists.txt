@@ -1,0 +1,12 @@
+# Truth and sensor simulator (library + orientd-sim).
+add_library(orientd_sim STATIC gyro_noise.cpp trajectory.cpp scenario.cpp evaluate.cpp)
+target_include_directories(orientd_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(orientd_sim PUBLIC orientd_pipeline orientd_io PRIVATE orientd_warnings)
+
+add_executable(orientd-sim sim_main.cpp)
+target_link_libraries(orientd-sim PRIVATE orientd_sim orientd_io orientd_config CLI11::CLI11 orientd_warnings)
+install(TARGETS orientd-sim RUNTIME DESTINATION bin)
+
+add_executable(orientd-eval eval_main.cpp)
+target_link_libraries(orientd-eval PRIVATE orientd_sim orientd_io CLI11::CLI11 orientd_warnings)
+install(TARGETS orientd-eval RUNTIME DESTINATION bin)

@@ -1,0 +1,39 @@
+// orientd-eval: an output.csv against the simulator's truth.csv.
+//   orientd-eval --truth DIR/truth.csv --output out.csv [--phases DIR/phases.csv] [--plot fig.png]
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "io/csv.hpp"
+#include "sim/evaluate.hpp"
+
+using namespace orientd;
+
+int main(int argc, char** argv) {
+  CLI::App app{"orientd-eval: attitude and rate errors against truth"};
+  std::string truth_path, output_path, phases_path, plot_path;
+  double skip_s = 10.0;
+  app.add_option("--truth", truth_path, "truth.csv")->required();
+  app.add_option("--output", output_path, "output.csv")->required();
+  app.add_option("--phases", phases_path, "phases.csv (name,start_s,end_s)");
+  app.add_option("--plot", plot_path, "write a PNG: rate profile, window M, errors");
+  app.add_option("--skip", skip_s, "exclude the first seconds (start-up) from the statistics");
+  CLI11_PARSE(app, argc, argv);
+  const auto truth = io::read_truth_csv(truth_path);
+  if (!truth.ok()) return std::fprintf(stderr, "orientd-eval: %s\n", truth.error.c_str()), 1;
+  const auto out = io::read_output_csv(output_path);
+  if (!out.ok()) return std::fprintf(stderr, "orientd-eval: %s\n", out.error.c_str()), 1;
+  std::vector<sim::Phase> phases;
+  if (!phases_path.empty()) {
+    auto p = sim::read_phases_csv(phases_path);
+    if (!p.ok()) return std::fprintf(stderr, "orientd-eval: %s\n", p.error.c_str()), 1;
+    phases = p.value;
+  }
+  const auto r = sim::evaluate(truth.value, out.value, phases, Timestamp{} + Duration::from_seconds(skip_s));
+  std::fputs(sim::format_report(r).c_str(), stdout);
+  if (!plot_path.empty()) {
+    const auto err = sim::plot_series(r, plot_path, output_path);
+    if (!err.empty()) std::fprintf(stderr, "orientd-eval: %s\n", err.c_str());
+    else std::printf("plot: %s\n", plot_path.c_str());
+  }
+  return r.non_finite ? 3 : 0;
+}

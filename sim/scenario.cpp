@@ -1,0 +1,167 @@
+#include "sim/scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/rng.hpp"
+#include "sim/trajectory.hpp"
+
+namespace orientd::sim {
+namespace {
+
+constexpr double kOrbitRate = 2.0 * kPi / 5400.0;  // 90-minute orbit
+constexpr double kSlewRamp_s = 20.0;
+constexpr double kSlewCoast_s = 40.0;
+
+Timestamp at_seconds(double t) { return Timestamp::from_ns(std::llround(t * 1e9)); }
+
+RateProfile make_profile(const ScenarioSpec& s, Rng& rng) {
+  RateProfile p;
+  const double wmax = s.max_rate_deg_s * kRadPerDeg;
+  if (s.motion == "orbital" || s.motion == "slew" || s.motion == "slew2") p.base_rad_s = Vec3(0, -kOrbitRate, 0);
+  if (s.motion == "constant") p.base_rad_s = Vec3(0.3, -0.2, 0.4).normalized() * (0.5 * kRadPerDeg);
+  if (s.motion == "accel") {
+    // Uniform acceleration from rest to max over the whole run.
+    p.segments.push_back({0.0, s.duration_s, s.accel_axis.normalized(), 0.0, wmax});
+  }
+  if (s.motion == "slew" || s.motion == "slew2") {
+    // Accelerate / coast / decelerate about a fixed axis, like the paper's Fig. 6.
+    const double w = s.motion == "slew2" ? 2.0 * kRadPerDeg : wmax;
+    const Vec3 axis = Vec3(0.2, 0.3, 1.0).normalized();
+    const double ramp = kSlewRamp_s, coast = kSlewCoast_s;
+    p.segments.push_back({s.slew_start_s, ramp, axis, 0.0, w});
+    p.segments.push_back({s.slew_start_s + ramp, coast, axis, w, w});
+    p.segments.push_back({s.slew_start_s + ramp + coast, ramp, axis, w, 0.0});
+  }
+  if (s.jitter) {
+    for (int k = 0; k < 2; ++k) {
+      const double f = k == 0 ? 0.03 : 1.7;
+      const double a = (k == 0 ? 0.2 : 1.0) * kRadPerArcsec;
+      p.jitter.push_back({Vec3(rng.uniform(0.5, 1.0), rng.uniform(0.5, 1.0), rng.uniform(0.5, 1.0)) * a, f,
+                          rng.uniform(0.0, 2.0 * kPi)});
+    }
+  }
+  return p;
+}
+
+Vec3 random_unit(Rng& rng) {
+  Vec3 v(rng.normal(), rng.normal(), rng.normal());
+  return v.normalized();
+}
+
+}  // namespace
+
+ScenarioData generate(const ScenarioSpec& s) {
+  Rng rng(s.seed * 0x2545F4914F6CDD1Dull + 17);
+  ScenarioData out;
+  EstimatorConfig& cfg = out.config;
+
+  // Tracker mounting: st1 = body; st2 = st1 turned by γ about X1 (boresights γ apart).
+  const Quat q_st1_from_st2 = exp_rotvec(Vec3::UnitX() * (s.boresight_angle_deg * kRadPerDeg));
+  out.true_lambda = q_st1_from_st2.conjugate();  // Λ = q_st2_from_st1
+  cfg.fusion.lambda_ground = (out.true_lambda * exp_rotvec(random_unit(rng) * (s.lambda_ground_error_arcsec * kRadPerArcsec))).normalized();
+  cfg.tracker.sigma_rad = s.tracker_sigma_arcsec * kRadPerArcsec;
+  cfg.tracker.sigma_growth_per_deg_s = s.tracker_sigma_growth_per_deg_s;
+
+  // Rate sensors: ground values in the config; the truth differs.
+  std::array<double, 3> k_true{}, b_true{};
+  std::array<Vec3, 3> axis_true{};
+  for (int i = 0; i < 3; ++i) {
+    const auto& g = cfg.gyro.sensors[i];
+    k_true[i] = g.scale_per_rad_s * (1.0 + s.scale_error_rel * rng.normal());
+    b_true[i] = g.offset + g.scale_per_rad_s * s.offset_error_arcsec_s * kRadPerArcsec * rng.normal();
+    axis_true[i] = (exp_rotvec(random_unit(rng) * (s.misalignment_arcsec * kRadPerArcsec)) * g.axis_ref).normalized();
+    out.true_scale_per_rad_s[i] = k_true[i];
+  }
+
+  Rng traj_rng(s.seed * 31 + 5);
+  const RateProfile profile = make_profile(s, traj_rng);
+  const Quat q0 = exp_rotvec(random_unit(rng) * rng.uniform(0.0, kPi));
+  const double rate_hz = cfg.gyro.nominal_rate_hz;
+  const Truth truth(profile, q0, s.duration_s + 2.0, rate_hz);
+
+  // Rate sensors at 700 Hz.
+  std::array<GyroNoiseChannel, 3> noise = {GyroNoiseChannel(s.noise, s.seed * 101 + 1),
+                                           GyroNoiseChannel(s.noise, s.seed * 101 + 2),
+                                           GyroNoiseChannel(s.noise, s.seed * 101 + 3)};
+  Rng walk(s.seed * 7 + 3);
+  const auto n_gyro = static_cast<std::size_t>(std::floor(s.duration_s * rate_hz)) + 1;
+  out.gyro.reserve(n_gyro);
+  std::array<double, 3> bias = b_true;
+  const double walk_step = s.bias_walk_arcsec_s_per_sqrt_s * kRadPerArcsec * std::sqrt(1.0 / rate_hz);
+  for (std::size_t n = 0; n < n_gyro; ++n) {
+    const Timestamp t = Timestamp::from_ns(std::llround(static_cast<double>(n) * 1e9 / rate_hz));
+    const double ts = t.to_seconds();
+    const Vec3 w = truth.omega_at(ts);
+    GyroSample g{t, {}};
+    for (int i = 0; i < 3; ++i) {
+      bias[i] += k_true[i] * walk_step * walk.normal();
+      double step = 0.0;
+      for (const auto& st : s.gyro_steps)
+        if (st.sensor == i && ts >= st.t_s) step += k_true[i] * st.step_rad_s;
+      const double u = k_true[i] * (axis_true[i].dot(w) + noise[i].next()) + bias[i] + step;
+      g.u[i] = std::clamp(u, 0.0, 5000.0);  // the sensor saturates at its supply rails
+    }
+    out.gyro.push_back(g);
+  }
+  out.true_offset_end = bias;
+  for (const auto& st : s.gyro_steps) out.true_offset_end[st.sensor] += k_true[st.sensor] * st.step_rad_s;
+
+  // Trackers at 1 Hz, delivered one tick late; rows in arrival order.
+  Rng trk(s.seed * 13 + 11);
+  for (int k = 0; k * 1.0 <= s.duration_s; ++k) {
+    for (int id = 1; id <= 2; ++id) {
+      const double te = k * 1.0 + (id == 2 ? s.tracker2_offset_s : 0.0);
+      const double ta = te + s.tracker_delay_s;
+      if (ta > s.duration_s || te < 0.0) continue;
+      if (id == 2 && s.tracker2_dead_after_s >= 0.0 && te >= s.tracker2_dead_after_s) continue;
+      TrackerSample ts;
+      ts.t_exposure = at_seconds(te);
+      ts.t_arrival = at_seconds(ta);
+      ts.tracker = id;
+      const Quat q_body = truth.q_at(te);
+      const Quat q_st = id == 1 ? q_body : (q_body * q_st1_from_st2).normalized();
+      const double rate_deg_s = truth.omega_at(te).norm() / kRadPerDeg;
+      const Vec3 sigma = s.tracker_sigma_arcsec * kRadPerArcsec * (1.0 + s.tracker_sigma_growth_per_deg_s * rate_deg_s);
+      Vec3 xi(sigma.x() * trk.normal(), sigma.y() * trk.normal(), sigma.z() * trk.normal());
+      if (s.outlier_probability > 0.0 && trk.uniform() < s.outlier_probability)
+        xi += random_unit(trk) * (trk.uniform(0.02, 1.0) * kRadPerDeg);
+      ts.q_inertial_from_st = (q_st * exp_rotvec(xi)).normalized();
+      ts.valid = !(s.dropout_start_s >= 0.0 && te >= s.dropout_start_s && te < s.dropout_start_s + s.dropout_length_s);
+      if (!ts.valid) ts.q_inertial_from_st = quat_identity();
+      out.trackers.push_back(ts);
+    }
+  }
+  std::stable_sort(out.trackers.begin(), out.trackers.end(),
+                   [](const TrackerSample& a, const TrackerSample& b) { return a.t_arrival < b.t_arrival; });
+
+  auto phase = [&](const char* name, double a, double b) {
+    out.phases.push_back({name, at_seconds(a), at_seconds(std::min(b, s.duration_s + 1.0))});
+  };
+  if (s.motion == "slew" || s.motion == "slew2") {
+    const double t0 = s.slew_start_s, t1 = t0 + kSlewRamp_s, t2 = t1 + kSlewCoast_s, t3 = t2 + kSlewRamp_s;
+    phase("before", 0.0, t0);
+    phase("slew", t0, t3);
+    phase("accel", t0, t1);
+    phase("coast", t1, t2);
+    phase("decel", t2, t3);
+    phase("after", t3, s.duration_s + 1.0);
+  }
+  if (s.dropout_start_s >= 0.0) {
+    phase("dropout", s.dropout_start_s, s.dropout_start_s + s.dropout_length_s);
+    phase("recover", s.dropout_start_s + s.dropout_length_s + 30.0, s.duration_s + 1.0);
+  }
+  if (s.tracker2_dead_after_s >= 0.0) {
+    phase("dead2", s.tracker2_dead_after_s + 30.0, s.duration_s + 1.0);
+  }
+  for (const auto& st : s.gyro_steps) phase("gyrostep", st.t_s + 30.0, s.duration_s + 1.0);
+
+  // Truth at the 10 Hz output instants.
+  for (int j = 0; j * 0.1 <= s.duration_s + 1e-9; ++j) {
+    const Timestamp t = Timestamp::from_ns(static_cast<std::int64_t>(j) * 100000000);
+    out.truth.push_back({t, truth.q_at(t.to_seconds()), truth.omega_at(t.to_seconds())});
+  }
+  return out;
+}
+
+}  // namespace orientd::sim

@@ -1,0 +1,73 @@
+// Seeded simulation scenarios: truth, rate-sensor signals and tracker results, as the SPEC's
+// CSV rows, plus the estimator config (ground values, not the truth) the daemon can load.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pipeline/estimator_config.hpp"
+#include "pipeline/samples.hpp"
+#include "sim/gyro_noise.hpp"
+
+namespace orientd::sim {
+
+struct TruthRow {
+  Timestamp t;
+  Quat q_inertial_from_body;
+  Vec3 omega_body_rad_s;
+};
+
+struct Phase {
+  std::string name;
+  Timestamp start, end;  // [start, end)
+};
+
+struct GyroStep {
+  double t_s;
+  int sensor;                // 0..2
+  double step_rad_s;         // offset step, in rate units
+};
+
+struct ScenarioSpec {
+  std::string motion = "orbital";  // hold | orbital | constant | accel | slew | slew2
+  double duration_s = 600.0;
+  std::uint64_t seed = 1;
+  double max_rate_deg_s = 1.5;     // slews and accel
+  Vec3 accel_axis = Vec3(1, 1, 1).normalized();  // accel: rate grows about this axis
+  double slew_start_s = 120.0;
+  double boresight_angle_deg = 90.0;
+  double tracker2_offset_s = 0.0;  // exposure offset of tracker 2 (0: synchronised)
+  double tracker_delay_s = 1.0;    // delivery one tick after exposure
+  double tracker_sigma_growth_per_deg_s = 0.5;
+  Vec3 tracker_sigma_arcsec = Vec3(2.0, 2.0, 20.0);
+  double outlier_probability = 0.0;  // per tracker sample, flagged valid
+  double dropout_start_s = -1.0;     // both trackers invalid over [start, start + length)
+  double dropout_length_s = 0.0;
+  double tracker2_dead_after_s = -1.0;  // tracker 2 silent from then on
+  std::vector<GyroStep> gyro_steps;
+  // Rate sensors: truth differs from the ground values in the config by these (1σ, per seed).
+  double scale_error_rel = 0.003;
+  double offset_error_arcsec_s = 30.0;
+  double misalignment_arcsec = 30.0;
+  double bias_walk_arcsec_s_per_sqrt_s = 0.05;
+  double lambda_ground_error_arcsec = 2.0;  // ground Λ vs true mounting
+  GyroNoiseParams noise = default_gyro_noise();
+  bool jitter = true;
+};
+
+struct ScenarioData {
+  EstimatorConfig config;            // what the estimator is told (ground values)
+  std::vector<GyroSample> gyro;
+  std::vector<TrackerSample> trackers;  // in arrival order
+  std::vector<TruthRow> truth;          // at the 10 Hz output instants
+  // Truth of what calibration should find, for evaluation.
+  std::array<double, 3> true_scale_per_rad_s{};
+  std::array<double, 3> true_offset_end{};   // offsets at the end of the run
+  Quat true_lambda = quat_identity();
+  std::vector<Phase> phases;            // named intervals for evaluation (slew phases, faults)
+};
+
+ScenarioData generate(const ScenarioSpec& spec);
+
+}  // namespace orientd::sim

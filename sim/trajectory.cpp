@@ -1,0 +1,53 @@
+#include "sim/trajectory.hpp"
+
+#include <cmath>
+
+namespace orientd::sim {
+
+Vec3 RateProfile::omega_body_rad_s(double t) const {
+  Vec3 w = base_rad_s;
+  for (const auto& s : segments) {
+    if (t < s.t_start_s) continue;
+    const double u = (t - s.t_start_s) / s.duration_s;
+    if (u <= 1.0) w += s.axis_body * (s.rate_start_rad_s + (s.rate_end_rad_s - s.rate_start_rad_s) * u);
+    else if (hold_after) w += s.axis_body * s.rate_end_rad_s;
+  }
+  for (const auto& j : jitter) w += j.amplitude_rad_s * std::sin(2.0 * kPi * j.frequency_hz * t + j.phase_rad);
+  return w;
+}
+
+namespace {
+constexpr int kSubsteps = 20;
+Quat step(const RateProfile& p, Quat q, double t0, double dt) {
+  const double h = dt / kSubsteps;
+  for (int i = 0; i < kSubsteps; ++i) {
+    // Midpoint rate over each sub-step (second order; sub-steps of ~70 µs).
+    q = q * exp_rotvec(p.omega_body_rad_s(t0 + (i + 0.5) * h) * h);
+  }
+  q.normalize();
+  return q;
+}
+}  // namespace
+
+Truth::Truth(const RateProfile& profile, const Quat& q0, double duration_s, double store_rate_hz)
+    : profile_(profile), dt_s_(1.0 / store_rate_hz) {
+  const auto n = static_cast<std::size_t>(std::ceil(duration_s * store_rate_hz)) + 2;
+  q_.reserve(n);
+  Quat q = q0.normalized();
+  q_.push_back(q);
+  for (std::size_t i = 1; i < n; ++i) {
+    q = step(profile_, q, static_cast<double>(i - 1) * dt_s_, dt_s_);
+    q_.push_back(q);
+  }
+}
+
+Quat Truth::q_at(double t) const {
+  if (t <= 0.0) return q_.front();
+  auto i = static_cast<std::size_t>(std::floor(t / dt_s_));
+  if (i >= q_.size() - 1) i = q_.size() - 1;
+  const double t0 = static_cast<double>(i) * dt_s_;
+  if (t - t0 <= 0.0) return q_[i];
+  return step(profile_, q_[i], t0, t - t0);
+}
+
+}  // namespace orientd::sim
