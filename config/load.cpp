@@ -142,14 +142,15 @@ class Loader {
         if (!str) return bad(n, s, key, type_name(n));
         const std::string val = str->get();
         std::string_view choices = s.choices;
-        bool found = false;
+        int index = 0, found = -1;
         while (!choices.empty()) {
           const auto bar = choices.find('|');
-          if (choices.substr(0, bar) == val) found = true;
+          if (choices.substr(0, bar) == val) found = index;
+          ++index;
           choices = bar == std::string_view::npos ? std::string_view{} : choices.substr(bar + 1);
         }
-        if (!found) return bad(n, s, key, "'" + val + "'");
-        *static_cast<std::string*>(f) = val;
+        if (found < 0) return bad(n, s, key, "'" + val + "'");
+        s.set_choice(f, found);
         return;
       }
       case Kind::kVec3:

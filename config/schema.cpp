@@ -5,7 +5,15 @@
 namespace orientd::config_detail {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+void set_kind(void* f, int) { *static_cast<std::string*>(f) = "joint"; }
+int get_kind(const void*) { return 0; }
+void set_switch(void* f, int i) {
+  *static_cast<RateFilterConfig::Switch*>(f) = i == 0 ? RateFilterConfig::Switch::kVector : RateFilterConfig::Switch::kPerAxis;
+}
+int get_switch(const void* f) {
+  return *static_cast<const RateFilterConfig::Switch*>(f) == RateFilterConfig::Switch::kVector ? 0 : 1;
+}
+
 constexpr double kAs = kRadPerArcsec;
 #define FIELD(expr) [](OrientdConfig& c) -> void* { return &(c.expr); }
 #define SENSOR(n)                                                                                              \
@@ -26,7 +34,7 @@ constexpr double kAs = kRadPerArcsec;
 
 const std::vector<KeySpec>& key_specs() {
   static const std::vector<KeySpec> specs = {
-      {"estimator.kind", Kind::kEnum, "-", 0, 0, 1, "estimator algorithm", FIELD(estimator.kind), "joint"},
+      {"estimator.kind", Kind::kEnum, "-", 0, 0, 1, "estimator algorithm", FIELD(estimator.kind), "joint", set_kind, get_kind},
       {"estimator.q_ref_from_body", Kind::kQuat, "-", -1, 1, 1,
        "output (body) frame in the reference frame, [q0, q1, q2, q3] Hamilton scalar first", FIELD(estimator.q_ref_from_body)},
       {"estimator.gyro_history_s", Kind::kDuration, "s", 2.0, 30.0, 1, "rate history kept for pairing and propagation",
@@ -45,6 +53,9 @@ const std::vector<KeySpec>& key_specs() {
        FIELD(estimator.gyro.filter.lsq_sigma_rad_s)},
       {"gyro.filter.switch_k_sigma", Kind::kDouble, "-", 0.5, 20.0, 1, "adaptive switch: use filter (c) when |lsq - mean| > k sigma",
        FIELD(estimator.gyro.filter.switch_k_sigma)},
+      {"gyro.filter.switch_mode", Kind::kEnum, "-", 0, 0, 1,
+       "adaptive switch on the norm of the difference (vector, all axes together) or per axis (the paper)",
+       FIELD(estimator.gyro.filter.switch_mode), "vector|axis", set_switch, get_switch},
       SENSOR(1), SENSOR(2), SENSOR(3),
 
       {"tracker.sigma_arcsec", Kind::kVec3, "arcsec", 0.01, 3600.0, kAs, "1 sigma of each tracker about its X, Y, Z (boresight)",

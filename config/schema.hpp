@@ -20,6 +20,9 @@ struct KeySpec {
   std::string_view help;
   void* (*field)(OrientdConfig&);
   std::string_view choices = {};  // kEnum: '|'-separated
+  // kEnum: store / read the index of the choice in the field.
+  void (*set_choice)(void* field, int index) = nullptr;
+  int (*get_choice)(const void* field) = nullptr;
 };
 
 const std::vector<KeySpec>& key_specs();

@@ -26,7 +26,11 @@ std::string value_text(const KeySpec& s, OrientdConfig& c) {
     case Kind::kInt: return std::to_string(*static_cast<int*>(f));
     case Kind::kDouble: return num(*static_cast<double*>(f) / s.scale);
     case Kind::kDuration: return num(static_cast<Duration*>(f)->to_seconds());
-    case Kind::kEnum: return "\"" + *static_cast<std::string*>(f) + "\"";
+    case Kind::kEnum: {
+      std::string_view choices = s.choices;
+      for (int i = s.get_choice(f); i > 0; --i) choices = choices.substr(choices.find('|') + 1);
+      return "\"" + std::string(choices.substr(0, choices.find('|'))) + "\"";
+    }
     case Kind::kVec3:
     case Kind::kUnitVec3: {
       const Vec3 v = *static_cast<Vec3*>(f) / s.scale;

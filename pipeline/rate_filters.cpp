@@ -95,8 +95,12 @@ RateEstimate RateFilterBank::evaluate(Timestamp t) const {
   est.ma_lsq_rad_s = line_value_at_zero(tag_s_.data(), ma_.data(), n);
 
   const double delta = cfg_.switch_k_sigma * cfg_.lsq_sigma_rad_s;
+  const bool vector_changing = (est.lsq_rad_s - est.mean_rad_s).norm() > delta;
   for (int a = 0; a < 3; ++a) {
-    if (std::fabs(est.lsq_rad_s[a] - est.mean_rad_s[a]) > delta) {
+    const bool changing = cfg_.switch_mode == RateFilterConfig::Switch::kVector
+                              ? vector_changing
+                              : std::fabs(est.lsq_rad_s[a] - est.mean_rad_s[a]) > delta;
+    if (changing) {
       est.chosen_rad_s[a] = est.ma_lsq_rad_s[a];
       est.changing_axes |= 1u << a;
     } else {

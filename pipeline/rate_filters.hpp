@@ -5,8 +5,12 @@
 //   (b) lsq             — straight line fitted by least squares, evaluated at t (no lag, noisier);
 //   (c) ma_lsq          — a moving average of `ma_window` at every sample, each tagged at the middle
 //                         of its own window (so it does not lag), then (b) on those averages.
-// The adaptive choice (B.3) per axis: if |lsq − mean| > Δ, Δ = k_sigma · σ(lsq), the rate is
-// changing and (c) is used, else (a). σ(lsq) is the configured 1σ of filter (b) at rest for the
+// The adaptive choice (B.3): if |lsq − mean| > Δ, Δ = k_sigma · σ(lsq), the rate is changing and
+// (c) is used, else (a). The paper decides per axis; then an acceleration that is large about
+// the slew axis but shared out among the body axes stays below Δ on each of them, and the mean's
+// lag a·T/2 (up to Δ, 86 ″/s by default) goes out on those axes. `kVector` (the default) decides
+// once on the norm of the difference vector and switches all axes together; `kPerAxis` is the
+// paper's rule. σ(lsq) is the configured 1σ of filter (b) at rest for the
 // configured T (Table 1: 28.6 ″/s at 1 s); it is a property of the sensor noise, not estimated here.
 #pragma once
 
@@ -28,6 +32,7 @@ struct RateFilterConfig {
   Duration ma_window = Duration::from_ms(100);   // stage 1 of filter (c)
   double lsq_sigma_rad_s = 28.6 * kRadPerArcsec; // σ(ω_LSQ(T)) at rest, used by the switch
   double switch_k_sigma = 3.0;                   // Δ = k·σ
+  enum class Switch { kVector, kPerAxis } switch_mode = Switch::kVector;
 };
 
 struct RateEstimate {
