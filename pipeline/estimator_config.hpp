@@ -57,7 +57,7 @@ struct CalibrationConfig {
   bool enabled = true;
   double offset_max_rate_rad_s = 5.0 / 60.0 * kRadPerDeg;  // offset only below 5 ′/s
   double steady_max_accel_rad_s2 = 20.0 * kRadPerArcsec;  // "no acceleration detected" (per s²)
-  Duration offset_interval = Duration::from_s(10);        // span of one offset estimate
+  Duration offset_interval = Duration::from_s(4);         // span of one offset estimate
   double scale_min_rate_rad_s = 0.2 * kRadPerDeg;          // scale only when |ω_axis| above this
   Duration scale_interval = Duration::from_s(1);
   int average_count = 20;                                  // moving mean of N estimates

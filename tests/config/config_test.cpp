@@ -1,0 +1,74 @@
+#include "config/orientd_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+using namespace orientd;
+
+TEST(Config, DefaultsRoundTripThroughToml) {
+  const OrientdConfig def;
+  const auto text = to_toml(def);
+  const auto r = load_config_text(text, "effective.toml");
+  ASSERT_TRUE(r.ok()) << r.errors.front().format();
+  EXPECT_EQ(to_toml(r.config), text);
+}
+
+TEST(Config, ShippedConfigsLoad) {
+  for (const char* f : {"/config/default.toml", "/config/replay-example.toml"}) {
+    const auto r = load_config_file(std::string(ORIENTD_SOURCE_DIR) + f);
+    EXPECT_TRUE(r.ok()) << f << ": " << (r.ok() ? "" : r.errors.front().format());
+  }
+}
+
+struct Broken {
+  const char* text;
+  const char* must_contain;  // position and key in the message
+};
+
+TEST(Config, BrokenConfigsNameLineAndKey) {
+  const Broken cases[] = {
+      {"[predictor]\norder = \"two\"\n", "bad.toml:2:9: predictor.order: expected an integer in [1, 2], got string"},
+      {"[predictor]\norder = 3\n", "bad.toml:2:9: predictor.order"},
+      {"[predictor]\nm0 = 4.5\n", "bad.toml:2:6: predictor.m0"},
+      {"[predictor]\nordr = 1\n", "bad.toml:2:1: predictor.ordr: unknown key"},
+      {"[predictr]\norder = 1\n", "bad.toml:1:2: predictr: unknown table"},
+      {"[gyro.filter]\nwindow_s = -1\n", "bad.toml:2:12: gyro.filter.window_s: expected seconds in"},
+      {"[tracker]\nsigma_arcsec = [2, 2]\n", "bad.toml:2:16: tracker.sigma_arcsec: expected an array of 3"},
+      {"[fusion]\nlambda_ground = [1, 0, 0, 0.5]\n", "bad.toml:2:17: fusion.lambda_ground"},
+      {"[gyro.sensor1]\naxis = [1, 1, 0]\n", "bad.toml:2:8: gyro.sensor1.axis"},
+      {"[calibration]\nenabled = 1\n", "bad.toml:2:11: calibration.enabled: expected true or false"},
+      {"[estimator]\nkind = \"kalman\"\n", "bad.toml:2:8: estimator.kind: expected one of: joint"},
+      {"[predictor\norder = 1\n", "bad.toml:1:"},
+      {"order = = 1\n", "bad.toml:1:"},
+      {"[predictor]\nm0 = 30\nm_max = 20\n", "predictor.m0: must not exceed predictor.m_max"},
+      {"", "empty configuration"},
+      {"\x7f\x45\x4c\x46\x02\x01\x01\x00\x00", "bad.toml"},
+      {"\xff\xfe\xfa garbage \x01\x02", "bad.toml:1:"},
+  };
+  for (const auto& c : cases) {
+    const auto r = load_config_text(std::string_view(c.text, std::strlen(c.text) + (c.text[0] == '\x7f' ? 0 : 0)), "bad.toml");
+    ASSERT_FALSE(r.ok()) << c.text;
+    std::string all;
+    for (const auto& e : r.errors) all += e.format() + "\n";
+    EXPECT_NE(all.find(c.must_contain), std::string::npos) << "input:\n" << c.text << "\nmessages:\n" << all;
+  }
+}
+
+TEST(Config, NulByteIsRejected) {
+  const std::string text("[predictor]\norder = 1\0\0", 24);
+  EXPECT_FALSE(load_config_text(text, "nul.toml").ok());
+}
+
+TEST(Config, EveryKeyIsDocumented) {
+  std::ifstream in(std::string(ORIENTD_SOURCE_DIR) + "/docs/config.md");
+  ASSERT_TRUE(in) << "docs/config.md missing";
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string doc = ss.str();
+  for (const auto& k : config_keys()) {
+    const std::string row = "| `" + k.key + "` | " + k.type + " | " + k.unit + " | `" + k.default_value + "` | " + k.range + " |";
+    EXPECT_NE(doc.find(row), std::string::npos) << "docs/config.md lacks or has a stale row for " << k.key << ":\n" << row;
+  }
+}

@@ -1,0 +1,88 @@
+// Hostile input to the estimator: every rejection counted, no output ever non-finite.
+#include <gtest/gtest.h>
+
+#include "pipeline/estimator.hpp"
+#include "pipeline/replay.hpp"
+#include "sim/scenario.hpp"
+
+using namespace orientd;
+
+namespace {
+bool finite(const EstimatorOutput& o) {
+  return o.q_inertial_from_body.coeffs().allFinite() && o.omega_body_rad_s.allFinite() &&
+         std::fabs(o.q_inertial_from_body.norm() - 1.0) < 1e-9;
+}
+}  // namespace
+
+TEST(EstimatorInput, GarbageIsCountedAndNeverPoisonsOutput) {
+  sim::ScenarioSpec spec;
+  spec.duration_s = 120;
+  auto d = sim::generate(spec);
+  // Corrupt: NaN and non-unit quaternions, duplicates, out of order, stale, bad id, future exposure.
+  std::vector<TrackerSample> tr;
+  for (std::size_t i = 0; i < d.trackers.size(); ++i) {
+    tr.push_back(d.trackers[i]);
+    if (i % 17 == 5) {
+      TrackerSample b = d.trackers[i];
+      b.t_exposure = b.t_exposure + Duration::from_ms(300);
+      b.q_inertial_from_st = Quat(std::nan(""), 0, 0, 0);
+      tr.push_back(b);
+    }
+    if (i % 19 == 7) {
+      TrackerSample b = d.trackers[i];
+      b.t_exposure = b.t_exposure + Duration::from_ms(400);
+      b.q_inertial_from_st.coeffs() *= 1.1;
+      tr.push_back(b);
+    }
+    if (i % 23 == 3) tr.push_back(d.trackers[i]);  // duplicate
+    if (i % 29 == 9 && i > 4) {
+      TrackerSample b = d.trackers[i - 4];          // out of order (older exposure)
+      b.t_arrival = d.trackers[i].t_arrival;
+      tr.push_back(b);
+    }
+    if (i % 31 == 1) {
+      TrackerSample b = d.trackers[i];
+      b.t_exposure = b.t_arrival - Duration::from_s(10);  // stale
+      tr.push_back(b);
+    }
+    if (i % 37 == 2) {
+      TrackerSample b = d.trackers[i];
+      b.tracker = 7;
+      tr.push_back(b);
+    }
+    if (i % 41 == 2) {
+      TrackerSample b = d.trackers[i];
+      b.t_exposure = b.t_arrival + Duration::from_s(1);  // exposure in the future
+      tr.push_back(b);
+    }
+  }
+  std::vector<GyroSample> g;
+  for (std::size_t i = 0; i < d.gyro.size(); ++i) {
+    g.push_back(d.gyro[i]);
+    if (i % 997 == 3) g.push_back(d.gyro[i]);  // duplicate time
+    if (i % 1009 == 4) {
+      GyroSample b = d.gyro[i];
+      b.t = b.t + Duration::from_ns(1);
+      b.u[1] = std::nan("");
+      g.push_back(b);
+    }
+  }
+  auto est = make_estimator(d.config);
+  std::size_t n = 0, bad = 0;
+  replay(*est, g, tr, Duration::from_ms(100), [&](const EstimatorOutput& o) {
+    ++n;
+    bad += !finite(o);
+  });
+  const auto& c = est->counters();
+  EXPECT_EQ(bad, 0u);
+  EXPECT_GT(n, 1000u);
+  EXPECT_GT(c.tracker_rejected_quat, 0u);
+  EXPECT_GT(c.tracker_duplicate, 0u);
+  EXPECT_GT(c.tracker_out_of_order, 0u);
+  EXPECT_GT(c.tracker_rejected_stale, 0u);
+  EXPECT_GT(c.tracker_rejected_id, 0u);
+  EXPECT_GT(c.tracker_rejected_time, 0u);
+  EXPECT_GT(c.gyro_rejected_time, 0u);
+  EXPECT_GT(c.gyro_rejected_value, 0u);
+  EXPECT_GT(c.outputs_predict, n / 2);  // still working
+}
