@@ -21,8 +21,8 @@ RateProfile make_profile(const ScenarioSpec& s, Rng& rng) {
   if (s.motion == "orbital" || s.motion == "slew" || s.motion == "slew2") p.base_rad_s = Vec3(0, -kOrbitRate, 0);
   if (s.motion == "constant") p.base_rad_s = Vec3(0.3, -0.2, 0.4).normalized() * (0.5 * kRadPerDeg);
   if (s.motion == "accel") {
-    // Uniform acceleration from rest to max over the whole run.
-    p.segments.push_back({0.0, s.duration_s, s.accel_axis.normalized(), 0.0, wmax});
+    // At rest until slew_start (offset calibration), then uniform acceleration to max by the end.
+    p.segments.push_back({s.slew_start_s, s.duration_s - s.slew_start_s, s.accel_axis.normalized(), 0.0, wmax});
   }
   if (s.motion == "slew" || s.motion == "slew2") {
     // Accelerate / coast / decelerate about a fixed axis, like the paper's Fig. 6.
