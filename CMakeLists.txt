@@ -16,10 +16,12 @@ pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 find_package(CLI11 REQUIRED)
 
 # Warnings for all project targets (one place, inherited through this interface target).
+# -Wnull-dereference is left out: GCC 12 reports it from libstdc++ code inlined into CLI11 under
+# TSan (a false positive that -Werror would turn into a failed build).
 add_library(orientd_warnings INTERFACE)
 target_compile_options(orientd_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
-  -Wnull-dereference -Wno-restrict -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+  -Wno-restrict -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
 if(ORIENTD_WERROR)
   target_compile_options(orientd_warnings INTERFACE -Werror)
 endif()
