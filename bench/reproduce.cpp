@@ -88,7 +88,7 @@ std::vector<Fig3Row> fig3(int samples) {
       // Attitudes spread over the sky in the equatorial plane, as the paper's Fig. 2.
       const Quat truth = exp_rotvec(Vec3::UnitY() * r.uniform(0, 2 * kPi));
       auto noisy = [&](const Quat& q) {
-        return (q * exp_rotvec(Vec3(sigma.x() * r.normal(), sigma.y() * r.normal(), sigma.z() * r.normal()))).normalized();
+        return (q * exp_rotvec(sigma.cwiseProduct(sim::normal_vec3(r)))).normalized();
       };
       const Quat q1 = noisy(truth), q2 = noisy(truth * q12);
       ef += error_rotvec(truth, fuse_pair(q1, q2, lambda, sigma, sigma).q_inertial_from_st1).cwiseAbs2();

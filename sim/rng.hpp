@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "pipeline/quat.hpp"
+
 namespace orientd::sim {
 
 class Rng {
@@ -56,5 +58,21 @@ class Rng {
   double spare_ = 0.0;
   bool has_spare_ = false;
 };
+
+// Three draws in X, Y, Z order. (Never write Vec3(rng.normal(), rng.normal(), rng.normal()):
+// the order in which function arguments are evaluated is unspecified, so such a line gives
+// different scenarios with different compilers.)
+inline Vec3 normal_vec3(Rng& r) {
+  const double x = r.normal();
+  const double y = r.normal();
+  const double z = r.normal();
+  return Vec3(x, y, z);
+}
+inline Vec3 uniform_vec3(Rng& r, double lo, double hi) {
+  const double x = r.uniform(lo, hi);
+  const double y = r.uniform(lo, hi);
+  const double z = r.uniform(lo, hi);
+  return Vec3(x, y, z);
+}
 
 }  // namespace orientd::sim

@@ -37,7 +37,7 @@ RateProfile make_profile(const ScenarioSpec& s, Rng& rng) {
     for (int k = 0; k < 2; ++k) {
       const double f = k == 0 ? 0.03 : 1.7;
       const double a = (k == 0 ? 0.2 : 1.0) * kRadPerArcsec;
-      p.jitter.push_back({Vec3(rng.uniform(0.5, 1.0), rng.uniform(0.5, 1.0), rng.uniform(0.5, 1.0)) * a, f,
+      p.jitter.push_back({uniform_vec3(rng, 0.5, 1.0) * a, f,
                           rng.uniform(0.0, 2.0 * kPi)});
     }
   }
@@ -45,8 +45,7 @@ RateProfile make_profile(const ScenarioSpec& s, Rng& rng) {
 }
 
 Vec3 random_unit(Rng& rng) {
-  Vec3 v(rng.normal(), rng.normal(), rng.normal());
-  return v.normalized();
+  return normal_vec3(rng).normalized();
 }
 
 }  // namespace
@@ -76,7 +75,8 @@ ScenarioData generate(const ScenarioSpec& s) {
 
   Rng traj_rng(s.seed * 31 + 5);
   const RateProfile profile = make_profile(s, traj_rng);
-  const Quat q0 = exp_rotvec(random_unit(rng) * rng.uniform(0.0, kPi));
+  const Vec3 q0_axis = random_unit(rng);
+  const Quat q0 = exp_rotvec(q0_axis * rng.uniform(0.0, kPi));
   const double rate_hz = cfg.gyro.nominal_rate_hz;
   const Truth truth(profile, q0, s.duration_s + 2.0, rate_hz);
 
@@ -123,9 +123,11 @@ ScenarioData generate(const ScenarioSpec& s) {
       const Quat q_st = id == 1 ? q_body : (q_body * q_st1_from_st2).normalized();
       const double rate_deg_s = truth.omega_at(te).norm() / kRadPerDeg;
       const Vec3 sigma = s.tracker_sigma_arcsec * kRadPerArcsec * (1.0 + s.tracker_sigma_growth_per_deg_s * rate_deg_s);
-      Vec3 xi(sigma.x() * trk.normal(), sigma.y() * trk.normal(), sigma.z() * trk.normal());
-      if (s.outlier_probability > 0.0 && trk.uniform() < s.outlier_probability)
-        xi += random_unit(trk) * (trk.uniform(0.02, 1.0) * kRadPerDeg);
+      Vec3 xi = sigma.cwiseProduct(normal_vec3(trk));
+      if (s.outlier_probability > 0.0 && trk.uniform() < s.outlier_probability) {
+        const Vec3 axis = random_unit(trk);
+        xi += axis * (trk.uniform(0.02, 1.0) * kRadPerDeg);
+      }
       ts.q_inertial_from_st = (q_st * exp_rotvec(xi)).normalized();
       ts.valid = !(s.dropout_start_s >= 0.0 && te >= s.dropout_start_s && te < s.dropout_start_s + s.dropout_length_s);
       if (!ts.valid) ts.q_inertial_from_st = quat_identity();

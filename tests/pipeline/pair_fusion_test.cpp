@@ -20,9 +20,9 @@ Errors run(double gamma_deg, int n, std::uint64_t seed) {
   const Vec3 sigma = Vec3(2, 2, 20) * kRadPerArcsec;
   Errors e;
   for (int i = 0; i < n; ++i) {
-    const Quat truth = exp_rotvec(Vec3(r.normal(), r.normal(), r.normal()));
+    const Quat truth = exp_rotvec(sim::normal_vec3(r));
     auto noisy = [&](const Quat& q) {
-      return (q * exp_rotvec(Vec3(sigma.x() * r.normal(), sigma.y() * r.normal(), sigma.z() * r.normal()))).normalized();
+      return (q * exp_rotvec(sigma.cwiseProduct(sim::normal_vec3(r)))).normalized();
     };
     const Quat q1 = noisy(truth);
     const Quat q2 = noisy(truth * q_st1_from_st2);

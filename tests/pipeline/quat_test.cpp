@@ -7,7 +7,7 @@
 using namespace orientd;
 
 namespace {
-Vec3 random_vec(sim::Rng& r, double scale) { return Vec3(r.normal(), r.normal(), r.normal()) * scale; }
+Vec3 random_vec(sim::Rng& r, double scale) { return sim::normal_vec3(r) * scale; }
 }  // namespace
 
 TEST(Quat, ConventionRotatesFromNamedFrameIntoInertial) {
