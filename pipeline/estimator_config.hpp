@@ -74,7 +74,7 @@ struct PredictorConfig {
   Vec3 accept_rad = Vec3::Constant(6.0 * kRadPerArcsec);    // ξ, condition (4), fused attitude
   Vec3 accept_single_rad = Vec3(6.0, 6.0, 60.0) * kRadPerArcsec;  // ξ with one tracker, its axes
   double gyro_agree_rad = 76.0 * kRadPerArcsec;             // ζ, condition (6)
-  Duration max_horizon = Duration::from_s(3);               // no prediction further than this
+  Duration max_horizon = Duration::from_s(5);               // no prediction further than this
   Duration max_epoch_gap = Duration::from_s(3);             // tracker gap that restarts the window
   // A tracker attitude further than this from the gyro propagation of the previous one is an
   // outlier (rejected and counted), not a change of motion.

@@ -161,9 +161,11 @@ void JointEstimator::fuse(const TrackerSample& s1, const Quat& q2, bool propagat
   const FusedAttitude f = fuse_pair(s1.q_inertial_from_st, q2, l, sigma, sigma);
   const double gate = cfg_.fusion.pair_gate_sigma;
   if (f.mahalanobis2 > gate * gate) {
-    // The pair disagrees: keep the tracker that agrees with the gyro, if either does.
+    // The pair disagrees. One bad epoch is better dropped than replaced by a single tracker
+    // (20″ about its boresight) in a window of fused epochs; only when pairs keep disagreeing
+    // does the tracker that agrees with the gyro carry on alone.
     ++counters_.pairs_rejected;
-    if (!last_epoch_) return;
+    if (++consecutive_pair_rejections_ < 3 || !last_epoch_) return;
     const auto d = history_.delta(last_epoch_->t, s1.t_exposure);
     if (!d) return;
     const Quat q_prop = last_epoch_->q_ref * *d;
@@ -182,6 +184,7 @@ void JointEstimator::fuse(const TrackerSample& s1, const Quat& q2, bool propagat
     }
     return;
   }
+  consecutive_pair_rejections_ = 0;
   if (propagated) {
     ++counters_.pairs_propagated;
   } else {

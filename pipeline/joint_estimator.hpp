@@ -62,6 +62,7 @@ class JointEstimator final : public Estimator {
   std::array<std::optional<TrackerSample>, 2> pending_{};
   std::optional<Epoch> last_epoch_;
   int consecutive_outliers_ = 0;
+  int consecutive_pair_rejections_ = 0;
   // Anchor of gyro integration: the newest epoch and the cumulative rotation at its time.
   std::optional<Epoch> anchor_;
   Quat anchor_cum_ = quat_identity();
