@@ -11,12 +11,10 @@
 #include <sstream>
 
 #include "bench/table1_reference.hpp"
-#include "pipeline/pair_fusion.hpp"
 #include "pipeline/rate_filters.hpp"
-#include "pipeline/replay.hpp"
-#include "sim/evaluate.hpp"
+#include "sim/fusion_study.hpp"
 #include "sim/gyro_noise.hpp"
-#include "sim/scenario.hpp"
+#include "sim/run.hpp"
 
 using namespace orientd;
 
@@ -70,77 +68,13 @@ Table1Result table1(double seconds) {
   return r;
 }
 
-// --- Fig. 3 ----------------------------------------------------------------------------------
-struct Fig3Row {
-  double gamma;
-  Vec3 fused, t1, t2;
-};
-
-std::vector<Fig3Row> fig3(int samples) {
-  std::vector<Fig3Row> rows;
-  const Vec3 sigma = Vec3(2, 2, 20) * kRadPerArcsec;
-  for (int g = 10; g <= 90; g += 10) {
-    sim::Rng r(1000 + g);
-    const Quat q12 = exp_rotvec(Vec3::UnitX() * (g * kRadPerDeg));
-    const Quat lambda = q12.conjugate();
-    Vec3 ef = Vec3::Zero(), e1 = Vec3::Zero(), e2 = Vec3::Zero();
-    for (int i = 0; i < samples; ++i) {
-      // Attitudes spread over the sky in the equatorial plane, as the paper's Fig. 2.
-      const Quat truth = exp_rotvec(Vec3::UnitY() * r.uniform(0, 2 * kPi));
-      auto noisy = [&](const Quat& q) {
-        return (q * exp_rotvec(sigma.cwiseProduct(sim::normal_vec3(r)))).normalized();
-      };
-      const Quat q1 = noisy(truth), q2 = noisy(truth * q12);
-      ef += error_rotvec(truth, fuse_pair(q1, q2, lambda, sigma, sigma).q_inertial_from_st1).cwiseAbs2();
-      e1 += error_rotvec(truth, q1).cwiseAbs2();
-      e2 += error_rotvec(truth, single_from_tracker2(q2, lambda, sigma).q_inertial_from_st1).cwiseAbs2();
-    }
-    auto rms = [&](const Vec3& s) { return Vec3((s / samples).cwiseSqrt() * kArcsecPerRad); };
-    rows.push_back({static_cast<double>(g), rms(ef), rms(e1), rms(e2)});
-  }
-  return rows;
-}
-
 // --- Table 2 and the joint filter ------------------------------------------------------------
-struct Run {
-  sim::EvalResult eval;
-  CalibrationState calib_at_accel_start{};
-  CalibrationState calib_end{};
-  sim::ScenarioData data;
-};
-
-Run run(const sim::ScenarioSpec& spec, double skip_s, bool capture_at_slew_start) {
-  Run r;
-  r.data = sim::generate(spec);
-  auto est = make_estimator(r.data.config);
-  std::vector<EstimatorOutput> outs;
-  const Timestamp capture = Timestamp{} + Duration::from_seconds(spec.slew_start_s);
-  bool captured = false;
-  replay(*est, r.data.gyro, r.data.trackers, Duration::from_ms(100), [&](const EstimatorOutput& o) {
-    outs.push_back(o);
-    if (capture_at_slew_start && !captured && o.t >= capture) {
-      r.calib_at_accel_start = est->calibration();
-      captured = true;
-    }
-  });
-  r.calib_end = est->calibration();
-  std::vector<io::TruthSample> truth;
-  for (const auto& t : r.data.truth) truth.push_back({t.t, t.q_inertial_from_body, t.omega_body_rad_s});
-  r.eval = sim::evaluate(truth, outs, r.data.phases, Timestamp{} + Duration::from_seconds(skip_s));
-  return r;
-}
-
-const sim::PhaseResult& phase(const sim::EvalResult& e, const std::string& name) {
-  for (const auto& p : e.phases)
-    if (p.name == name) return p;
-  return e.phases.front();
-}
-
-std::string gnuplot_fig3(const std::vector<Fig3Row>& rows, const std::string& png) {
+std::string gnuplot_fig3(const std::vector<sim::FusionStudy>& rows, const std::string& png) {
   const std::string dat = png + ".dat", gp = png + ".gp";
   std::ofstream d(dat);
   for (const auto& r : rows)
-    d << r.gamma << ' ' << r.fused.x() << ' ' << r.fused.y() << ' ' << r.fused.z() << ' ' << r.t1.z() << '\n';
+    d << r.angle_deg << ' ' << r.fused_arcsec.x() << ' ' << r.fused_arcsec.y() << ' ' << r.fused_arcsec.z() << ' '
+      << r.tracker1_arcsec.z() << '\n';
   d.close();
   std::ofstream g(gp);
   g << "set terminal pngcairo size 800,500 font 'Sans,10'\nset output '" << png << "'\n"
@@ -194,14 +128,15 @@ int main(int argc, char** argv) {
   std::printf("table 1 worst deviation %.2f %%\n", worst);
 
   // Fig. 3
-  const auto f3 = fig3(20000);
+  std::vector<sim::FusionStudy> f3;
+  for (int g = 10; g <= 90; g += 10) f3.push_back(sim::fusion_vs_angle(g, 20000, 1000 + static_cast<std::uint64_t>(g)));
   md << "## Fig. 3: attitude error vs angle between boresights (1σ, ″, axes of tracker 1; 20 000 pairs each)\n\n"
      << "| angle, ° | fused X | fused Y | fused Z | tracker 1 alone X / Y / Z | tracker 2 alone (in st1) X / Y / Z |\n"
      << "|---|---|---|---|---|---|\n";
+  auto triple = [](const Vec3& v) { return f2(v.x()) + " / " + f2(v.y()) + " / " + f2(v.z()); };
   for (const auto& r : f3)
-    md << "| " << r.gamma << " | " << f2(r.fused.x()) << " | " << f2(r.fused.y()) << " | " << f2(r.fused.z()) << " | "
-       << f2(r.t1.x()) << " / " << f2(r.t1.y()) << " / " << f2(r.t1.z()) << " | " << f2(r.t2.x()) << " / " << f2(r.t2.y())
-       << " / " << f2(r.t2.z()) << " |\n";
+    md << "| " << r.angle_deg << " | " << f2(r.fused_arcsec.x()) << " | " << f2(r.fused_arcsec.y()) << " | "
+       << f2(r.fused_arcsec.z()) << " | " << triple(r.tracker1_arcsec) << " | " << triple(r.tracker2_arcsec) << " |\n";
   const auto fig3_err = gnuplot_fig3(f3, docs + "/fig3-fusion-vs-angle.png");
   md << "\nPaper: ≈2″ on all axes at 90°, 1.5–2″ on the two cross axes at any angle. Here Z is the axis along which "
         "the boresights lie when they are close (tracker 1's boresight). "
@@ -227,14 +162,22 @@ int main(int argc, char** argv) {
       s.max_rate_deg_s = top * std::sqrt(3.0);
       s.scale_error_rel = 0.01;
       s.bias_walk_arcsec_s_per_sqrt_s = 0.0;
-      const Run r = run(s, 0, true);
+      CalibrationState at_accel_start{};
+      bool captured = false;
+      const Timestamp accel_start = Timestamp{} + Duration::from_seconds(s.slew_start_s);
+      const auto r = sim::run_scenario(s, 0, [&](const EstimatorOutput& o, const Estimator& est) {
+        if (!captured && o.t >= accel_start) {
+          at_accel_start = est.calibration();
+          captured = true;
+        }
+      });
       for (int i = 0; i < 3; ++i) {
-        const double e = std::fabs(r.calib_end.params.scale_per_rad_s[i] / r.data.true_scale_per_rad_s[i] - 1.0) * 100.0;
+        const double e = std::fabs(r.calibration_end.params.scale_per_rad_s[i] / r.data.true_scale_per_rad_s[i] - 1.0) * 100.0;
         sum += e;
         mx = std::max(mx, e);
         ++n;
-        if (r.calib_at_accel_start.offset_updates[i] >= 20) {
-          const double eo = (r.calib_at_accel_start.params.offset[i] - r.data.true_offset_end[i]) /
+        if (at_accel_start.offset_updates[i] >= 20) {
+          const double eo = (at_accel_start.params.offset[i] - r.data.true_offset_end[i]) /
                             r.data.true_scale_per_rad_s[i] * kArcsecPerRad;
           off2 += eo * eo;
           ++no;
@@ -244,8 +187,9 @@ int main(int argc, char** argv) {
     md << "| 0–" << top << " | " << f2(paper2[ri++]) << " | " << f2(sum / n) << " | " << f2(mx) << " | "
        << (no ? f2(std::sqrt(off2 / no)) : std::string("n/a")) << " (" << no << " sensors) |\n";
   }
-  md << "\nOur scale errors are smaller than the paper's because estimates are taken only where the sensor's rate "
-        "exceeds 0.2 °/s (`calibration.scale_min_rate_deg_s`), so near-zero rates never divide noise by a small ω.\n\n";
+  md << "\nOur errors are well below the paper's. Scale estimates are taken only where the sensor's rate exceeds "
+        "0.2 °/s (`calibration.scale_min_rate_deg_s`); the paper does not say how it gated them, and how much of the "
+        "difference that explains was not measured.\n\n";
 
   // Joint filter
   md << "## Joint filter (per-axis RMS; outputs after the first 60 s; 3 seeds)\n\n"
@@ -263,7 +207,7 @@ int main(int argc, char** argv) {
     o.motion = "orbital";
     o.duration_s = 1800;
     o.seed = seed;
-    row("orbital, 30 min", seed, phase(run(o, 60, false).eval, "all"));
+    row("orbital, 30 min", seed, sim::find_phase(sim::run_scenario(o, 60).eval, "all"));
   }
   for (const char* m : {"slew", "slew2"}) {
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
@@ -271,8 +215,8 @@ int main(int argc, char** argv) {
       s.motion = m;
       s.duration_s = 400;
       s.seed = seed;
-      const Run r = run(s, 60, false);
-      row(std::string(m) == "slew" ? "slew to 1.5 °/s (slew phase)" : "slew to 2 °/s (slew phase)", seed, phase(r.eval, "slew"));
+      const auto r = sim::run_scenario(s, 60);
+      row(std::string(m) == "slew" ? "slew to 1.5 °/s (slew phase)" : "slew to 2 °/s (slew phase)", seed, sim::find_phase(r.eval, "slew"));
       if (seed == 1 && std::string(m) == "slew") plot_err = sim::plot_series(r.eval, docs + "/fig6-8-slew.png", "slew to 1.5 deg/s, seed 1");
     }
   }

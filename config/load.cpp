@@ -204,8 +204,8 @@ void check_consistency(const std::string& name, ConfigResult& r) {
     err("fusion.lambda_min_pairs", "must not exceed fusion.lambda_window_pairs");
   if (e.gyro_history < e.limits.max_tracker_age + e.fusion.max_propagation)
     err("estimator.gyro_history_s", "must cover limits.max_tracker_age_s + fusion.max_propagation_s");
-  if (e.fusion.pair_tolerance >= e.fusion.max_propagation + Duration::from_ms(1) && e.fusion.max_propagation.ns() > 0)
-    err("fusion.pair_tolerance_s", "must be below fusion.max_propagation_s");
+  if (e.fusion.max_propagation.ns() > 0 && e.fusion.pair_tolerance > e.fusion.max_propagation)
+    err("fusion.pair_tolerance_s", "must not exceed fusion.max_propagation_s");
 }
 
 }  // namespace

@@ -45,7 +45,9 @@ class Calibration {
 
   const SensorParams& params() const { return state_.params; }
   const CalibrationState& state() const { return state_; }
-  void import_state(const CalibrationState& s);
+  // Restored or commanded state; refused (false, state unchanged) unless every k is finite and
+  // positive and every b finite.
+  [[nodiscard]] bool import_state(const CalibrationState& s);
   void reset_to_ground();
   bool offset_calibrated() const;
   bool scale_calibrated() const;

@@ -25,9 +25,10 @@ class Estimator {
 
   virtual const EstimatorCounters& counters() const = 0;
   virtual CalibrationState calibration() const = 0;
-  virtual void import_calibration(const CalibrationState& s) = 0;
+  // Both refuse invalid values (false) and leave the estimator as it was.
+  [[nodiscard]] virtual bool import_calibration(const CalibrationState& s) = 0;
   virtual Quat lambda() const = 0;
-  virtual void set_lambda(const Quat& lambda_st2_from_st1) = 0;
+  [[nodiscard]] virtual bool set_lambda(const Quat& lambda_st2_from_st1) = 0;
 };
 
 // Builds the estimator named by cfg.kind; nullptr for an unknown kind (the loader rejects those).

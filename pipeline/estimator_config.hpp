@@ -38,7 +38,6 @@ struct TrackerConfig {
   Vec3 sigma_rad = Vec3(2.0, 2.0, 20.0) * kRadPerArcsec;
   // Accuracy grows with the angular rate: σ(ω) = σ·(1 + growth·|ω| in °/s).
   double sigma_growth_per_deg_s = 0.5;
-  // q_st1_from_st2 for tracker 2 ... stored as the SPEC's Λ = (Q2)⁻¹ ⊗ Q1 = q_st2_from_st1.
 };
 
 struct FusionConfig {

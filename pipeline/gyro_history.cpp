@@ -4,13 +4,6 @@ namespace orientd {
 
 GyroHistory::GyroHistory(std::size_t capacity) : ring_(capacity) {}
 
-void GyroHistory::reset() {
-  head_ = 0;
-  size_ = 0;
-  q_cum_ = quat_identity();
-  sig_ = {};
-}
-
 const GyroHistory::Entry& GyroHistory::at(std::size_t i) const {
   const std::size_t cap = ring_.size();
   return ring_[(head_ + cap - size_ + i) % cap];

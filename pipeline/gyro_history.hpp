@@ -26,7 +26,6 @@ struct CumulativeSignal {
 class GyroHistory {
  public:
   explicit GyroHistory(std::size_t capacity);
-  void reset();
   void push(Timestamp t, const Vec3& omega_ref_rad_s, const std::array<double, 3>& u);
 
   bool empty() const { return size_ == 0; }

@@ -26,17 +26,14 @@ JointEstimator::JointEstimator(const EstimatorConfig& cfg)
 void JointEstimator::on_gyro(const GyroSample& s) {
   if (last_gyro_t_ && s.t <= *last_gyro_t_) {
     ++counters_.gyro_rejected_time;
-    ++recent_gyro_faults_;
     return;
   }
   if (!triad_.in_range(s.u)) {
     ++counters_.gyro_rejected_value;
-    ++recent_gyro_faults_;
     return;
   }
   if (last_gyro_t_ && s.t - *last_gyro_t_ > cfg_.gyro.max_gap) {
     ++counters_.gyro_gaps;
-    ++recent_gyro_faults_;
   }
   last_gyro_t_ = s.t;
   const Vec3 omega = triad_.omega_ref_rad_s(s.u, calibration_.params());
@@ -83,19 +80,18 @@ void JointEstimator::on_tracker(const TrackerSample& s_in) {
     return;
   }
   const int idx = s_in.tracker - 1;
-  if (last_exposure_[idx]) {
-    if (s_in.t_exposure == *last_exposure_[idx]) {
+  if (const auto& last = last_valid_[idx]) {
+    if (s_in.t_exposure == last->t_exposure) {
       ++counters_.tracker_duplicate;
       return;
     }
-    if (s_in.t_exposure < *last_exposure_[idx]) {
+    if (s_in.t_exposure < last->t_exposure) {
       ++counters_.tracker_out_of_order;
       return;
     }
   }
   TrackerSample s = s_in;
   s.q_inertial_from_st.normalize();
-  last_exposure_[idx] = s.t_exposure;
   last_valid_[idx] = s;
 
   const int other = 1 - idx;
@@ -141,7 +137,6 @@ void JointEstimator::resolve_tracker1(const TrackerSample& s1) {
     }
   }
   const Vec3 sigma = cfg_.tracker.sigma_rad * rate_scale();
-  ++counters_.epochs_single1;
   process_epoch(Epoch{s1.t_exposure, s1.q_inertial_from_st, sigma, EpochKind::kSingle1});
 }
 
@@ -150,7 +145,6 @@ void JointEstimator::resolve_tracker2_alone(const TrackerSample& s2) {
   const auto& p1 = last_valid_[0];
   if (p1 && (p1->t_exposure - s2.t_exposure).abs() <= cfg_.fusion.max_propagation) return;
   const auto f = single_from_tracker2(s2.q_inertial_from_st, lambda_.lambda(), cfg_.tracker.sigma_rad * rate_scale());
-  ++counters_.epochs_single2;
   process_epoch(Epoch{s2.t_exposure, f.q_inertial_from_st1, f.sigma_st1_rad, EpochKind::kSingle2});
 }
 
@@ -174,10 +168,8 @@ void JointEstimator::fuse(const TrackerSample& s1, const Quat& q2, bool propagat
     const double e2 = angle_between(single2.q_inertial_from_st1, q_prop);
     const double limit = cfg_.predictor.outlier_rad * scale;
     if (e1 <= e2 && e1 < limit) {
-      ++counters_.epochs_single1;
       process_epoch(Epoch{s1.t_exposure, s1.q_inertial_from_st, sigma, EpochKind::kSingle1});
     } else if (e2 < e1 && e2 < limit) {
-      ++counters_.epochs_single2;
       process_epoch(Epoch{s1.t_exposure, single2.q_inertial_from_st1, single2.sigma_st1_rad, EpochKind::kSingle2});
     } else {
       ++counters_.tracker_outlier;
@@ -208,32 +200,41 @@ void JointEstimator::process_epoch(const Epoch& e) {
     return;
   }
   const double scale = rate_scale();
-  if (last_epoch_ && e.t - last_epoch_->t <= cfg_.predictor.max_epoch_gap) {
-    if (const auto d = history_.delta(last_epoch_->t, e.t)) {
-      const double err = angle_between(e.q_ref, last_epoch_->q_ref * *d);
-      if (err > cfg_.predictor.outlier_rad * scale) {
-        // Three in a row means the gyro, not the tracker, is off: accept and say so.
-        if (++consecutive_outliers_ < 3) {
-          ++counters_.tracker_outlier;
-          return;
-        }
-        ++counters_.tracker_outlier_forced;
-      }
-    }
-  }
-  consecutive_outliers_ = 0;
-
-  if (const auto sig = history_.signal_at(e.t))
-    calibration_.add_epoch(CalibrationEpoch{e.t, e.q_ref, sig->u_sum, sig->count}, counters_);
-
-  Vec3 threshold = cfg_.predictor.accept_rad;
+  Vec3 threshold = cfg_.predictor.accept_rad;  // condition (4)
   if (e.kind == EpochKind::kSingle1) {
     threshold = cfg_.predictor.accept_single_rad;
   } else if (e.kind == EpochKind::kSingle2) {
     // Tracker 2's own axes seen in the reference frame.
     threshold = lambda_.lambda().toRotationMatrix().transpose().cwiseAbs() * cfg_.predictor.accept_single_rad;
   }
-  switch (predictor_.add(e.t, e.q_ref, threshold * scale)) {
+  threshold *= scale;
+
+  // Outliers: the gyro propagation of the previous epoch is a second opinion on this one.
+  std::optional<Quat> q_prop;
+  if (last_epoch_ && e.t - last_epoch_->t <= cfg_.predictor.max_epoch_gap)
+    if (const auto d = history_.delta(last_epoch_->t, e.t)) q_prop = last_epoch_->q_ref * *d;
+  std::uint64_t* outlier_counter = nullptr;
+  if (q_prop) {
+    if (angle_between(e.q_ref, *q_prop) > cfg_.predictor.outlier_rad * scale) {
+      outlier_counter = &counters_.tracker_outlier;
+    }
+  }
+  if (outlier_counter) {
+    // Three in a row means the gyro, not the tracker, is off: accept and say so.
+    if (++consecutive_outliers_ < 3) {
+      ++*outlier_counter;
+      return;
+    }
+    ++counters_.tracker_outlier_forced;
+  }
+  consecutive_outliers_ = 0;
+  if (e.kind == EpochKind::kSingle1) ++counters_.epochs_single1;
+  if (e.kind == EpochKind::kSingle2) ++counters_.epochs_single2;
+
+  if (const auto sig = history_.signal_at(e.t))
+    calibration_.add_epoch(CalibrationEpoch{e.t, e.q_ref, sig->u_sum, sig->count}, counters_);
+
+  switch (predictor_.add(e.t, e.q_ref, threshold)) {
     case Predictor::AddResult::kCut: ++counters_.cond4_fail; break;
     case Predictor::AddResult::kRestarted: ++counters_.window_restarts; break;
     default: break;
@@ -287,8 +288,10 @@ EstimatorOutput JointEstimator::output_at(Timestamp t) {
   if (calibration_.scale_calibrated()) out.flags |= kFlagScaleCalibrated;
   if (lambda_.in_flight()) out.flags |= kFlagLambdaInFlight;
   if (rate.changing_axes) out.flags |= kFlagRateChanging;
-  if (recent_gyro_faults_ != faults_at_last_output_ || rate.samples == 0) out.flags |= kFlagGyroDegraded;
-  faults_at_last_output_ = recent_gyro_faults_;
+  const std::uint64_t gyro_faults =
+      counters_.gyro_rejected_time + counters_.gyro_rejected_value + counters_.gyro_gaps;
+  if (gyro_faults != gyro_faults_at_last_output_ || rate.samples == 0) out.flags |= kFlagGyroDegraded;
+  gyro_faults_at_last_output_ = gyro_faults;
 
   ++counters_.outputs;
   switch (out.source) {

@@ -20,6 +20,9 @@ namespace orientd {
 class JointEstimator final : public Estimator {
  public:
   explicit JointEstimator(const EstimatorConfig& cfg);
+  // Calibration holds a reference to triad_: not copyable or movable.
+  JointEstimator(const JointEstimator&) = delete;
+  JointEstimator& operator=(const JointEstimator&) = delete;
 
   void on_gyro(const GyroSample& s) override;
   void on_tracker(const TrackerSample& s) override;
@@ -27,9 +30,9 @@ class JointEstimator final : public Estimator {
 
   const EstimatorCounters& counters() const override { return counters_; }
   CalibrationState calibration() const override { return calibration_.state(); }
-  void import_calibration(const CalibrationState& s) override { calibration_.import_state(s); }
+  bool import_calibration(const CalibrationState& s) override { return calibration_.import_state(s); }
   Quat lambda() const override { return lambda_.lambda(); }
-  void set_lambda(const Quat& l) override { lambda_.set_lambda(l); }
+  bool set_lambda(const Quat& l) override { return lambda_.set_lambda(l); }
 
  private:
   enum class EpochKind { kFused, kSingle1, kSingle2 };
@@ -57,8 +60,7 @@ class JointEstimator final : public Estimator {
   EstimatorCounters counters_{};
 
   std::optional<Timestamp> last_gyro_t_;
-  std::array<std::optional<TrackerSample>, 2> last_valid_{};   // newest valid sample per tracker
-  std::array<std::optional<Timestamp>, 2> last_exposure_{};    // newest exposure per tracker (any)
+  std::array<std::optional<TrackerSample>, 2> last_valid_{};   // newest accepted sample per tracker
   std::array<std::optional<TrackerSample>, 2> pending_{};
   std::optional<Epoch> last_epoch_;
   int consecutive_outliers_ = 0;
@@ -67,8 +69,7 @@ class JointEstimator final : public Estimator {
   std::optional<Epoch> anchor_;
   Quat anchor_cum_ = quat_identity();
   std::uint32_t sequence_ = 0;
-  std::uint64_t recent_gyro_faults_ = 0;
-  std::uint64_t faults_at_last_output_ = 0;
+  std::uint64_t gyro_faults_at_last_output_ = 0;  // for kFlagGyroDegraded
 };
 
 }  // namespace orientd

@@ -5,11 +5,13 @@ namespace orientd {
 LambdaEstimator::LambdaEstimator(const FusionConfig& cfg)
     : cfg_(cfg), lambda_(cfg.lambda_ground.normalized()), ring_(static_cast<std::size_t>(cfg.lambda_window_pairs)) {}
 
-void LambdaEstimator::set_lambda(const Quat& l) {
+bool LambdaEstimator::set_lambda(const Quat& l) {
+  if (!is_unit_quaternion(l, 1e-6)) return false;
   lambda_ = l.normalized();
   size_ = 0;
   head_ = 0;
   since_update_ = 0;
+  return true;
 }
 
 LambdaEstimator::Result LambdaEstimator::add_pair(const Quat& q1, const Quat& q2, double gate_rad) {

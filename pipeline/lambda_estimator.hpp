@@ -23,9 +23,9 @@ class LambdaEstimator {
   Result add_pair(const Quat& q_inertial_from_st1, const Quat& q_inertial_from_st2, double gate_rad);
 
   const Quat& lambda() const { return lambda_; }
-  void set_lambda(const Quat& l);  // e.g. restored state or a command; clears the window
+  // e.g. restored state or a command; clears the window. Refused (false) unless a unit quaternion.
+  [[nodiscard]] bool set_lambda(const Quat& l);
   bool in_flight() const { return in_flight_; }
-  int window_size() const { return static_cast<int>(size_); }
 
  private:
   FusionConfig cfg_;

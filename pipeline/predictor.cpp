@@ -10,12 +10,6 @@ Predictor::Predictor(const PredictorConfig& cfg) : cfg_(cfg) {
   cfg_.m0 = std::clamp(cfg_.m0, 1, cfg_.m_max);
 }
 
-void Predictor::reset() {
-  head_ = size_ = 0;
-  paused_ = false;
-  fitted_ = false;
-}
-
 const Predictor::Entry& Predictor::at(int i) const {
   const int cap = static_cast<int>(ring_.size());
   return ring_[(head_ + cap - size_ + i) % cap];
@@ -46,6 +40,12 @@ void Predictor::refit() {
   fitted_ = true;
 }
 
+bool Predictor::same_motion(const Fit& f, Timestamp t, const Quat& q, const Vec3& threshold) {
+  const Vec3 alpha = log_rotvec(f.q_c.conjugate() * q);
+  const Vec3 fit = f.poly.eval((t - f.t_ref).to_seconds());
+  return ((alpha - fit).cwiseAbs().array() < threshold.array()).all();
+}
+
 Predictor::AddResult Predictor::add(Timestamp t, const Quat& q, const Vec3& threshold) {
   AddResult result = AddResult::kBuilding;
   if (size_ > 0 && t - at(size_ - 1).t > cfg_.max_epoch_gap) {
@@ -54,10 +54,7 @@ Predictor::AddResult Predictor::add(Timestamp t, const Quat& q, const Vec3& thre
     result = AddResult::kRestarted;
   }
   if (fitted_ && size_ >= cfg_.m0) {
-    const Vec3 alpha = log_rotvec(q_c_.conjugate() * q);
-    const Vec3 fit = poly_.eval((t - t_ref_).to_seconds());
-    const bool same = ((alpha - fit).cwiseAbs().array() < threshold.array()).all();
-    if (same) {
+    if (same_motion(Fit{q_c_, t_ref_, poly_, size_}, t, q, threshold)) {
       result = AddResult::kAccepted;
       paused_ = false;
     } else {
@@ -79,10 +76,18 @@ void Predictor::cut() {
   refit();
 }
 
-std::optional<Quat> Predictor::predict(Timestamp t) const {
+std::optional<Quat> Predictor::fit_at(Timestamp t) const {
   if (!fitted_ || paused_ || size_ < cfg_.m0) return std::nullopt;
-  if (t - t_ref_ > cfg_.max_horizon) return std::nullopt;
   return (q_c_ * exp_rotvec(poly_.eval((t - t_ref_).to_seconds()))).normalized();
+}
+
+bool Predictor::follows(Timestamp t, const Quat& q, const Vec3& threshold) const {
+  return fitted_ && same_motion(Fit{q_c_, t_ref_, poly_, size_}, t, q, threshold);
+}
+
+std::optional<Quat> Predictor::predict(Timestamp t) const {
+  if (t - t_ref_ > cfg_.max_horizon) return std::nullopt;
+  return fit_at(t);
 }
 
 bool Predictor::agrees(const Quat& predicted, const Quat& gyro_attitude) const {

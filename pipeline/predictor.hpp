@@ -7,6 +7,7 @@
 // |α_n − α(t_n)| < ξ per axis (4): it joins and M grows by one up to M_max; otherwise the window is
 // cut to the newest M0 (the new epoch included) and prediction pauses until an epoch passes (4)
 // again. Below M0 no prediction is made. Prediction: q(t) = q_c ⊗ exp(α(t)).
+
 #pragma once
 
 #include <array>
@@ -25,13 +26,17 @@ class Predictor {
   // threshold_rad: ξ per reference axis for this epoch (fused or single, scaled with rate).
   AddResult add(Timestamp t, const Quat& q_inertial_from_ref, const Vec3& threshold_rad);
 
+  // The current fit (not paused, window at least M0) at t, and whether (t, q) follows it within
+  // `threshold` (condition 4) — for the caller's outlier test before add().
+  std::optional<Quat> fit_at(Timestamp t) const;
+  bool follows(Timestamp t, const Quat& q_inertial_from_ref, const Vec3& threshold) const;
+
   // Prediction for t, or nullopt (window below M0, paused after a cut, beyond the horizon).
   std::optional<Quat> predict(Timestamp t) const;
   // Condition (6): does the gyro attitude at t agree with the prediction within ζ per axis?
   bool agrees(const Quat& predicted, const Quat& gyro_attitude) const;
   // Cut after a failed condition (6).
   void cut();
-  void reset();
 
   int window() const { return size_; }
   bool paused() const { return paused_; }
@@ -42,6 +47,13 @@ class Predictor {
     Timestamp t;
     Quat q;
   };
+  struct Fit {
+    Quat q_c;
+    Timestamp t_ref;
+    Poly3 poly;
+    int size;
+  };
+  static bool same_motion(const Fit& f, Timestamp t, const Quat& q, const Vec3& threshold);
   const Entry& at(int i) const;  // 0 = oldest
   void refit();
   void keep_newest(int n);

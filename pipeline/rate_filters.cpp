@@ -33,11 +33,6 @@ Vec3 line_value_at_zero(const double* x, const Vec3* y, std::size_t n) {
 RateFilterBank::RateFilterBank(const RateFilterConfig& cfg, std::size_t capacity)
     : cfg_(cfg), ring_(capacity), tag_s_(capacity), ma_(capacity) {}
 
-void RateFilterBank::reset() {
-  head_ = 0;
-  size_ = 0;
-}
-
 void RateFilterBank::push(const RateSample& s) {
   ring_[head_] = s;
   head_ = (head_ + 1) % ring_.size();
@@ -73,11 +68,10 @@ RateEstimate RateFilterBank::evaluate(Timestamp t) const {
 
   // (c) moving average at every sample of the window, over (t_k - W, t_k], tagged at the middle
   // of the samples it averaged; running sum over the ring.
-  std::size_t lo = begin;
   Vec3 run = Vec3::Zero();
   // Prime the running window for the first sample (may reach before `begin`).
   const Timestamp first_t = at(begin).t;
-  lo = begin;
+  std::size_t lo = begin;
   while (lo > 0 && at(lo - 1).t > first_t - cfg_.ma_window) --lo;
   for (std::size_t i = lo; i < begin; ++i) run += at(i).omega_rad_s;
   for (std::size_t k = begin; k < end; ++k) {

@@ -52,7 +52,6 @@ class RateFilterBank {
 
   // Samples must arrive in increasing time (the caller validates); older ones are overwritten.
   void push(const RateSample& s);
-  void reset();
 
   // Estimate at time t from samples with t_k ≤ t. With fewer than 3 samples in the window,
   // samples == 0 and the values are zero.

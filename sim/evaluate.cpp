@@ -44,7 +44,8 @@ EvalResult evaluate(const std::vector<io::TruthSample>& truth, const std::vector
                     const std::vector<Phase>& phases_in, Timestamp skip_until) {
   EvalResult r;
   std::vector<Phase> phases;
-  if (!truth.empty()) phases.push_back({"all", truth.front().t, truth.back().t + Duration::from_ns(1)});
+  phases.push_back({"all", truth.empty() ? Timestamp{} : truth.front().t,
+                    truth.empty() ? Timestamp{} : truth.back().t + Duration::from_ns(1)});
   phases.insert(phases.end(), phases_in.begin(), phases_in.end());
   std::vector<Acc> att(phases.size()), rate(phases.size());
   r.phases.resize(phases.size());
@@ -92,6 +93,13 @@ EvalResult evaluate(const std::vector<io::TruthSample>& truth, const std::vector
   for (const auto& tr : truth)
     if (!seen.count(tr.t.ns())) ++r.missing;
   return r;
+}
+
+const PhaseResult& find_phase(const EvalResult& r, const std::string& name) {
+  for (const auto& p : r.phases)
+    if (p.name == name) return p;
+  static const PhaseResult none;  // count 0: a misspelt phase cannot pass as the whole run
+  return none;
 }
 
 std::string format_report(const EvalResult& r) {

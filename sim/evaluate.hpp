@@ -40,6 +40,9 @@ EvalResult evaluate(const std::vector<io::TruthSample>& truth, const std::vector
 
 std::string format_report(const EvalResult& r);
 
+// The named phase ("all" is the whole run); an empty result (count 0) when there is none.
+const PhaseResult& find_phase(const EvalResult& r, const std::string& name);
+
 // phases.csv: name,start_s,end_s
 io::Parsed<std::vector<Phase>> read_phases_csv(const std::string& path);
 void write_phases_csv(const std::string& path, const std::vector<Phase>& phases);

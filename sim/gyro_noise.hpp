@@ -11,7 +11,6 @@
 // The default values were fitted to Table 1 by bench/fit_gyro_noise (see docs/results.md).
 #pragma once
 
-#include <array>
 #include <vector>
 
 #include "sim/rng.hpp"

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "sim/rng.hpp"
+#include "sim/tracker_model.hpp"
 #include "sim/trajectory.hpp"
 
 namespace orientd::sim {
@@ -123,7 +124,7 @@ ScenarioData generate(const ScenarioSpec& s) {
       const Quat q_st = id == 1 ? q_body : (q_body * q_st1_from_st2).normalized();
       const double rate_deg_s = truth.omega_at(te).norm() / kRadPerDeg;
       const Vec3 sigma = s.tracker_sigma_arcsec * kRadPerArcsec * (1.0 + s.tracker_sigma_growth_per_deg_s * rate_deg_s);
-      Vec3 xi = sigma.cwiseProduct(normal_vec3(trk));
+      Vec3 xi = tracker_error_rotvec(sigma, trk);
       if (s.outlier_probability > 0.0 && trk.uniform() < s.outlier_probability) {
         const Vec3 axis = random_unit(trk);
         xi += axis * (trk.uniform(0.02, 1.0) * kRadPerDeg);

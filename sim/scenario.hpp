@@ -6,17 +6,12 @@
 #include <string>
 #include <vector>
 
+#include "io/csv.hpp"
 #include "pipeline/estimator_config.hpp"
 #include "pipeline/samples.hpp"
 #include "sim/gyro_noise.hpp"
 
 namespace orientd::sim {
-
-struct TruthRow {
-  Timestamp t;
-  Quat q_inertial_from_body;
-  Vec3 omega_body_rad_s;
-};
 
 struct Phase {
   std::string name;
@@ -60,7 +55,7 @@ struct ScenarioData {
   EstimatorConfig config;            // what the estimator is told (ground values)
   std::vector<GyroSample> gyro;
   std::vector<TrackerSample> trackers;  // in arrival order
-  std::vector<TruthRow> truth;          // at the 10 Hz output instants
+  std::vector<io::TruthSample> truth;        // at the 10 Hz output instants
   // Truth of what calibration should find, for evaluation.
   std::array<double, 3> true_scale_per_rad_s{};
   std::array<double, 3> true_offset_end{};   // offsets at the end of the run

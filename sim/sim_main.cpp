@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
   io::write_trackers_header(t);
   for (const auto& x : d.trackers) io::write_trackers_row(t, x);
   io::write_truth_header(tr);
-  for (const auto& x : d.truth) io::write_truth_row(tr, {x.t, x.q_inertial_from_body, x.omega_body_rad_s});
+  for (const auto& x : d.truth) io::write_truth_row(tr, x);
   OrientdConfig cfg;
   cfg.estimator = d.config;
   std::fputs(to_toml(cfg).c_str(), c);

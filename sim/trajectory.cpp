@@ -10,7 +10,6 @@ Vec3 RateProfile::omega_body_rad_s(double t) const {
     if (t < s.t_start_s) continue;
     const double u = (t - s.t_start_s) / s.duration_s;
     if (u < 1.0) w += s.axis_body * (s.rate_start_rad_s + (s.rate_end_rad_s - s.rate_start_rad_s) * u);
-    else if (hold_after) w += s.axis_body * s.rate_end_rad_s;
   }
   for (const auto& j : jitter) w += j.amplitude_rad_s * std::sin(2.0 * kPi * j.frequency_hz * t + j.phase_rad);
   return w;

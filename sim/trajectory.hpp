@@ -29,9 +29,7 @@ struct Jitter {
 
 struct RateProfile {
   Vec3 base_rad_s = Vec3::Zero();
-  std::vector<RateSegment> segments;  // their rates add to the base while active; after the end,
-                                      // a segment keeps its end rate only if `hold_after` is set
-  bool hold_after = false;
+  std::vector<RateSegment> segments;  // each adds its rate to the base over [start, start + duration)
   std::vector<Jitter> jitter;
   Vec3 omega_body_rad_s(double t_s) const;
 };

@@ -7,18 +7,13 @@ function(orientd_test name)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 
-orientd_test(quat_test pipeline/quat_test.cpp)
-orientd_test(rate_filters_test pipeline/rate_filters_test.cpp)
-orientd_test(pair_fusion_test pipeline/pair_fusion_test.cpp)
-orientd_test(predictor_test pipeline/predictor_test.cpp)
-orientd_test(calibration_test pipeline/calibration_test.cpp)
-orientd_test(gyro_history_test pipeline/gyro_history_test.cpp)
-orientd_test(estimator_input_test pipeline/estimator_input_test.cpp)
-orientd_test(gyro_noise_test sim/gyro_noise_test.cpp)
-orientd_test(csv_test io/csv_test.cpp)
-orientd_test(config_test config/config_test.cpp)
-orientd_test(accuracy_test replay/accuracy_test.cpp)
-orientd_test(golden_test replay/golden_test.cpp)
+# One executable per test file; the test is named after the file.
+foreach(src pipeline/quat_test pipeline/rate_filters_test pipeline/pair_fusion_test pipeline/predictor_test
+            pipeline/calibration_test pipeline/gyro_history_test pipeline/estimator_input_test sim/gyro_noise_test
+            io/csv_test config/config_test replay/accuracy_test replay/golden_test)
+  get_filename_component(name ${src} NAME)
+  orientd_test(${name} ${src}.cpp)
+endforeach()
 set_tests_properties(accuracy_test PROPERTIES LABELS accuracy TIMEOUT 1200)
 
 # End-to-end through the installed command-line tools: sim → replay twice → byte-identical.

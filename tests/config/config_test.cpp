@@ -48,7 +48,7 @@ TEST(Config, BrokenConfigsNameLineAndKey) {
       {"\xff\xfe\xfa garbage \x01\x02", "bad.toml:1:"},
   };
   for (const auto& c : cases) {
-    const auto r = load_config_text(std::string_view(c.text, std::strlen(c.text) + (c.text[0] == '\x7f' ? 0 : 0)), "bad.toml");
+    const auto r = load_config_text(c.text, "bad.toml");
     ASSERT_FALSE(r.ok()) << c.text;
     std::string all;
     for (const auto& e : r.errors) all += e.format() + "\n";

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "sim/rng.hpp"
 
 using namespace orientd;
@@ -80,6 +82,16 @@ TEST(Calibration, OutlierRejectedAndStateRoundTrips) {
   for (int i = 0; i < 3; ++i)
     EXPECT_LT(std::fabs(c.params().offset[i] - before.params.offset[i]) / s.k_true[i] * kArcsecPerRad, 5.0);
   Calibration d(cfg, s.triad);
-  d.import_state(c.state());
+  ASSERT_TRUE(d.import_state(c.state()));
+  EXPECT_EQ(d.params().offset, c.params().offset);
+  // A corrupt state (zero or non-finite scale, NaN offset) is refused and changes nothing.
+  for (double bad_k : {0.0, -1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    CalibrationState bad = c.state();
+    bad.params.scale_per_rad_s[1] = bad_k;
+    EXPECT_FALSE(d.import_state(bad)) << bad_k;
+  }
+  CalibrationState bad = c.state();
+  bad.params.offset[2] = std::nan("");
+  EXPECT_FALSE(d.import_state(bad));
   EXPECT_EQ(d.params().offset, c.params().offset);
 }

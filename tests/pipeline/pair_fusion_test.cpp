@@ -2,48 +2,17 @@
 
 #include <gtest/gtest.h>
 
-#include "sim/rng.hpp"
+#include "sim/fusion_study.hpp"
 
 using namespace orientd;
 
-namespace {
-
-struct Errors {
-  Vec3 fused = Vec3::Zero(), t1 = Vec3::Zero(), t2 = Vec3::Zero();
-};
-
-// Per-axis RMS errors (″, st1 axes) of fused and single trackers at boresight angle gamma.
-Errors run(double gamma_deg, int n, std::uint64_t seed) {
-  sim::Rng r(seed);
-  const Quat q_st1_from_st2 = exp_rotvec(Vec3::UnitX() * (gamma_deg * kRadPerDeg));
-  const Quat lambda = q_st1_from_st2.conjugate();
-  const Vec3 sigma = Vec3(2, 2, 20) * kRadPerArcsec;
-  Errors e;
-  for (int i = 0; i < n; ++i) {
-    const Quat truth = exp_rotvec(sim::normal_vec3(r));
-    auto noisy = [&](const Quat& q) {
-      return (q * exp_rotvec(sigma.cwiseProduct(sim::normal_vec3(r)))).normalized();
-    };
-    const Quat q1 = noisy(truth);
-    const Quat q2 = noisy(truth * q_st1_from_st2);
-    const auto f = fuse_pair(q1, q2, lambda, sigma, sigma);
-    const auto s2 = single_from_tracker2(q2, lambda, sigma);
-    e.fused += error_rotvec(truth, f.q_inertial_from_st1).cwiseAbs2();
-    e.t1 += error_rotvec(truth, q1).cwiseAbs2();
-    e.t2 += error_rotvec(truth, s2.q_inertial_from_st1).cwiseAbs2();
-  }
-  auto rms = [&](const Vec3& s) { return Vec3((s / n).cwiseSqrt() * kArcsecPerRad); };
-  return {rms(e.fused), rms(e.t1), rms(e.t2)};
-}
-
-}  // namespace
 
 TEST(PairFusion, SignOfCorrectionMakesFusedBetterThanEitherTracker) {
-  const Errors e = run(90.0, 20000, 1);
+  const auto e = sim::fusion_vs_angle(90.0, 20000, 1);
   for (int a = 0; a < 3; ++a) {
-    EXPECT_LT(e.fused[a], e.t1[a]) << "axis " << a;
-    EXPECT_LT(e.fused[a], e.t2[a]) << "axis " << a;
-    EXPECT_LE(e.fused[a], 2.2) << "axis " << a;
+    EXPECT_LT(e.fused_arcsec[a], e.tracker1_arcsec[a]) << "axis " << a;
+    EXPECT_LT(e.fused_arcsec[a], e.tracker2_arcsec[a]) << "axis " << a;
+    EXPECT_LE(e.fused_arcsec[a], 2.2) << "axis " << a;
   }
 }
 
@@ -62,9 +31,9 @@ TEST(PairFusion, FlippedSignWouldBeWorse) {
 TEST(PairFusion, AlongBoresightAxisImprovesWithAngle) {
   double prev = 1e9;
   for (double g : {10.0, 30.0, 60.0, 90.0}) {
-    const Errors e = run(g, 5000, 2);
-    EXPECT_LT(e.fused.z(), prev) << g;
-    prev = e.fused.z();
+    const auto e = sim::fusion_vs_angle(g, 5000, 2);
+    EXPECT_LT(e.fused_arcsec.z(), prev) << g;
+    prev = e.fused_arcsec.z();
   }
 }
 

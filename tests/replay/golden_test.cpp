@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "tests/replay/scenario_runner.hpp"
+#include "sim/run.hpp"
 
 using namespace orientd;
 
@@ -20,16 +20,16 @@ sim::ScenarioSpec golden_spec() {
 }
 
 TEST(Golden, ReplayTwiceIsByteIdentical) {
-  const auto a = orientd::testing::run_scenario(golden_spec(), 0, true);
-  const auto b = orientd::testing::run_scenario(golden_spec(), 0, true);
-  EXPECT_EQ(a.csv, b.csv);
+  const auto a = sim::output_csv(sim::run_scenario(golden_spec(), 0).outputs);
+  const auto b = sim::output_csv(sim::run_scenario(golden_spec(), 0).outputs);
+  EXPECT_EQ(a, b);
 }
 
 TEST(Golden, MatchesCommittedOutput) {
-  const auto r = orientd::testing::run_scenario(golden_spec(), 0, true);
+  const std::string csv = sim::output_csv(sim::run_scenario(golden_spec(), 0).outputs);
   const std::string path = std::string(ORIENTD_SOURCE_DIR) + "/tests/replay/golden/output.csv";
   if (const char* upd = std::getenv("ORIENTD_UPDATE_GOLDEN"); upd && std::string(upd) == "1") {
-    std::ofstream(path) << r.csv;
+    std::ofstream(path) << csv;
     GTEST_SKIP() << "golden output rewritten: " << path;
   }
   std::ifstream in(path);
@@ -37,9 +37,9 @@ TEST(Golden, MatchesCommittedOutput) {
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string golden = ss.str();
-  if (golden != r.csv) {
+  if (golden != csv) {
     std::size_t line = 1, i = 0;
-    for (; i < std::min(golden.size(), r.csv.size()) && golden[i] == r.csv[i]; ++i) line += golden[i] == '\n';
+    for (; i < std::min(golden.size(), csv.size()) && golden[i] == csv[i]; ++i) line += golden[i] == '\n';
     FAIL() << "output differs from the golden file from line " << line << " (run scripts/update-golden and review the diff)";
   }
 }

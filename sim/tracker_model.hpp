@@ -1,0 +1,17 @@
+// The star-tracker measurement model: the true attitude of the tracker's frame turned by a
+// Gaussian rotation vector with 1σ `sigma_rad` about the tracker's own X, Y, Z (boresight).
+#pragma once
+
+#include "pipeline/quat.hpp"
+#include "sim/rng.hpp"
+
+namespace orientd::sim {
+
+// The error rotation vector, in the tracker's frame.
+inline Vec3 tracker_error_rotvec(const Vec3& sigma_rad, Rng& rng) { return sigma_rad.cwiseProduct(normal_vec3(rng)); }
+
+inline Quat measure_tracker(const Quat& q_inertial_from_st, const Vec3& sigma_rad, Rng& rng) {
+  return (q_inertial_from_st * exp_rotvec(tracker_error_rotvec(sigma_rad, rng))).normalized();
+}
+
+}  // namespace orientd::sim
