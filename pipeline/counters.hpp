@@ -24,6 +24,7 @@ namespace orientd {
   X(tracker_duplicate) \
   X(tracker_out_of_order) \
   X(tracker_outlier) /* disagrees with gyro propagation */ \
+  X(tracker_outlier_cond4) /* fails condition (4) while the gyro sides with the fit */ \
   X(tracker_outlier_forced) /* accepted after persistent disagreement */ \
   /* fusion */ \
   X(pairs_simultaneous) \
@@ -45,6 +46,7 @@ namespace orientd {
   X(cond4_fail) \
   X(cond6_fail) \
   X(window_restarts) /* tracker gap restarted the window */ \
+  X(window_restored) /* the epoch after a cut followed the old fit: the cut was noise */ \
   /* output */ \
   X(outputs) \
   X(outputs_predict) \

@@ -209,7 +209,10 @@ void JointEstimator::process_epoch(const Epoch& e) {
   }
   threshold *= scale;
 
-  // Outliers: the gyro propagation of the previous epoch is a second opinion on this one.
+  // Outliers. The gyro propagation of the previous epoch is a second opinion on this one: far
+  // from it, the epoch is an outlier. Failing condition (4) is either a change of motion or a
+  // bad epoch the pair gate could not see (an error about an axis the other tracker sees only
+  // through its boresight); the gyro decides: if it sides with the fit, the epoch is the odd one.
   std::optional<Quat> q_prop;
   if (last_epoch_ && e.t - last_epoch_->t <= cfg_.predictor.max_epoch_gap)
     if (const auto d = history_.delta(last_epoch_->t, e.t)) q_prop = last_epoch_->q_ref * *d;
@@ -217,6 +220,8 @@ void JointEstimator::process_epoch(const Epoch& e) {
   if (q_prop) {
     if (angle_between(e.q_ref, *q_prop) > cfg_.predictor.outlier_rad * scale) {
       outlier_counter = &counters_.tracker_outlier;
+    } else if (const auto fit = predictor_.fit_at(e.t); fit && !predictor_.follows(e.t, e.q_ref, threshold)) {
+      if (angle_between(*q_prop, *fit) < angle_between(*q_prop, e.q_ref)) outlier_counter = &counters_.tracker_outlier_cond4;
     }
   }
   if (outlier_counter) {
@@ -237,6 +242,7 @@ void JointEstimator::process_epoch(const Epoch& e) {
   switch (predictor_.add(e.t, e.q_ref, threshold)) {
     case Predictor::AddResult::kCut: ++counters_.cond4_fail; break;
     case Predictor::AddResult::kRestarted: ++counters_.window_restarts; break;
+    case Predictor::AddResult::kRestored: ++counters_.window_restored; break;
     default: break;
   }
   if (const auto cum = history_.cumulative_at(e.t)) {

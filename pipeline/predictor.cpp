@@ -51,13 +51,30 @@ Predictor::AddResult Predictor::add(Timestamp t, const Quat& q, const Vec3& thre
   if (size_ > 0 && t - at(size_ - 1).t > cfg_.max_epoch_gap) {
     size_ = 0;
     paused_ = false;
+    before_cut_.reset();
     result = AddResult::kRestarted;
+  }
+  if (before_cut_) {
+    // The first epoch after a cut: if it still follows the fit from before the cut, the motion
+    // did not change (the cut was noise, an outlier or the gyro); the window comes back whole.
+    const Fit before = *before_cut_;
+    before_cut_.reset();
+    if (same_motion(before, t, q, threshold)) {
+      size_ = before.size;
+      paused_ = false;
+      ring_[head_] = Entry{t, q};
+      head_ = (head_ + 1) % static_cast<int>(ring_.size());
+      size_ = std::min(size_ + 1, cfg_.m_max);
+      refit();
+      return AddResult::kRestored;
+    }
   }
   if (fitted_ && size_ >= cfg_.m0) {
     if (same_motion(Fit{q_c_, t_ref_, poly_, size_}, t, q, threshold)) {
       result = AddResult::kAccepted;
       paused_ = false;
     } else {
+      if (!paused_) before_cut_ = Fit{q_c_, t_ref_, poly_, size_};
       keep_newest(cfg_.m0 - 1);
       paused_ = true;
       result = AddResult::kCut;
@@ -71,6 +88,7 @@ Predictor::AddResult Predictor::add(Timestamp t, const Quat& q, const Vec3& thre
 }
 
 void Predictor::cut() {
+  if (!paused_ && fitted_) before_cut_ = Fit{q_c_, t_ref_, poly_, size_};
   keep_newest(cfg_.m0);
   paused_ = true;
   refit();

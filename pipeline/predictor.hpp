@@ -7,7 +7,13 @@
 // |α_n − α(t_n)| < ξ per axis (4): it joins and M grows by one up to M_max; otherwise the window is
 // cut to the newest M0 (the new epoch included) and prediction pauses until an epoch passes (4)
 // again. Below M0 no prediction is made. Prediction: q(t) = q_c ⊗ exp(α(t)).
-
+//
+// Beyond the paper: a cut keeps the fit it replaced. A cut is also triggered by noise: the gyro's
+// own angle random walk sometimes exceeds ζ over a 2-s horizon (condition 6), and a fused epoch
+// sometimes falls just outside ξ (condition 4). If the next tracker epoch still follows the old
+// fit, the motion did not change, and the window comes back whole (kRestored) instead of
+// rebuilding from M0 over several seconds. At a real change of motion that epoch departs from the
+// old fit and the cut stands. The output during the second after a cut is the paper's (gyro).
 #pragma once
 
 #include <array>
@@ -22,7 +28,7 @@ class Predictor {
  public:
   explicit Predictor(const PredictorConfig& cfg);
 
-  enum class AddResult { kBuilding, kAccepted, kCut, kRestarted };
+  enum class AddResult { kBuilding, kAccepted, kCut, kRestarted, kRestored };
   // threshold_rad: ξ per reference axis for this epoch (fused or single, scaled with rate).
   AddResult add(Timestamp t, const Quat& q_inertial_from_ref, const Vec3& threshold_rad);
 
@@ -67,6 +73,7 @@ class Predictor {
   Quat q_c_ = quat_identity();
   Timestamp t_ref_;
   Poly3 poly_;
+  std::optional<Fit> before_cut_;  // set by a cut, consumed by the next add()
 };
 
 }  // namespace orientd

@@ -86,3 +86,31 @@ TEST(EstimatorInput, GarbageIsCountedAndNeverPoisonsOutput) {
   EXPECT_GT(c.gyro_rejected_value, 0u);
   EXPECT_GT(c.outputs_predict, n / 2);  // still working
 }
+
+TEST(EstimatorInput, OutlierThePairCannotSeeIsCaughtByTheGyroVote) {
+  // Tracker 2 is tracker 1 turned 90° about X, so tracker 1's Y is tracker 2's boresight: a 40″
+  // error of tracker 1 about Y passes the pair gate (20″ boresight noise) and lands in the fused
+  // attitude. Condition (4) fails, the gyro sides with the fit, and the epoch is rejected.
+  sim::ScenarioSpec spec;
+  spec.duration_s = 200;
+  spec.seed = 3;
+  auto d = sim::generate(spec);
+  std::size_t hit = 0;
+  for (auto& t : d.trackers)
+    if (t.tracker == 1 && t.t_exposure == Timestamp::from_ns(150'000'000'000)) {
+      t.q_inertial_from_st = (t.q_inertial_from_st * exp_rotvec(Vec3(0, 40, 0) * kRadPerArcsec)).normalized();
+      ++hit;
+    }
+  ASSERT_EQ(hit, 1u);
+  auto est = make_estimator(d.config);
+  double worst_arcsec = 0;
+  std::size_t j = 0;
+  replay(*est, d.gyro, d.trackers, Duration::from_ms(100), [&](const EstimatorOutput& o) {
+    while (j < d.truth.size() && d.truth[j].t < o.t) ++j;
+    if (o.t > Timestamp::from_ns(145'000'000'000) && o.t < Timestamp::from_ns(160'000'000'000))
+      worst_arcsec = std::max(worst_arcsec, angle_between(o.q_inertial_from_body, d.truth[j].q_inertial_from_body) * kArcsecPerRad);
+  });
+  EXPECT_EQ(est->counters().tracker_outlier_cond4, 1u);
+  EXPECT_EQ(est->counters().pairs_rejected, 0u);  // the pair gate could not see it
+  EXPECT_LT(worst_arcsec, 10.0);
+}

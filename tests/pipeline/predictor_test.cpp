@@ -60,3 +60,29 @@ TEST(Predictor, LongGapRestartsWindow) {
   EXPECT_EQ(p.add(sec(100), attitude(100, Vec3::Zero()), cfg.accept_rad), Predictor::AddResult::kRestarted);
   EXPECT_EQ(p.window(), 1);
 }
+
+TEST(Predictor, CutByNoiseIsUndoneWhenTheNextEpochFollowsTheOldFit) {
+  PredictorConfig cfg;
+  Predictor p(cfg);
+  const Vec3 w = Vec3(0, -0.0667, 0) * kRadPerDeg;
+  for (int k = 0; k < 25; ++k) p.add(sec(k), attitude(k, w), cfg.accept_rad);
+  // Condition (6) failed (the gyro's noise), then the next epoch is on the old motion.
+  p.cut();
+  EXPECT_EQ(p.window(), cfg.m0);
+  EXPECT_EQ(p.add(sec(25), attitude(25, w), cfg.accept_rad), Predictor::AddResult::kRestored);
+  EXPECT_EQ(p.window(), cfg.m_max);
+  EXPECT_TRUE(p.predict(sec(26)).has_value());
+}
+
+TEST(Predictor, CutByARealChangeOfMotionStands) {
+  PredictorConfig cfg;
+  Predictor p(cfg);
+  const Vec3 w = Vec3(0, -0.0667, 0) * kRadPerDeg;
+  for (int k = 0; k < 25; ++k) p.add(sec(k), attitude(k, w), cfg.accept_rad);
+  p.cut();
+  // The motion changed: 0.1°/s more about X from t = 24 s.
+  const Quat moved = attitude(25, w) * exp_rotvec(Vec3(0.1, 0, 0) * kRadPerDeg);
+  EXPECT_NE(p.add(sec(25), moved, cfg.accept_rad), Predictor::AddResult::kRestored);
+  EXPECT_LE(p.window(), cfg.m0);
+  EXPECT_FALSE(p.predict(sec(26)).has_value());
+}

@@ -100,7 +100,8 @@ sim::ScenarioRun* BadInput::nominal_ = nullptr;
 
 TEST_F(BadInput, OutliersFlaggedValid) {
   // Several seeds: outlier handling was once marginal on one seed and fine on another.
-  for (std::uint64_t seed : {4u}) {
+  // Several seeds: outlier handling passed on one seed while it was marginal on others.
+  for (std::uint64_t seed : {4u, 5u, 6u}) {
     auto s = orbital(seed, 600);
     const auto nominal = seed == 4 ? *nominal_ : run_scenario(s);
     s.outlier_probability = 0.03;
