@@ -226,6 +226,51 @@ int main(int argc, char** argv) {
         "M drops to M0 = 4 at the onset of each acceleration and climbs back to Mmax = 20 after it (the plot's "
         "second panel), as in the paper's Fig. 7.\n";
 
+  // Bad input: recovery against the same seed's nominal run.
+  md << "\n## Bad input (orbital, 600 s, seed 4; per-axis attitude RMS, ″, and the counters that saw it)\n\n"
+        "| case | phase evaluated | attitude X / Y / Z | nominal X / Y / Z | counters |\n|---|---|---|---|---|\n";
+  {
+    sim::ScenarioSpec base;
+    base.motion = "orbital";
+    base.duration_s = 600;
+    base.seed = 4;
+    const auto nominal = sim::run_scenario(base, 60);
+    const auto& n = sim::find_phase(nominal.eval, "all");
+    auto triple_att = [](const sim::PhaseResult& p) {
+      return f2(p.attitude_arcsec.rms[0]) + " / " + f2(p.attitude_arcsec.rms[1]) + " / " + f2(p.attitude_arcsec.rms[2]);
+    };
+    auto bad = [&](const char* name, const char* ph, sim::ScenarioSpec s, auto counters) {
+      const auto r = sim::run_scenario(s, 60);
+      md << "| " << name << " | " << ph << " | " << triple_att(sim::find_phase(r.eval, ph)) << " | " << triple_att(n) << " | "
+         << counters(r.counters) << " |\n";
+    };
+    auto num = [](std::uint64_t v) { return std::to_string(v); };
+    sim::ScenarioSpec o = base;
+    o.outlier_probability = 0.03;
+    bad("3 % outliers flagged valid", "all", o, [&](const EstimatorCounters& c) {
+      return "pairs_rejected " + num(c.pairs_rejected) + ", tracker_outlier " + num(c.tracker_outlier) +
+             ", tracker_outlier_cond4 " + num(c.tracker_outlier_cond4);
+    });
+    sim::ScenarioSpec dr = base;
+    dr.dropout_start_s = 200;
+    dr.dropout_length_s = 30;
+    bad("both trackers out 30 s", "recover", dr, [&](const EstimatorCounters& c) {
+      return "tracker_flagged_invalid " + num(c.tracker_flagged_invalid) + ", window_restarts " + num(c.window_restarts);
+    });
+    sim::ScenarioSpec g = base;
+    g.gyro_steps.push_back({200.0, 1, 100.0 * kRadPerArcsec});
+    bad("offset step 100 ″/s on sensor 2", "gyrostep", g, [&](const EstimatorCounters& c) {
+      return "offset_steps_detected " + num(c.offset_steps_detected) + ", offset_rejected " + num(c.offset_rejected);
+    });
+    sim::ScenarioSpec dd = base;
+    dd.tracker2_dead_after_s = 200;
+    bad("tracker 2 dead", "dead2", dd, [&](const EstimatorCounters& c) {
+      return "epochs_single1 " + num(c.epochs_single1) + ", outputs_single " + num(c.outputs_single);
+    });
+    md << "\n`recover`, `gyrostep` and `dead2` start 30 s after the fault ends or begins (sim/scenario.cpp). With "
+          "tracker 2 dead the attitude about tracker 1's boresight (Z) rests on one tracker's 20″ axis.\n";
+  }
+
   const std::string bench_md = docs + "/results-speed.md";
   std::ifstream speed(bench_md);
   if (speed) md << "\n" << speed.rdbuf();
