@@ -164,6 +164,9 @@ void write_phases_csv(const std::string& path, const std::vector<Phase>& phases)
 }
 
 std::string plot_series(const EvalResult& r, const std::string& png, const std::string& title) {
+  // The paths and title go inside single quotes of a gnuplot script and a shell command.
+  for (const std::string* s : {&png, &title})
+    if (s->find_first_of("'\n\\") != std::string::npos) return "plot path and title may not contain ', \\ or newlines";
   const std::string dat = png + ".dat";
   std::FILE* f = std::fopen(dat.c_str(), "w");
   if (!f) return "cannot write " + dat;
