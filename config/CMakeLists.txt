@@ -1,5 +1,9 @@
 # Configuration: TOML loading and validation, the key registry, shipped configs.
-add_library(orientd_config STATIC schema.cpp load.cpp write.cpp)
+# The shipped default (simulated sensors) is also compiled in, so `orientd run` works anywhere.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/default.toml ORIENTD_DEFAULT_TOML)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS default.toml)
+configure_file(embedded_default.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_default.cpp @ONLY)
+add_library(orientd_config STATIC schema.cpp load.cpp write.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_default.cpp)
 target_include_directories(orientd_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(orientd_config PUBLIC orientd_pipeline PRIVATE PkgConfig::TOMLPP orientd_warnings)
 install(FILES default.toml replay-example.toml DESTINATION /etc/orientd)

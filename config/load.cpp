@@ -206,6 +206,20 @@ void check_consistency(const std::string& name, ConfigResult& r) {
     err("estimator.gyro_history_s", "must cover limits.max_tracker_age_s + fusion.max_propagation_s");
   if (e.fusion.max_propagation.ns() > 0 && e.fusion.pair_tolerance > e.fusion.max_propagation)
     err("fusion.pair_tolerance_s", "must not exceed fusion.max_propagation_s");
+
+  const auto& run = r.config.run;
+  const Duration period = Duration::from_seconds(1.0 / r.config.output.rate_hz);
+  if (run.compute_lead + run.input_guard >= period / 2)
+    err("run.compute_lead_s", "compute_lead_s + input_guard_s must be under half the output period");
+  if (r.config.io.gyro == GyroSourceKind::kSim && (run.duration.ns() == 0 || run.duration > Duration::from_s(7200)))
+    err("run.duration_s", "the built-in simulator (io.gyro = \"sim\") pre-computes its run: give 1..7200 s");
+  const std::pair<const char*, const ThreadConfig*> threads[] = {
+      {"acquisition", &r.config.threads.acquisition}, {"trackers", &r.config.threads.trackers}, {"output", &r.config.threads.output}};
+  for (const auto& [thread_name, t] : threads) {
+    const std::string key = std::string("threads.") + thread_name + ".priority";
+    if (t->policy == SchedPolicy::kOther && t->priority != 0) err(key, "must be 0 with policy \"other\"");
+    if (t->policy != SchedPolicy::kOther && t->priority < 1) err(key, "must be 1..99 with policy \"fifo\" or \"rr\"");
+  }
 }
 
 }  // namespace

@@ -13,10 +13,79 @@ struct OutputConfig {
   double rate_hz = 10.0;            // output instants t_j = j / rate_hz on the monotonic timeline
 };
 
+// The live runtime's timing (daemon/): when the output thread wakes, which inputs a cycle uses.
+struct RunConfig {
+  Duration duration = Duration::from_s(30);          // 0: until SIGTERM/SIGINT
+  // The output thread wakes this long before t_j, computes the estimate for t_j, then sleeps
+  // until t_j and sends.
+  Duration compute_lead = Duration::from_ms(2);
+  // A cycle uses the inputs stamped up to t_j − compute_lead − input_guard: the guard is the time
+  // a sample may take from its stamp into the ring, so every cycle sees exactly the inputs its
+  // cutoff names and replay can reproduce it. Later arrivals are counted (`late_inputs`).
+  Duration input_guard = Duration::from_ms(1);
+  // A frame set sent later than this after t_j is a deadline miss (1 ms at 2 °/s is 7″).
+  Duration send_deadline = Duration::from_ms(1);
+  Duration status_interval = Duration::from_s(1);
+  // A real-time thread whose heartbeat is older than this is unhealthy (no watchdog kick).
+  Duration heartbeat_timeout = Duration::from_ms(500);
+};
+
+enum class SchedPolicy : int { kOther = 0, kFifo = 1, kRr = 2 };
+
+struct ThreadConfig {
+  int cpu = -1;                       // -1: not pinned
+  SchedPolicy policy = SchedPolicy::kFifo;
+  int priority = 50;                  // 1..99 for fifo/rr, 0 for other
+};
+
+struct ThreadsConfig {
+  ThreadConfig acquisition{-1, SchedPolicy::kFifo, 80};
+  ThreadConfig trackers{-1, SchedPolicy::kFifo, 70};
+  ThreadConfig output{-1, SchedPolicy::kFifo, 75};
+  int housekeeping_cpu = -1;          // housekeeping is always SCHED_OTHER
+  bool lock_memory = true;            // mlockall(MCL_CURRENT | MCL_FUTURE) at start-up
+};
+
+// Where samples come from and frames go (hardware sources join in issue 4).
+enum class TriggerKind : int { kTimer = 0 };
+enum class GyroSourceKind : int { kSim = 0 };
+enum class TrackerSourceKind : int { kSim = 0 };
+enum class OutputSinkKind : int { kStdout = 0, kNone = 1 };
+
+struct IoConfig {
+  TriggerKind trigger = TriggerKind::kTimer;  // timer: an absolute-deadline timer stands in for the GPIO edge
+  GyroSourceKind gyro = GyroSourceKind::kSim;
+  TrackerSourceKind trackers = TrackerSourceKind::kSim;
+  OutputSinkKind output = OutputSinkKind::kStdout;  // stdout: frames in can-utils text format
+};
+
+struct CanConfig {
+  int output_base_id = 0x180;         // output set: base .. base+5 (classic) or base (FD)
+  bool fd = false;
+};
+
+enum class SimMotion : int { kHold = 0, kOrbital, kConstant, kAccel, kSlew, kSlew2 };
+
+// The built-in simulated sensors (io.* = "sim"): the scenario the simulator plays live.
+struct SimConfig {
+  SimMotion motion = SimMotion::kSlew;
+  int seed = 1;
+  double max_rate_deg_s = 1.5;
+  double slew_start_s = 10.0;
+  double outlier_probability = 0.0;
+};
+
 struct OrientdConfig {
   EstimatorConfig estimator{};
   OutputConfig output{};
+  RunConfig run{};
+  ThreadsConfig threads{};
+  IoConfig io{};
+  CanConfig can{};
+  SimConfig sim{};
 };
+
+const char* to_string(SimMotion m);
 
 struct ConfigError {
   std::string where;    // "file:line:column" (or "file" when there is no position)
@@ -34,6 +103,9 @@ struct ConfigResult {
 // Parse and validate TOML text; `name` is used in error positions.
 ConfigResult load_config_text(std::string_view text, const std::string& name);
 ConfigResult load_config_file(const std::string& path);
+// config/default.toml as compiled in (the built-in simulated sensors); `orientd run` without
+// --config loads it under the name "<built-in default.toml>".
+std::string_view embedded_default_config();
 
 // The effective configuration as TOML (every key, with units in comments). Loading the result
 // gives the same config back.

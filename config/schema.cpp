@@ -14,6 +14,15 @@ int get_switch(const void* f) {
   return *static_cast<const RateFilterConfig::Switch*>(f) == RateFilterConfig::Switch::kVector ? 0 : 1;
 }
 
+template <class E>
+void set_enum(void* f, int i) {
+  *static_cast<E*>(f) = static_cast<E>(i);
+}
+template <class E>
+int get_enum(const void* f) {
+  return static_cast<int>(*static_cast<const E*>(f));
+}
+
 constexpr double kAs = kRadPerArcsec;
 #define FIELD(expr) [](OrientdConfig& c) -> void* { return &(c.expr); }
 #define SENSOR(n)                                                                                              \
@@ -29,6 +38,14 @@ constexpr double kAs = kRadPerArcsec;
           FIELD(estimator.gyro.sensors[n - 1].valid_min)},                                                      \
   KeySpec{"gyro.sensor" #n ".valid_max", Kind::kDouble, "unit", -1e9, 1e9, 1.0,                                \
           "largest valid raw signal of sensor " #n, FIELD(estimator.gyro.sensors[n - 1].valid_max)}
+
+#define THREAD(name, what)                                                                                     \
+  KeySpec{"threads." #name ".cpu", Kind::kInt, "-", -1, 1023, 1, "CPU the " what " thread is pinned to (-1: not pinned)", \
+          FIELD(threads.name.cpu)},                                                                              \
+  KeySpec{"threads." #name ".policy", Kind::kEnum, "-", 0, 0, 1, "scheduling policy of the " what " thread",      \
+          FIELD(threads.name.policy), "other|fifo|rr", set_enum<SchedPolicy>, get_enum<SchedPolicy>},            \
+  KeySpec{"threads." #name ".priority", Kind::kInt, "-", 0, 99, 1,                                               \
+          "real-time priority of the " what " thread (1..99 for fifo/rr, 0 for other)", FIELD(threads.name.priority)}
 
 }  // namespace
 
@@ -126,11 +143,53 @@ const std::vector<KeySpec>& key_specs() {
        FIELD(estimator.limits.max_tracker_age)},
       {"limits.max_tracker_delay_error_s", Kind::kDuration, "s", 0.0, 1.0, 1, "exposure may lead arrival by at most this (clock error)",
        FIELD(estimator.limits.max_tracker_delay_error)},
+
+      {"run.duration_s", Kind::kDuration, "s", 0.0, 86400.0, 1, "run this long, then exit cleanly (0: until SIGTERM)",
+       FIELD(run.duration)},
+      {"run.compute_lead_s", Kind::kDuration, "s", 0.0002, 0.05, 1, "the output thread wakes this long before t_j to compute",
+       FIELD(run.compute_lead)},
+      {"run.input_guard_s", Kind::kDuration, "s", 0.0, 0.05, 1,
+       "a cycle uses inputs stamped up to t_j - compute_lead - input_guard (later ones: next cycle, counted late)",
+       FIELD(run.input_guard)},
+      {"run.send_deadline_s", Kind::kDuration, "s", 1e-5, 0.05, 1, "a frame set sent later than this after t_j is a deadline miss",
+       FIELD(run.send_deadline)},
+      {"run.status_interval_s", Kind::kDuration, "s", 0.1, 60.0, 1, "status line interval", FIELD(run.status_interval)},
+      {"run.heartbeat_timeout_s", Kind::kDuration, "s", 0.05, 10.0, 1,
+       "a real-time thread silent this long is unhealthy", FIELD(run.heartbeat_timeout)},
+
+      THREAD(acquisition, "700 Hz acquisition"), THREAD(trackers, "tracker reader"), THREAD(output, "10 Hz output"),
+      {"threads.housekeeping_cpu", Kind::kInt, "-", -1, 1023, 1, "CPU of the housekeeping thread (SCHED_OTHER; -1: any)",
+       FIELD(threads.housekeeping_cpu)},
+      {"threads.lock_memory", Kind::kBool, "-", 0, 1, 1, "mlockall at start-up so no page fault stalls a real-time thread",
+       FIELD(threads.lock_memory)},
+
+      {"io.trigger", Kind::kEnum, "-", 0, 0, 1, "what wakes the acquisition thread (timer: a 700 Hz absolute-deadline timer)",
+       FIELD(io.trigger), "timer", set_enum<TriggerKind>, get_enum<TriggerKind>},
+      {"io.gyro", Kind::kEnum, "-", 0, 0, 1, "rate-sensor sample source (sim: the built-in simulator)", FIELD(io.gyro), "sim",
+       set_enum<GyroSourceKind>, get_enum<GyroSourceKind>},
+      {"io.trackers", Kind::kEnum, "-", 0, 0, 1, "star-tracker source (sim: the built-in simulator)", FIELD(io.trackers), "sim",
+       set_enum<TrackerSourceKind>, get_enum<TrackerSourceKind>},
+      {"io.output", Kind::kEnum, "-", 0, 0, 1, "where output frames go (stdout: can-utils text lines; none)", FIELD(io.output),
+       "stdout|none", set_enum<OutputSinkKind>, get_enum<OutputSinkKind>},
+
+      {"can.output_base_id", Kind::kInt, "-", 0, 0x7FA, 1, "CAN ID of the first output frame (classic: 6 IDs from it)",
+       FIELD(can.output_base_id)},
+      {"can.fd", Kind::kBool, "-", 0, 1, 1, "CAN FD: the output set as one 48-byte frame instead of six classic frames",
+       FIELD(can.fd)},
+
+      {"sim.motion", Kind::kEnum, "-", 0, 0, 1, "simulated motion", FIELD(sim.motion), "hold|orbital|constant|accel|slew|slew2",
+       set_enum<SimMotion>, get_enum<SimMotion>},
+      {"sim.seed", Kind::kInt, "-", 0, 2147483647, 1, "simulator seed", FIELD(sim.seed)},
+      {"sim.max_rate_deg_s", Kind::kDouble, "deg/s", 0.0, 10.0, 1, "peak rate of slews and accelerations", FIELD(sim.max_rate_deg_s)},
+      {"sim.slew_start_s", Kind::kDouble, "s", 0.0, 86400.0, 1, "slew start after the run begins", FIELD(sim.slew_start_s)},
+      {"sim.outlier_probability", Kind::kDouble, "-", 0.0, 0.5, 1, "share of tracker results that are outliers flagged valid",
+       FIELD(sim.outlier_probability)},
   };
   return specs;
 }
 
 #undef FIELD
+#undef THREAD
 #undef SENSOR
 
 }  // namespace orientd::config_detail

@@ -60,6 +60,18 @@ const char* kind_name(Kind k) {
 
 }  // namespace
 
+const char* to_string(SimMotion m) {
+  switch (m) {
+    case SimMotion::kHold: return "hold";
+    case SimMotion::kOrbital: return "orbital";
+    case SimMotion::kConstant: return "constant";
+    case SimMotion::kAccel: return "accel";
+    case SimMotion::kSlew: return "slew";
+    case SimMotion::kSlew2: return "slew2";
+  }
+  return "?";
+}
+
 std::string to_toml(const OrientdConfig& cfg_in) {
   OrientdConfig cfg = cfg_in;
   std::string out = "# orientd configuration (effective values; units in comments)\n";

@@ -1,18 +1,40 @@
 // orientd: the attitude-sensing daemon. Subcommands:
 //   replay        the estimator on a virtual clock over recorded gyro.csv / trackers.csv
+//   run           the live daemon (default: the built-in config with simulated sensors)
+//   latency       the live daemon with a latency report (histograms, JSON, PNG, cyclictest)
 //   check-config  validate a config file and print the errors or the effective config
-// (The live real-time runtime `run` and `latency` are issue 3.)
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
 #include "config/orientd_config.hpp"
+#include "daemon/latency_command.hpp"
 #include "daemon/replay_command.hpp"
+#include "daemon/run_command.hpp"
 
 using namespace orientd;
 
 int main(int argc, char** argv) {
   CLI::App app{"orientd: star-tracker + MEMS rate-sensor attitude daemon"};
   app.require_subcommand(1);
+
+  auto* run = app.add_subcommand("run", "run the live daemon");
+  RunOptions rn;
+  run->add_option("--config", rn.config_path, "config TOML (default: the built-in default, simulated sensors)");
+  run->add_option("--duration", rn.duration_s, "seconds to run (overrides run.duration_s; 0: until SIGTERM)");
+  run->add_flag("--require-rt", rn.require_rt, "refuse to start without real-time scheduling and memory locking");
+  run->add_option("--record", rn.record_dir, "record inputs, truth, outputs and the effective config in this directory");
+  run->add_option("--out", rn.output_csv, "write output.csv here");
+  run->add_flag("--no-frames", rn.no_frames, "do not print the output frames");
+  run->add_flag("--quiet", rn.quiet, "no periodic status lines");
+
+  auto* lat = app.add_subcommand("latency", "run the live daemon and report its latencies");
+  LatencyOptions lo;
+  lat->add_option("--config", lo.run.config_path, "config TOML (default: the built-in default)");
+  lat->add_option("--duration", lo.run.duration_s, "seconds to run (default 60)");
+  lat->add_flag("--require-rt", lo.run.require_rt, "refuse to start without real-time privileges");
+  lat->add_option("--report", lo.report_json, "JSON report to write")->capture_default_str();
+  lat->add_option("--plot", lo.plot_png, "histogram PNG to write")->capture_default_str();
+  lat->add_flag("--cyclictest", lo.cyclictest, "run cyclictest beside it (same CPU and priority as acquisition)");
 
   auto* replay = app.add_subcommand("replay", "run the estimator over recorded inputs on a virtual clock");
   ReplayOptions ro;
@@ -42,6 +64,8 @@ int main(int argc, char** argv) {
                   k.default_value.c_str(), k.range.c_str(), k.help.c_str());
     return 0;
   }
+  if (*run) return run_run_command(rn);
+  if (*lat) return run_latency_command(lo);
   if (*replay) return run_replay_command(ro);
   if (*check) {
     const auto r = load_config_file(check_path);

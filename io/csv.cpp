@@ -201,14 +201,20 @@ Parsed<std::vector<EstimatorOutput>> read_output_csv(const std::string& path) {
 }
 
 void write_gyro_header(std::FILE* f) { std::fputs("t_s,u1,u2,u3\n", f); }
-void write_gyro_row(std::FILE* f, const GyroSample& s) {
-  std::fprintf(f, "%s,%.6f,%.6f,%.6f\n", format_seconds(s.t).c_str(), s.u[0], s.u[1], s.u[2]);
+void write_gyro_row(std::FILE* f, const GyroSample& s, bool exact) {
+  if (exact) std::fprintf(f, "%s,%.17g,%.17g,%.17g\n", format_seconds(s.t).c_str(), s.u[0], s.u[1], s.u[2]);
+  else std::fprintf(f, "%s,%.6f,%.6f,%.6f\n", format_seconds(s.t).c_str(), s.u[0], s.u[1], s.u[2]);
 }
 void write_trackers_header(std::FILE* f) { std::fputs("t_exposure_s,t_arrival_s,tracker,q0,q1,q2,q3,valid\n", f); }
-void write_trackers_row(std::FILE* f, const TrackerSample& s) {
+void write_trackers_row(std::FILE* f, const TrackerSample& s, bool exact) {
   const Quat& q = s.q_inertial_from_st;
-  std::fprintf(f, "%s,%s,%d,%.15f,%.15f,%.15f,%.15f,%d\n", format_seconds(s.t_exposure).c_str(),
-               format_seconds(s.t_arrival).c_str(), s.tracker, q.w(), q.x(), q.y(), q.z(), s.valid ? 1 : 0);
+  const std::string te = format_seconds(s.t_exposure), ta = format_seconds(s.t_arrival);
+  if (exact)
+    std::fprintf(f, "%s,%s,%d,%.17g,%.17g,%.17g,%.17g,%d\n", te.c_str(), ta.c_str(), s.tracker, q.w(), q.x(), q.y(), q.z(),
+                 s.valid ? 1 : 0);
+  else
+    std::fprintf(f, "%s,%s,%d,%.15f,%.15f,%.15f,%.15f,%d\n", te.c_str(), ta.c_str(), s.tracker, q.w(), q.x(), q.y(), q.z(),
+                 s.valid ? 1 : 0);
 }
 void write_truth_header(std::FILE* f) { std::fputs("t_s,q0,q1,q2,q3,wx,wy,wz\n", f); }
 void write_truth_row(std::FILE* f, const TruthSample& s) {

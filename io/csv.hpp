@@ -36,10 +36,12 @@ Parsed<std::vector<TruthSample>> read_truth_csv(const std::string& path);
 Parsed<std::vector<EstimatorOutput>> read_output_csv(const std::string& path);
 
 // Writers: rows go to an already open FILE (the caller owns it); headers are written by *_header.
+// `exact` writes 17 significant digits, so reading the row back gives the same doubles bit for
+// bit (recordings of the live daemon, which replay must reproduce byte for byte).
 void write_gyro_header(std::FILE* f);
-void write_gyro_row(std::FILE* f, const GyroSample& s);
+void write_gyro_row(std::FILE* f, const GyroSample& s, bool exact = false);
 void write_trackers_header(std::FILE* f);
-void write_trackers_row(std::FILE* f, const TrackerSample& s);
+void write_trackers_row(std::FILE* f, const TrackerSample& s, bool exact = false);
 void write_truth_header(std::FILE* f);
 void write_truth_row(std::FILE* f, const TruthSample& s);
 void write_output_header(std::FILE* f);

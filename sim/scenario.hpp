@@ -49,6 +49,9 @@ struct ScenarioSpec {
   double lambda_ground_error_arcsec = 2.0;  // ground Λ vs true mounting
   GyroNoiseParams noise = default_gyro_noise();
   bool jitter = true;
+  // The estimator config the scenario starts from; the simulator then sets what it simulates
+  // (ground Λ of its mounting, tracker accuracies) and keeps the rest (ground k, b, axes, filters).
+  EstimatorConfig base_config{};
 };
 
 struct ScenarioData {

@@ -2,14 +2,15 @@ find_package(GTest REQUIRED)
 
 function(orientd_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE GTest::gtest_main orientd_sim orientd_io orientd_config orientd_daemon orientd_warnings)
+  find_package(Threads REQUIRED)
+  target_link_libraries(${name} PRIVATE Threads::Threads GTest::gtest_main orientd_sim orientd_io orientd_config orientd_daemon orientd_warnings)
   target_compile_definitions(${name} PRIVATE ORIENTD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 
 # One executable per test file; the test is named after the file.
 foreach(src pipeline/quat_test pipeline/rate_filters_test pipeline/pair_fusion_test pipeline/predictor_test
-            pipeline/calibration_test pipeline/gyro_history_test pipeline/estimator_input_test sim/gyro_noise_test
+            pipeline/calibration_test pipeline/gyro_history_test pipeline/estimator_input_test pipeline/spsc_ring_test sim/gyro_noise_test
             io/csv_test config/config_test replay/accuracy_test replay/golden_test)
   get_filename_component(name ${src} NAME)
   orientd_test(${name} ${src}.cpp)

@@ -1,0 +1,175 @@
+#include "daemon/housekeeping.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include "config/orientd_config.hpp"
+#include "daemon/clock.hpp"
+#include "io/csv.hpp"
+
+namespace orientd {
+
+Housekeeping::Housekeeping(const RuntimeOptions& opt, const RuntimeCounters& counters, const RuntimeHistograms& hist,
+                           const SnapshotSlot& snapshot, OutputRing& outputs, FrameRing& frames, RecordGyroRing& rec_gyro,
+                           RecordTrackerRing& rec_trackers, const ThreadHealth& acq, const ThreadHealth& trk,
+                           const ThreadHealth& out)
+    : opt_(opt), counters_(counters), hist_(hist), snapshot_(snapshot), outputs_(outputs), frames_(frames),
+      rec_gyro_(rec_gyro), rec_trackers_(rec_trackers), acq_(acq), trk_(trk), out_(out) {}
+
+Housekeeping::~Housekeeping() {
+  for (std::FILE* f : {output_csv_, rec_output_, rec_gyro_csv_, rec_trackers_csv_})
+    if (f) std::fclose(f);
+}
+
+std::string Housekeeping::open_files(const EstimatorConfig& estimator_cfg) {
+  if (!opt_.output_csv.empty()) {
+    output_csv_ = std::fopen(opt_.output_csv.c_str(), "w");
+    if (!output_csv_) return "cannot write " + opt_.output_csv;
+    io::write_output_header(output_csv_);
+  }
+  if (opt_.record_dir.empty()) return {};
+  std::error_code ec;
+  std::filesystem::create_directories(opt_.record_dir, ec);
+  if (ec) return "cannot create " + opt_.record_dir + ": " + ec.message();
+  const std::string d = opt_.record_dir + "/";
+  OrientdConfig effective = opt_.config;
+  effective.estimator = estimator_cfg;
+  if (std::FILE* c = std::fopen((d + "config.toml").c_str(), "w")) {
+    std::fputs("# Effective configuration of a live orientd run (estimator as it ran). Replay with:\n"
+               "#   orientd replay --config config.toml --gyro gyro.csv --trackers trackers.csv --out replay.csv\n",
+               c);
+    std::fputs(to_toml(effective).c_str(), c);
+    std::fclose(c);
+  } else {
+    return "cannot write " + d + "config.toml";
+  }
+  rec_output_ = std::fopen((d + "output.csv").c_str(), "w");
+  rec_gyro_csv_ = std::fopen((d + "gyro.csv").c_str(), "w");
+  rec_trackers_csv_ = std::fopen((d + "trackers.csv").c_str(), "w");
+  if (!rec_output_ || !rec_gyro_csv_ || !rec_trackers_csv_) return "cannot write the recording in " + opt_.record_dir;
+  io::write_output_header(rec_output_);
+  io::write_gyro_header(rec_gyro_csv_);
+  io::write_trackers_header(rec_trackers_csv_);
+  return {};
+}
+
+void Housekeeping::set_world(const SimWorld* world, Timestamp t0) {
+  world_ = world;
+  t0_ = t0;
+  next_status_ = t0 + opt_.config.run.status_interval;
+  if (!world_ || opt_.record_dir.empty()) return;
+  if (std::FILE* f = std::fopen((opt_.record_dir + "/truth.csv").c_str(), "w")) {
+    io::write_truth_header(f);
+    const Timestamp end = t0 + opt_.config.run.duration;
+    for (const auto& t : world_->data.truth)
+      if (t.t <= end) io::write_truth_row(f, t);
+    std::fclose(f);
+  }
+}
+
+void Housekeeping::on_output(const OutputWire& w) {
+  ++outputs_seen_;
+  last_ = w;
+  sent_by_counter_[w.counter] = w.sent_ns;
+  const EstimatorOutput o = from_wire(w);
+  if (output_csv_) io::write_output_row(output_csv_, o);
+  if (rec_output_) io::write_output_row(rec_output_, o);
+  if (!world_ || o.source == OutputSource::kNone || world_->data.truth.empty()) return;
+  // Truth rows sit on the output grid from t0: index by time, check the time matches exactly.
+  const auto& truth = world_->data.truth;
+  const std::int64_t p = Duration::from_seconds(1.0 / opt_.config.output.rate_hz).ns();
+  const std::int64_t k = (o.t - truth.front().t).ns() / p;
+  if (k < 0 || static_cast<std::size_t>(k) >= truth.size() || truth[static_cast<std::size_t>(k)].t != o.t) return;
+  const auto& tr = truth[static_cast<std::size_t>(k)];
+  const Vec3 att = log_rotvec(tr.q_inertial_from_body.conjugate() * o.q_inertial_from_body) / kRadPerArcsec;
+  const double rate = (o.omega_body_rad_s - tr.omega_body_rad_s).norm() / kRadPerArcsec;
+  for (ErrorSums* e : {&interval_, &total_}) {
+    e->att_sq += att.cwiseProduct(att);
+    e->rate_sq += rate * rate;
+    ++e->n;
+  }
+}
+
+void Housekeeping::check_health(Timestamp now) {
+  if (!healthy(now)) ++unhealthy_checks_;
+}
+
+void Housekeeping::drain() {
+  OutputWire w;
+  while (outputs_.try_pop(w)) on_output(w);
+  io::CanFrame f;
+  char text[io::kMaxCanText];
+  while (frames_.try_pop(f)) {
+    if (!opt_.print_frames) continue;
+    const std::size_t n = io::format_can_text(f, text, sizeof text);
+    const double t_s = static_cast<double>(sent_by_counter_[f.data[0]]) * 1e-9;
+    std::printf("(%.6f) out %.*s\n", t_s, static_cast<int>(n), text);
+  }
+  GyroSample g;
+  while (rec_gyro_.try_pop(g))
+    if (rec_gyro_csv_) io::write_gyro_row(rec_gyro_csv_, g, true);
+  TrackerWire t;
+  while (rec_trackers_.try_pop(t))
+    if (rec_trackers_csv_) io::write_trackers_row(rec_trackers_csv_, from_wire(t), true);
+}
+
+bool Housekeeping::healthy(Timestamp now) const {
+  const std::int64_t limit = opt_.config.run.heartbeat_timeout.ns();
+  for (const ThreadHealth* h : {&acq_, &trk_, &out_}) {
+    if (!h->running.load(std::memory_order_relaxed)) return false;
+    if (now.ns() - h->heartbeat_ns.load(std::memory_order_relaxed) > limit) return false;
+  }
+  return true;
+}
+
+std::string Housekeeping::status_line(Timestamp now, bool final_line) const {
+  const RuntimeCounterValues c = counters_.load();
+  const LatencySummary send = hist_.send_minus_tj.summary();
+  const ErrorSums& e = final_line ? total_ : interval_;
+  char err[96] = "err -";
+  if (e.n > 0) {
+    const Vec3 rms = (e.att_sq / static_cast<double>(e.n)).cwiseSqrt();
+    std::snprintf(err, sizeof err, "err att %.1f %.1f %.1f\" rate %.1f\"/s", rms.x(), rms.y(), rms.z(),
+                  std::sqrt(e.rate_sq / static_cast<double>(e.n)));
+  }
+  const std::uint64_t losses = c.gyro_ring_drops + c.tracker_ring_drops + c.output_ring_drops + c.frame_ring_drops +
+                               c.record_drops + c.missed_edges + c.gyro_read_failures + c.sink_failures;
+  char b[512];
+  std::snprintf(b, sizeof b,
+                "# orientd %s%6.1f s | %s M=%d | %s | gyro %llu trk %llu out %llu | late %llu lost %llu miss %llu/%llu "
+                "overrun %llu | send-tj p99.9 %.0f max %.0f us | %s",
+                final_line ? "final " : "", (now - t0_).to_seconds(), to_string(static_cast<OutputSource>(last_.source)),
+                last_.window, err, static_cast<unsigned long long>(c.gyro_edges),
+                static_cast<unsigned long long>(c.tracker_samples), static_cast<unsigned long long>(c.output_cycles),
+                static_cast<unsigned long long>(c.late_inputs), static_cast<unsigned long long>(losses),
+                static_cast<unsigned long long>(c.deadline_misses), static_cast<unsigned long long>(c.missed_ticks),
+                static_cast<unsigned long long>(c.compute_overruns), send.p999_us, send.max_us,
+                final_line ? "" : (healthy(now) ? "healthy" : "UNHEALTHY"));
+  return b;
+}
+
+void Housekeeping::maybe_status(Timestamp now) {
+  if (now < next_status_) return;
+  while (next_status_ <= now) next_status_ += opt_.config.run.status_interval;
+  if (opt_.print_status) std::printf("%s\n", status_line(now, false).c_str());
+  std::fflush(stdout);
+  interval_ = {};
+}
+
+void Housekeeping::finish(RunResult& r) {
+  if (total_.n > 0) {
+    r.att_rms_arcsec = (total_.att_sq / static_cast<double>(total_.n)).cwiseSqrt();
+    r.rate_rms_arcsec_s = std::sqrt(total_.rate_sq / static_cast<double>(total_.n));
+  }
+  r.truth_compared = total_.n;
+  for (std::FILE** f : {&output_csv_, &rec_output_, &rec_gyro_csv_, &rec_trackers_csv_}) {
+    if (*f && std::fclose(*f) != 0) write_error_ = true;
+    *f = nullptr;
+  }
+  if (write_error_) std::fprintf(stderr, "orientd: a write error occurred on an output or recording file\n");
+  r.healthy = unhealthy_checks_ == 0;
+  std::printf("%s (stopped by %s; %s)\n", status_line(monotonic_now(), true).c_str(), r.stop_reason.c_str(),
+              r.healthy ? "healthy throughout" : "UNHEALTHY at some point");
+}
+
+}  // namespace orientd

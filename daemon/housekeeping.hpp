@@ -1,0 +1,75 @@
+// The non-real-time side of the live daemon: drains the rings into files and stdout, compares
+// outputs with the simulated truth, prints status lines and judges health. It runs on the
+// thread that called Runtime::run() and may allocate, block on I/O and log.
+#pragma once
+
+#include <array>
+#include <cstdio>
+#include <string>
+
+#include "daemon/rings.hpp"
+#include "daemon/runtime.hpp"
+#include "daemon/sim_sources.hpp"
+
+namespace orientd {
+
+class Housekeeping {
+ public:
+  Housekeeping(const RuntimeOptions& opt, const RuntimeCounters& counters, const RuntimeHistograms& hist,
+               const SnapshotSlot& snapshot, OutputRing& outputs, FrameRing& frames, RecordGyroRing& rec_gyro,
+               RecordTrackerRing& rec_trackers, const ThreadHealth& acq, const ThreadHealth& trk, const ThreadHealth& out);
+  ~Housekeeping();
+  Housekeeping(const Housekeeping&) = delete;
+  Housekeeping& operator=(const Housekeeping&) = delete;
+
+  // Opens the output and recording files; the recording gets the effective config, with the
+  // estimator section the estimator really ran with. Returns an error line, or "".
+  std::string open_files(const EstimatorConfig& estimator_cfg);
+  // The simulated truth (on the monotonic timeline) for live errors; written to the recording.
+  void set_world(const SimWorld* world, Timestamp t0);
+  void drain();
+  void maybe_status(Timestamp now);
+  // Every real-time thread's heartbeat is younger than run.heartbeat_timeout_s.
+  bool healthy(Timestamp now) const;
+  // Called while the run is in progress: remembers any unhealthy moment.
+  void check_health(Timestamp now);
+  // Final status line and summary (healthy = never found unhealthy); closes the files.
+  void finish(RunResult& r);
+
+ private:
+  struct ErrorSums {
+    Vec3 att_sq = Vec3::Zero();
+    double rate_sq = 0;
+    std::uint64_t n = 0;
+  };
+  void on_output(const OutputWire& w);
+  std::string status_line(Timestamp now, bool final_line) const;
+
+  const RuntimeOptions& opt_;
+  const RuntimeCounters& counters_;
+  const RuntimeHistograms& hist_;
+  const SnapshotSlot& snapshot_;
+  OutputRing& outputs_;
+  FrameRing& frames_;
+  RecordGyroRing& rec_gyro_;
+  RecordTrackerRing& rec_trackers_;
+  const ThreadHealth& acq_;
+  const ThreadHealth& trk_;
+  const ThreadHealth& out_;
+
+  const SimWorld* world_ = nullptr;
+  Timestamp t0_;
+  Timestamp next_status_;
+  std::FILE* output_csv_ = nullptr;
+  std::FILE* rec_output_ = nullptr;
+  std::FILE* rec_gyro_csv_ = nullptr;
+  std::FILE* rec_trackers_csv_ = nullptr;
+  std::array<std::int64_t, 256> sent_by_counter_{};
+  ErrorSums interval_{}, total_{};
+  OutputWire last_{};
+  std::uint64_t outputs_seen_ = 0;
+  bool write_error_ = false;
+  std::uint64_t unhealthy_checks_ = 0;
+};
+
+}  // namespace orientd

@@ -1,0 +1,197 @@
+#include "daemon/latency_command.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+extern char** environ;
+
+namespace orientd {
+namespace {
+
+struct Named {
+  const char* name;
+  const char* what;
+  const LatencyHistogram* h;
+};
+
+std::string summary_json(const LatencySummary& s) {
+  char b[256];
+  std::snprintf(b, sizeof b,
+                "{\"count\": %llu, \"min_us\": %.3f, \"median_us\": %.3f, \"p99_us\": %.3f, \"p99_9_us\": %.3f, "
+                "\"max_us\": %.3f, \"overflow\": %llu}",
+                static_cast<unsigned long long>(s.count), s.min_us, s.median_us, s.p99_us, s.p999_us, s.max_us,
+                static_cast<unsigned long long>(s.overflow));
+  return b;
+}
+
+void print_row(const char* name, const LatencySummary& s) {
+  std::printf("%-22s %9llu %9.1f %9.1f %9.1f %9.1f %9.1f\n", name, static_cast<unsigned long long>(s.count), s.min_us,
+              s.median_us, s.p99_us, s.p999_us, s.max_us);
+}
+
+double ratio(double a, double b) { return b > 0 ? a / b : 0.0; }
+
+// Starts cyclictest with its output in `out_path`; returns its pid or -1.
+pid_t start_cyclictest(const ThreadConfig& t, double rate_hz, double duration_s, const std::string& out_path) {
+  const std::string interval = std::to_string(static_cast<long>(1e6 / rate_hz + 0.5));
+  const std::string dur = std::to_string(static_cast<long>(duration_s + 0.5));
+  const std::string prio = std::to_string(t.priority > 0 ? t.priority : 80);
+  std::vector<std::string> args = {"cyclictest", "-q", "-m", "-t", "1", "-p", prio, "--policy=fifo",
+                                   "-i", interval, "-D", dur, "-h", "20000"};
+  if (t.cpu >= 0) args.insert(args.end(), {"-a", std::to_string(t.cpu)});
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = -1;
+  const int rc = posix_spawnp(&pid, "cyclictest", &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  return rc == 0 ? pid : -1;
+}
+
+void write_plot(const std::string& png, const std::vector<Named>& hs,
+                const std::vector<std::pair<double, std::uint64_t>>* cyclic_bins) {
+  const std::string dat = png + ".dat";
+  std::ofstream d(dat);
+  int blocks = 0;
+  std::vector<std::string> titles;
+  for (const auto& n : hs) {
+    if (std::string(n.name) == "ring_transit") continue;  // 10 µs bins up to 100 ms: its own scale
+    d << "# " << n.name << "\n";
+    for (const auto& [edge, count] : n.h->nonempty_bins()) d << edge << " " << count << "\n";
+    d << "\n\n";
+    titles.push_back(n.name);
+    ++blocks;
+  }
+  if (cyclic_bins) {
+    d << "# cyclictest\n";
+    for (const auto& [edge, count] : *cyclic_bins) d << edge << " " << count << "\n";
+    d << "\n\n";
+    titles.push_back("cyclictest");
+    ++blocks;
+  }
+  d.close();
+  std::ostringstream g;
+  g << "set terminal pngcairo size 1100,650 noenhanced\nset output '" << png << "'\n"
+    << "set logscale y\nset logscale x\nset xlabel 'latency (us, 1 us bins)'\nset ylabel 'count'\n"
+    << "set title 'orientd latency histograms'\nset key outside right\nplot ";
+  for (int i = 0; i < blocks; ++i)
+    g << (i ? ", " : "") << "'" << dat << "' index " << i << " using ($1 > 0 ? $1 : 0.5):2 with steps title '"
+      << titles[static_cast<std::size_t>(i)] << "'";
+  g << "\n";
+  if (std::FILE* p = popen("gnuplot 2>/dev/null", "w")) {
+    std::fputs(g.str().c_str(), p);
+    if (pclose(p) != 0) std::fprintf(stderr, "orientd latency: gnuplot failed; histogram data in %s\n", dat.c_str());
+  }
+}
+
+}  // namespace
+
+bool parse_cyclictest_histogram(const std::string& text, LatencySummary& out,
+                                std::vector<std::pair<double, std::uint64_t>>& bins) {
+  std::istringstream in(text);
+  std::string line;
+  double min_us = -1, max_us = -1;
+  std::uint64_t overflow = 0;
+  while (std::getline(in, line)) {
+    unsigned long us = 0, count = 0;
+    if (line.rfind("# Min Latencies:", 0) == 0) min_us = std::atof(line.c_str() + 16);
+    else if (line.rfind("# Max Latencies:", 0) == 0) max_us = std::atof(line.c_str() + 16);
+    else if (line.rfind("# Histogram Overflows:", 0) == 0) overflow = std::strtoull(line.c_str() + 22, nullptr, 10);
+    else if (line[0] != '#' && std::sscanf(line.c_str(), "%lu %lu", &us, &count) == 2 && count > 0)
+      bins.emplace_back(static_cast<double>(us + 1), count);  // bin "us" holds [us, us+1)
+  }
+  if (bins.empty() || max_us < 0) return false;
+  if (overflow > 0) bins.emplace_back(max_us, overflow);
+  out = summarize_bins(bins, min_us, max_us);
+  out.overflow = overflow;
+  return true;
+}
+
+int run_latency_command(LatencyOptions o) {
+  if (o.run.duration_s < 0) o.run.duration_s = 60;
+  RuntimeOptions ro;
+  if (!load_run_config(o.run.config_path, o.run.duration_s, ro.config)) return 1;
+  ro.require_rt = o.run.require_rt;
+  ro.print_frames = false;
+  ro.print_status = true;
+  const OrientdConfig cfg = ro.config;
+
+  const std::string cyclic_out = o.report_json + ".cyclictest.txt";
+  pid_t cyclic = -1;
+  if (o.cyclictest) {
+    cyclic = start_cyclictest(cfg.threads.acquisition, cfg.estimator.gyro.nominal_rate_hz, cfg.run.duration.to_seconds(),
+                              cyclic_out);
+    if (cyclic < 0) std::fprintf(stderr, "orientd latency: cannot start cyclictest (install rt-tests)\n");
+  }
+  Runtime rt(std::move(ro));
+  const RunResult r = rt.run();
+  LatencySummary cyc{};
+  std::vector<std::pair<double, std::uint64_t>> cyc_bins;
+  bool have_cyc = false;
+  if (cyclic > 0) {
+    int status = 0;
+    waitpid(cyclic, &status, 0);
+    std::ifstream in(cyclic_out);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    have_cyc = parse_cyclictest_histogram(ss.str(), cyc, cyc_bins);
+    if (!have_cyc) std::fprintf(stderr, "orientd latency: could not read cyclictest's histogram (%s)\n", cyclic_out.c_str());
+  }
+  if (r.exit_code != 0) return r.exit_code;
+
+  const RuntimeHistograms& h = rt.histograms();
+  const std::vector<Named> hs = {
+      {"trigger_wake", "acquisition wake-up minus edge time", &h.trigger_wake},
+      {"acquisition_exec", "acquisition: wake-up to sample pushed", &h.acquisition_exec},
+      {"ring_transit", "gyro sample: pushed to taken by the output thread", &h.ring_transit},
+      {"output_wake", "output wake-up minus (t_j - compute_lead)", &h.output_wake},
+      {"feed", "output: feeding the cycle's inputs (filters, calibration, fusion)", &h.feed},
+      {"predict", "output: estimate for t_j (predictor or integration)", &h.predict},
+      {"encode", "output: CAN encoding", &h.encode},
+      {"send_minus_tj", "measured send time minus t_j", &h.send_minus_tj},
+  };
+  std::printf("\n%-22s %9s %9s %9s %9s %9s %9s   (us)\n", "histogram", "count", "min", "median", "p99", "p99.9", "max");
+  for (const auto& n : hs) print_row(n.name, n.h->summary());
+  if (have_cyc) print_row("cyclictest", cyc);
+  const LatencySummary wake = h.trigger_wake.summary();
+  if (have_cyc)
+    std::printf("trigger_wake / cyclictest: median %.2fx, p99 %.2fx, p99.9 %.2fx, max %.2fx\n", ratio(wake.median_us, cyc.median_us),
+                ratio(wake.p99_us, cyc.p99_us), ratio(wake.p999_us, cyc.p999_us), ratio(wake.max_us, cyc.max_us));
+
+  std::ofstream j(o.report_json);
+  j << "{\n  \"duration_s\": " << r.run_s << ",\n  \"stop_reason\": \"" << r.stop_reason << "\",\n  \"healthy\": "
+    << (r.healthy ? "true" : "false") << ",\n  \"histograms_us\": {\n";
+  for (std::size_t i = 0; i < hs.size(); ++i)
+    j << "    \"" << hs[i].name << "\": " << summary_json(hs[i].h->summary()) << (i + 1 < hs.size() ? ",\n" : "\n");
+  j << "  },\n  \"cyclictest_us\": " << (have_cyc ? summary_json(cyc) : "null") << ",\n";
+  if (have_cyc) {
+    j << "  \"trigger_wake_over_cyclictest\": {\"median\": " << ratio(wake.median_us, cyc.median_us)
+      << ", \"p99\": " << ratio(wake.p99_us, cyc.p99_us) << ", \"p99_9\": " << ratio(wake.p999_us, cyc.p999_us)
+      << ", \"max\": " << ratio(wake.max_us, cyc.max_us) << "},\n";
+  }
+  j << "  \"counters\": {";
+  bool first = true;
+#define ORIENTD_RC_JSON(name) j << (first ? "" : ", ") << "\"" #name "\": " << r.counters.name, first = false;
+  ORIENTD_RUNTIME_COUNTERS(ORIENTD_RC_JSON)
+#undef ORIENTD_RC_JSON
+  j << "},\n  \"truth_rms\": {\"outputs\": " << r.truth_compared << ", \"attitude_arcsec\": [" << r.att_rms_arcsec.x() << ", "
+    << r.att_rms_arcsec.y() << ", " << r.att_rms_arcsec.z() << "], \"rate_arcsec_s\": " << r.rate_rms_arcsec_s << "}\n}\n";
+  j.close();
+  write_plot(o.plot_png, hs, have_cyc ? &cyc_bins : nullptr);
+  std::printf("report: %s, plot: %s\n", o.report_json.c_str(), o.plot_png.c_str());
+  return 0;
+}
+
+}  // namespace orientd

@@ -1,0 +1,20 @@
+// The rings between the daemon's threads. Capacities are compile-time limits, kept apart from
+// the runtime config; each edge's overflow policy is written where it is pushed (runtime.cpp).
+#pragma once
+
+#include "daemon/wire.hpp"
+#include "io/can_frame.hpp"
+#include "pipeline/seqlock.hpp"
+#include "pipeline/spsc_ring.hpp"
+
+namespace orientd {
+
+using GyroRing = SpscRing<GyroEntry, 2048>;             // acquisition → output: 2.9 s at 700 Hz, drained every 100 ms
+using TrackerRing = SpscRing<TrackerEntry, 64>;         // trackers → output: 32 s of two 1 Hz trackers
+using OutputRing = SpscRing<OutputWire, 256>;           // output → housekeeping: 25 s of outputs
+using FrameRing = SpscRing<io::CanFrame, 2048>;         // stdout sink → housekeeping: 34 s of six-frame sets
+using RecordGyroRing = SpscRing<GyroSample, 16384>;     // output → housekeeping: inputs the estimator used
+using RecordTrackerRing = SpscRing<TrackerWire, 256>;
+using SnapshotSlot = Seqlock<EstimatorSnapshot>;        // output → housekeeping, latest value
+
+}  // namespace orientd

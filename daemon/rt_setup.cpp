@@ -1,0 +1,71 @@
+#include "daemon/rt_setup.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+#include <sys/resource.h>
+
+#include <cerrno>
+#include <cstring>
+
+namespace orientd {
+namespace {
+
+std::string errno_text(int e) { return std::string(std::strerror(e)); }
+
+}  // namespace
+
+SetupStep pin_to_cpu(int cpu, const char* thread_name) {
+  if (cpu < 0) return {};
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(static_cast<unsigned>(cpu), &set);
+  if (const int e = pthread_setaffinity_np(pthread_self(), sizeof set, &set); e != 0)
+    return {false, std::string(thread_name) + ": cannot pin to CPU " + std::to_string(cpu) + " (" + errno_text(e) +
+                       "); set threads." + thread_name + ".cpu to a CPU this machine has, or -1"};
+  return {};
+}
+
+SetupStep apply_thread_config(const ThreadConfig& t, const char* thread_name) {
+  SetupStep pin = pin_to_cpu(t.cpu, thread_name);
+  int policy = SCHED_OTHER;
+  if (t.policy == SchedPolicy::kFifo) policy = SCHED_FIFO;
+  if (t.policy == SchedPolicy::kRr) policy = SCHED_RR;
+  sched_param sp{};
+  sp.sched_priority = t.policy == SchedPolicy::kOther ? 0 : t.priority;
+  if (const int e = pthread_setschedparam(pthread_self(), policy, &sp); e != 0) {
+    rlimit rl{};
+    getrlimit(RLIMIT_RTPRIO, &rl);
+    std::string msg = std::string(thread_name) + ": cannot set " + (policy == SCHED_FIFO ? "SCHED_FIFO" : "SCHED_RR") +
+                      " priority " + std::to_string(t.priority) + " (" + errno_text(e) + "; RLIMIT_RTPRIO is " +
+                      std::to_string(rl.rlim_cur) + "): run as root, or give the service LimitRTPRIO=" +
+                      std::to_string(t.priority);
+    if (!pin.ok) msg += "; also " + pin.message;
+    return {false, msg};
+  }
+  return pin;
+}
+
+SetupStep lock_all_memory() {
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    const int e = errno;
+    rlimit rl{};
+    getrlimit(RLIMIT_MEMLOCK, &rl);
+    return {false, "mlockall failed (" + errno_text(e) + "; RLIMIT_MEMLOCK is " + std::to_string(rl.rlim_cur) +
+                       " bytes): run as root or give the service LimitMEMLOCK=infinity, or set threads.lock_memory = false"};
+  }
+  return {};
+}
+
+void prefault_stack(std::size_t bytes) {
+  // A volatile buffer the compiler cannot drop; writing each page commits it (and, after
+  // mlockall, keeps it resident).
+  constexpr std::size_t kMax = 512 * 1024;
+  if (bytes > kMax) bytes = kMax;
+  [[maybe_unused]] volatile unsigned char buf[kMax];
+  for (std::size_t i = 0; i < bytes; i += 4096) buf[i] = 0;
+}
+
+void name_thread(const char* name) { pthread_setname_np(pthread_self(), name); }
+
+}  // namespace orientd

@@ -1,0 +1,62 @@
+#include "daemon/run_command.hpp"
+
+#include <cstdio>
+
+#include "daemon/counters_text.hpp"
+
+namespace orientd {
+
+bool load_run_config(const std::string& path, double duration_s, OrientdConfig& out) {
+  ConfigResult r = path.empty() ? load_config_text(embedded_default_config(), "<built-in default.toml>")
+                                : load_config_file(path);
+  if (!r.ok()) {
+    for (const auto& e : r.errors) std::fprintf(stderr, "%s\n", e.format().c_str());
+    return false;
+  }
+  if (duration_s >= 0) {
+    if (r.config.io.gyro == GyroSourceKind::kSim && (duration_s < 1.0 || duration_s > 7200.0)) {
+      std::fprintf(stderr, "orientd: --duration: the built-in simulator pre-computes its run: give 1..7200 s\n");
+      return false;
+    }
+    if (duration_s > 86400.0) {
+      std::fprintf(stderr, "orientd: --duration: at most 86400 s (0: until SIGTERM)\n");
+      return false;
+    }
+    r.config.run.duration = Duration::from_seconds(duration_s);
+  }
+  out = r.config;
+  return true;
+}
+
+int run_run_command(const RunOptions& o) {
+  RuntimeOptions ro;
+  if (!load_run_config(o.config_path, o.duration_s, ro.config)) return 1;
+  ro.require_rt = o.require_rt;
+  ro.record_dir = o.record_dir;
+  ro.output_csv = o.output_csv;
+  ro.print_frames = !o.no_frames;
+  ro.print_status = !o.quiet;
+  Runtime rt(std::move(ro));
+  const RunResult r = rt.run();
+  if (r.exit_code != 0) return r.exit_code;
+  std::printf("# counters:\n");
+#define ORIENTD_RC_PRINT(name) std::printf("#   %-26s %llu\n", #name, static_cast<unsigned long long>(r.counters.name));
+  ORIENTD_RUNTIME_COUNTERS(ORIENTD_RC_PRINT)
+#undef ORIENTD_RC_PRINT
+  if (!o.quiet) {
+    const std::string est = format_counters(r.estimator.counters);
+    std::size_t b = 0;
+    while (b < est.size()) {
+      const std::size_t e = est.find('\n', b);
+      std::printf("# %s\n", est.substr(b, e - b).c_str());
+      b = e == std::string::npos ? est.size() : e + 1;
+    }
+  }
+  if (r.truth_compared > 0)
+    std::printf("# error against the simulated truth over %llu outputs: attitude RMS %.2f %.2f %.2f arcsec, rate RMS %.2f arcsec/s\n",
+                static_cast<unsigned long long>(r.truth_compared), r.att_rms_arcsec.x(), r.att_rms_arcsec.y(),
+                r.att_rms_arcsec.z(), r.rate_rms_arcsec_s);
+  return 0;
+}
+
+}  // namespace orientd

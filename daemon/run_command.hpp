@@ -1,0 +1,24 @@
+// `orientd run`: the live daemon (config file or the built-in default with simulated sensors).
+#pragma once
+
+#include <string>
+
+#include "daemon/runtime.hpp"
+
+namespace orientd {
+
+struct RunOptions {
+  std::string config_path;   // "" = the built-in default (config/default.toml compiled in)
+  double duration_s = -1;    // < 0: run.duration_s from the config
+  bool require_rt = false;
+  std::string record_dir;
+  std::string output_csv;
+  bool no_frames = false;
+  bool quiet = false;
+};
+
+// Loads and validates the config with the command-line overrides; prints errors. False on error.
+bool load_run_config(const std::string& path, double duration_s, OrientdConfig& out);
+int run_run_command(const RunOptions& o);
+
+}  // namespace orientd

@@ -1,0 +1,399 @@
+#include "daemon/runtime.hpp"
+
+#include <poll.h>
+#include <pthread.h>
+#include <sys/eventfd.h>
+#include <sys/signalfd.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <latch>
+#include <thread>
+
+#include "daemon/clock.hpp"
+#include "daemon/housekeeping.hpp"
+#include "daemon/rt_setup.hpp"
+#include "daemon/sim_sources.hpp"
+#include "pipeline/estimator.hpp"
+#include "daemon/rings.hpp"
+
+namespace orientd {
+namespace {
+
+constexpr std::size_t kStackPrefault = 256 * 1024;
+
+// The stdout sink: frames go to housekeeping, which prints them. Edge policy: drop newest and
+// count (frame_ring_drops); a lost text line never delays the output thread.
+class FrameRingSink final : public OutputSink {
+ public:
+  FrameRingSink(FrameRing& ring, std::atomic<std::uint64_t>& drops) : ring_(ring), drops_(drops) {}
+  bool send(const io::OutputFrames& f) noexcept override {
+    for (std::size_t i = 0; i < f.count; ++i)
+      if (!ring_.try_push(f.frames[i])) bump(drops_);
+    return true;
+  }
+
+ private:
+  FrameRing& ring_;
+  std::atomic<std::uint64_t>& drops_;
+};
+
+class NullSink final : public OutputSink {
+ public:
+  bool send(const io::OutputFrames&) noexcept override { return true; }
+};
+
+const char* signal_name(int sig) { return sig == SIGTERM ? "SIGTERM" : sig == SIGINT ? "SIGINT" : "signal"; }
+
+}  // namespace
+
+struct Runtime::Impl {
+  RuntimeOptions opt;
+  OrientdConfig& cfg = opt.config;
+  Duration period;
+
+  // Shared state; each field's writer is named.
+  std::atomic<bool> stop{false};          // housekeeping (or the output thread at the end)
+  std::atomic<bool> go{false};            // housekeeping, once set-up is done
+  std::atomic<bool> abort_start{false};   // housekeeping, when set-up refuses
+  std::atomic<bool> output_done{false};   // output thread
+  int stop_fd = -1;                       // eventfd: wakes threads blocked in poll
+  RuntimeCounters counters;
+  RuntimeHistograms hist;
+  ThreadHealth acq_health, trk_health, out_health;
+  SnapshotSlot snapshot;
+
+  // Rings (allocated at start-up, never resized). Policies are stated where each is pushed.
+  std::unique_ptr<GyroRing> gyro_ring = std::make_unique<GyroRing>();
+  std::unique_ptr<TrackerRing> tracker_ring = std::make_unique<TrackerRing>();
+  std::unique_ptr<OutputRing> output_ring = std::make_unique<OutputRing>();
+  std::unique_ptr<FrameRing> frame_ring = std::make_unique<FrameRing>();
+  std::unique_ptr<RecordGyroRing> record_gyro = std::make_unique<RecordGyroRing>();
+  std::unique_ptr<RecordTrackerRing> record_trackers = std::make_unique<RecordTrackerRing>();
+  bool recording = false;
+
+  std::unique_ptr<SimWorld> world;
+  EstimatorConfig estimator_cfg;
+  std::unique_ptr<Estimator> est;
+  std::unique_ptr<TriggerSource> trigger;
+  std::unique_ptr<GyroSource> gyro_src;
+  std::unique_ptr<TrackerSource> tracker_src;
+  std::unique_ptr<OutputSink> sink;
+  io::OutputCodecConfig codec;
+  std::int64_t first_j = 0;
+  Timestamp last_tj;
+  Timestamp t_start;
+
+  SetupStep setup[3];
+
+  explicit Impl(RuntimeOptions o) : opt(std::move(o)) { period = Duration::from_seconds(1.0 / cfg.output.rate_hz); }
+
+  static void heartbeat(ThreadHealth& h, Timestamp now, Duration cycle) {
+    h.heartbeat_ns.store(now.ns(), std::memory_order_relaxed);
+    raise_to(h.worst_cycle_ns, cycle.ns());
+  }
+
+  // Common thread start: set-up, report, wait for the go (or the abort).
+  bool thread_start(int index, const ThreadConfig& tc, const char* name, std::latch& ready) {
+    name_thread(name);
+    setup[index] = apply_thread_config(tc, name);
+    prefault_stack(kStackPrefault);
+    ready.count_down();
+    go.wait(false, std::memory_order_acquire);
+    if (abort_start.load(std::memory_order_acquire)) return false;
+    if (opt.on_rt_loop_start) opt.on_rt_loop_start();
+    return true;
+  }
+
+  void acquisition_loop(ThreadHealth& h) {
+    const Duration gyro_period = Duration::from_seconds(1.0 / cfg.estimator.gyro.nominal_rate_hz);
+    Timestamp last_edge;
+    bool have_last = false;
+    h.running.store(true, std::memory_order_relaxed);
+    while (true) {
+      Timestamp edge;
+      const auto r = trigger->wait(edge);
+      if (r == TriggerSource::Result::kStop) break;
+      const Timestamp woke = monotonic_now();
+      if (r == TriggerSource::Result::kTimeout) {
+        bump(counters.trigger_timeouts);
+        heartbeat(h, woke, Duration{});
+        continue;
+      }
+      hist.trigger_wake.record(woke - edge);
+      bump(counters.gyro_edges);
+      if (have_last && edge - last_edge > gyro_period * 3 / 2) {
+        bump(counters.trigger_gaps);
+        const std::int64_t lost = ((edge - last_edge).ns() + gyro_period.ns() / 2) / gyro_period.ns() - 1;
+        bump(counters.missed_edges, static_cast<std::uint64_t>(lost > 0 ? lost : 0));
+      }
+      last_edge = edge;
+      have_last = true;
+      GyroSample s;
+      if (!gyro_src->read(edge, s)) {
+        bump(counters.gyro_read_failures);
+      } else if (!gyro_ring->try_push(GyroEntry{s, monotonic_now()})) {
+        bump(counters.gyro_ring_drops);  // policy: drop the newest sample, count it
+      }
+      const Timestamp done = monotonic_now();
+      hist.acquisition_exec.record(done - woke);
+      heartbeat(h, done, done - woke);
+    }
+    h.running.store(false, std::memory_order_relaxed);
+  }
+
+  void tracker_loop(ThreadHealth& h) {
+    pollfd fds[2] = {{stop_fd, POLLIN, 0}, {tracker_src->fd(), POLLIN, 0}};
+    const nfds_t nfds = tracker_src->fd() >= 0 ? 2 : 1;
+    h.running.store(true, std::memory_order_relaxed);
+    while (!stop.load(std::memory_order_acquire)) {
+      const Timestamp now = monotonic_now();
+      Duration wait = tracker_src->next_due() - now;
+      if (wait > Duration::from_ms(100)) wait = Duration::from_ms(100);  // heartbeat at least 10 Hz
+      if (wait < Duration{}) wait = Duration{};
+      const timespec ts{static_cast<time_t>(wait.ns() / 1000000000), static_cast<long>(wait.ns() % 1000000000)};
+      ppoll(fds, nfds, &ts, nullptr);
+      if (stop.load(std::memory_order_acquire)) break;
+      const Timestamp woke = monotonic_now();
+      TrackerSample s;
+      while (tracker_src->take(woke, s)) {
+        bump(counters.tracker_samples);
+        if (!tracker_ring->try_push(TrackerEntry{to_wire(s), monotonic_now()}))
+          bump(counters.tracker_ring_drops);  // policy: drop the newest result, count it
+      }
+      const Timestamp done = monotonic_now();
+      heartbeat(h, done, done - woke);
+    }
+    h.running.store(false, std::memory_order_relaxed);
+  }
+
+  // Feeds every input stamped at or before `cutoff`, merged in time order, gyro first on ties:
+  // the replay rule (pipeline/replay.hpp), so a recording replays to the same outputs.
+  void feed(Timestamp cutoff, Timestamp prev_cutoff, Timestamp now) {
+    while (true) {
+      const GyroEntry* g = gyro_ring->front();
+      const TrackerEntry* t = tracker_ring->front();
+      const bool g_ok = g && g->sample.t <= cutoff;
+      const bool t_ok = t && t->sample.t_arrival_ns <= cutoff.ns();
+      if (!g_ok && !t_ok) break;
+      if (g_ok && (!t_ok || g->sample.t.ns() <= t->sample.t_arrival_ns)) {
+        const GyroSample s = g->sample;
+        hist.ring_transit.record(now - g->pushed);
+        gyro_ring->pop();
+        if (s.t <= prev_cutoff) bump(counters.late_inputs);
+        est->on_gyro(s);
+        if (recording && !record_gyro->try_push(s)) bump(counters.record_drops);  // policy: drop newest, count
+      } else {
+        const TrackerWire w = t->sample;
+        tracker_ring->pop();
+        if (w.t_arrival_ns <= prev_cutoff.ns()) bump(counters.late_inputs);
+        est->on_tracker(from_wire(w));
+        if (recording && !record_trackers->try_push(w)) bump(counters.record_drops);
+      }
+    }
+  }
+
+  void publish_snapshot(const OutputWire& last, std::uint64_t cycles) {
+    EstimatorSnapshot s;
+    s.counters = est->counters();
+    s.calibration = est->calibration();
+    const Quat l = est->lambda();
+    s.lambda[0] = l.w(), s.lambda[1] = l.x(), s.lambda[2] = l.y(), s.lambda[3] = l.z();
+    s.last = last;
+    s.cycles = cycles;
+    snapshot.store(s);
+  }
+
+  void output_loop(ThreadHealth& h) {
+    const Duration lead = cfg.run.compute_lead, guard = cfg.run.input_guard, deadline = cfg.run.send_deadline;
+    Timestamp prev_cutoff = Timestamp::from_ns(first_j * period.ns()) - lead - guard - period;
+    std::uint8_t counter = 0;
+    std::uint64_t cycles = 0;
+    h.running.store(true, std::memory_order_relaxed);
+    for (std::int64_t j = first_j; !stop.load(std::memory_order_acquire); ++j) {
+      const Timestamp tj = Timestamp::from_ns(j * period.ns());
+      if (tj > last_tj) break;
+      const Timestamp wake = tj - lead;
+      sleep_until(wake);
+      if (stop.load(std::memory_order_acquire)) break;
+      const Timestamp woke = monotonic_now();
+      hist.output_wake.record(woke - wake);
+      const Timestamp cutoff = wake - guard;
+      feed(cutoff, prev_cutoff, woke);
+      const Timestamp fed = monotonic_now();
+      hist.feed.record(fed - woke);
+      const EstimatorOutput out = est->output_at(tj);
+      const Timestamp predicted = monotonic_now();
+      hist.predict.record(predicted - fed);
+      if (predicted > tj) bump(counters.compute_overruns);
+      const io::OutputFrames frames = io::encode_output(out, counter, codec);
+      const Timestamp encoded = monotonic_now();
+      hist.encode.record(encoded - predicted);
+      sleep_until(tj);
+      const bool ok = sink->send(frames);
+      const Timestamp sent = monotonic_now();
+      if (!ok) bump(counters.sink_failures);
+      const Duration late = sent - tj;
+      hist.send_minus_tj.record(late);
+      if (late > deadline) bump(counters.deadline_misses);
+      if (late > period / 2) bump(counters.missed_ticks);
+      bump(counters.output_cycles);
+      ++cycles;
+      OutputWire w = to_wire(out);
+      w.counter = counter;
+      w.sent_ns = sent.ns();
+      w.compute_ns = (predicted - woke).ns();
+      if (!output_ring->try_push(w)) bump(counters.output_ring_drops);  // policy: drop newest, count
+      publish_snapshot(w, cycles);
+      ++counter;
+      prev_cutoff = cutoff;
+      const Timestamp done = monotonic_now();
+      heartbeat(h, done, done - woke);
+    }
+    h.running.store(false, std::memory_order_relaxed);
+    output_done.store(true, std::memory_order_release);
+  }
+
+  void request_stop() {
+    stop.store(true, std::memory_order_release);
+    const std::uint64_t one = 1;
+    if (stop_fd >= 0 && write(stop_fd, &one, sizeof one) < 0) {
+      // The eventfd counter cannot overflow with one write; nothing else can fail here.
+    }
+  }
+};
+
+Runtime::Runtime(RuntimeOptions o) : impl_(std::make_unique<Impl>(std::move(o))) {}
+Runtime::~Runtime() {
+  if (impl_ && impl_->stop_fd >= 0) close(impl_->stop_fd);
+}
+const RuntimeHistograms& Runtime::histograms() const { return impl_->hist; }
+
+RunResult Runtime::run() {
+  Impl& m = *impl_;
+  RunResult result;
+  auto fail = [&](const std::string& msg) {
+    std::fprintf(stderr, "orientd: %s\n", msg.c_str());
+    result.exit_code = 1;
+    result.stop_reason = "setup";
+    return result;
+  };
+
+  // Signals arrive through signalfd in housekeeping only: block them before any thread exists
+  // (threads inherit the mask).
+  sigset_t sigs;
+  sigemptyset(&sigs);
+  sigaddset(&sigs, SIGTERM);
+  sigaddset(&sigs, SIGINT);
+  if (pthread_sigmask(SIG_BLOCK, &sigs, nullptr) != 0) return fail("cannot block SIGTERM/SIGINT");
+  const int sig_fd = signalfd(-1, &sigs, SFD_CLOEXEC | SFD_NONBLOCK);
+  if (sig_fd < 0) return fail(std::string("signalfd: ") + std::strerror(errno));
+  m.stop_fd = eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
+  if (m.stop_fd < 0) return close(sig_fd), fail(std::string("eventfd: ") + std::strerror(errno));
+
+  // The built-in simulator pre-computes the run (allocation happens here, not on a real-time thread).
+  m.world = make_sim_world(m.cfg, m.cfg.run.duration);
+  m.estimator_cfg = m.world->data.config;  // the file's estimator config with the simulator's ground Λ and tracker accuracies
+  m.est = make_estimator(m.estimator_cfg);
+  if (!m.est) return close(sig_fd), fail("unknown estimator kind");
+  m.codec.base_id = static_cast<std::uint32_t>(m.cfg.can.output_base_id);
+  m.codec.fd = m.cfg.can.fd;
+  m.recording = !m.opt.record_dir.empty();
+
+  Housekeeping hk(m.opt, m.counters, m.hist, m.snapshot, *m.output_ring, *m.frame_ring, *m.record_gyro,
+                  *m.record_trackers, m.acq_health, m.trk_health, m.out_health);
+  if (const std::string e = hk.open_files(m.estimator_cfg); !e.empty()) return close(sig_fd), fail(e);
+
+  std::vector<std::string> warnings;
+  if (m.cfg.threads.lock_memory)
+    if (const SetupStep s = lock_all_memory(); !s.ok) warnings.push_back(s.message);
+  if (const SetupStep s = pin_to_cpu(m.cfg.threads.housekeeping_cpu, "housekeeping"); !s.ok) warnings.push_back(s.message);
+
+  std::latch ready(3);
+  std::thread acq([&] {
+    if (m.thread_start(0, m.cfg.threads.acquisition, "acquisition", ready)) m.acquisition_loop(m.acq_health);
+  });
+  std::thread trk([&] {
+    if (m.thread_start(1, m.cfg.threads.trackers, "trackers", ready)) m.tracker_loop(m.trk_health);
+  });
+  std::thread out([&] {
+    if (m.thread_start(2, m.cfg.threads.output, "output", ready)) m.output_loop(m.out_health);
+  });
+  ready.wait();
+  for (const auto& s : m.setup)
+    if (!s.ok) warnings.push_back(s.message);
+  auto join_all = [&] {
+    acq.join();
+    trk.join();
+    out.join();
+  };
+  if (!warnings.empty()) {
+    for (const auto& w : warnings) std::fprintf(stderr, "orientd: %s: %s\n", m.opt.require_rt ? "error" : "warning", w.c_str());
+    if (m.opt.require_rt) {
+      m.abort_start.store(true, std::memory_order_release);
+      m.go.store(true, std::memory_order_release);
+      m.go.notify_all();
+      join_all();
+      close(sig_fd);
+      result.exit_code = 1;
+      result.stop_reason = "setup";
+      std::fprintf(stderr, "orientd: refusing to start without real-time privileges (--require-rt)\n");
+      return result;
+    }
+  }
+
+  // The timeline: simulator time 0 on an output instant shortly after now, so truth rows land on
+  // the t_j grid and the first cycle sees the first sample.
+  const Timestamp now = monotonic_now() + Duration::from_ms(300);
+  const std::int64_t p = m.period.ns();
+  m.first_j = (now.ns() + p - 1) / p;
+  const Timestamp t0 = Timestamp::from_ns(m.first_j * p);
+  shift_sim_world(*m.world, t0);
+  m.last_tj = t0 + m.cfg.run.duration;
+  m.trigger = std::make_unique<TimerTrigger>(t0, m.estimator_cfg.gyro.nominal_rate_hz, m.stop);
+  m.gyro_src = std::make_unique<SimGyroSource>(*m.world);
+  m.tracker_src = std::make_unique<SimTrackerSource>(*m.world);
+  if (m.cfg.io.output == OutputSinkKind::kStdout) m.sink = std::make_unique<FrameRingSink>(*m.frame_ring, m.counters.frame_ring_drops);
+  else m.sink = std::make_unique<NullSink>();
+  hk.set_world(m.world.get(), t0);
+  m.go.store(true, std::memory_order_release);
+  m.go.notify_all();
+
+  // Housekeeping: the calling thread, until the run ends or a signal arrives.
+  pollfd pfd{sig_fd, POLLIN, 0};
+  while (true) {
+    poll(&pfd, 1, 20);
+    if (pfd.revents & POLLIN) {
+      signalfd_siginfo si{};
+      if (read(sig_fd, &si, sizeof si) == static_cast<ssize_t>(sizeof si)) {
+        result.stop_reason = signal_name(static_cast<int>(si.ssi_signo));
+        break;
+      }
+    }
+    hk.drain();
+    if (m.output_done.load(std::memory_order_acquire)) {
+      result.stop_reason = "duration";
+      break;
+    }
+    const Timestamp t = monotonic_now();
+    // Health once the first cycles had time to run (heartbeats start with the loops).
+    if (t > m.last_tj - m.cfg.run.duration + m.cfg.run.heartbeat_timeout) hk.check_health(t);
+    hk.maybe_status(t);
+  }
+  m.request_stop();
+  join_all();
+  hk.drain();
+  close(sig_fd);
+  result.counters = m.counters.load();
+  result.estimator = m.snapshot.load();
+  result.run_s = (monotonic_now() - t0).to_seconds();
+  hk.finish(result);
+  std::fflush(stdout);
+  return result;
+}
+
+}  // namespace orientd

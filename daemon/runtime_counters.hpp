@@ -1,0 +1,69 @@
+// The runtime's own losses and health, counted where they happen. Each counter has exactly one
+// writing thread (named in the list); housekeeping reads them all while they run. Single-writer
+// counters are relaxed load + store, not read-modify-write: no locked instruction on the
+// real-time path, and no data race.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+
+namespace orientd {
+
+#define ORIENTD_RUNTIME_COUNTERS(X)                                                           \
+  /* acquisition thread */                                                                    \
+  X(gyro_edges)          /* trigger edges handled */                                          \
+  X(trigger_gaps)        /* an edge later than 1.5 periods after the previous one */          \
+  X(missed_edges)        /* edges estimated lost in those gaps */                             \
+  X(trigger_timeouts)    /* no edge within the trigger timeout (fault) */                     \
+  X(gyro_read_failures)  /* the sample source had nothing for an edge */                      \
+  X(gyro_ring_drops)     /* acquisition → output ring full: newest sample dropped */          \
+  /* tracker thread */                                                                        \
+  X(tracker_samples)     /* tracker results read */                                           \
+  X(tracker_ring_drops)  /* tracker → output ring full: newest dropped */                     \
+  /* output thread */                                                                         \
+  X(output_cycles)       /* output sets sent */                                               \
+  X(deadline_misses)     /* sent later than run.send_deadline_s after t_j */                  \
+  X(missed_ticks)        /* sent later than half a period after t_j (the slot is lost) */     \
+  X(compute_overruns)    /* the estimate for t_j was not ready at t_j */                      \
+  X(late_inputs)         /* inputs stamped before a cycle's cutoff that came after it */      \
+  X(sink_failures)       /* the output sink refused frames */                                 \
+  X(output_ring_drops)   /* output → housekeeping ring full (output.csv / status incomplete) */ \
+  X(frame_ring_drops)    /* stdout sink: frame ring full (frame lines lost, not the output) */ \
+  X(record_drops)        /* recording rings full: the recording is incomplete */
+
+struct RuntimeCounterValues {
+#define ORIENTD_RC_FIELD(name) std::uint64_t name = 0;
+  ORIENTD_RUNTIME_COUNTERS(ORIENTD_RC_FIELD)
+#undef ORIENTD_RC_FIELD
+};
+
+struct RuntimeCounters {
+#define ORIENTD_RC_ATOMIC(name) std::atomic<std::uint64_t> name{0};
+  ORIENTD_RUNTIME_COUNTERS(ORIENTD_RC_ATOMIC)
+#undef ORIENTD_RC_ATOMIC
+
+  RuntimeCounterValues load() const {
+    RuntimeCounterValues v;
+#define ORIENTD_RC_LOAD(name) v.name = name.load(std::memory_order_relaxed);
+    ORIENTD_RUNTIME_COUNTERS(ORIENTD_RC_LOAD)
+#undef ORIENTD_RC_LOAD
+    return v;
+  }
+};
+
+// Single-writer increment and maximum.
+inline void bump(std::atomic<std::uint64_t>& c, std::uint64_t by = 1) noexcept {
+  c.store(c.load(std::memory_order_relaxed) + by, std::memory_order_relaxed);
+}
+inline void raise_to(std::atomic<std::int64_t>& m, std::int64_t v) noexcept {
+  if (v > m.load(std::memory_order_relaxed)) m.store(v, std::memory_order_relaxed);
+}
+
+// Liveness of one real-time thread.
+struct ThreadHealth {
+  std::atomic<std::int64_t> heartbeat_ns{0};   // monotonic time of the last loop pass
+  std::atomic<std::int64_t> worst_cycle_ns{0}; // longest loop body (wake-up to sleep)
+  std::atomic<bool> running{false};
+};
+
+}  // namespace orientd
