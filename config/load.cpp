@@ -211,6 +211,8 @@ void check_consistency(const std::string& name, ConfigResult& r) {
   const Duration period = Duration::from_seconds(1.0 / r.config.output.rate_hz);
   if (run.compute_lead + run.input_guard >= period / 2)
     err("run.compute_lead_s", "compute_lead_s + input_guard_s must be under half the output period");
+  if (r.config.output.phase >= period) err("output.phase_s", "must be below the output period 1 / output.rate_hz");
+  if (run.send_spin >= run.compute_lead) err("run.send_spin_s", "must be below run.compute_lead_s");
   if (r.config.io.gyro == GyroSourceKind::kSim && (run.duration.ns() == 0 || run.duration > Duration::from_s(7200)))
     err("run.duration_s", "the built-in simulator (io.gyro = \"sim\") pre-computes its run: give 1..7200 s");
   const std::pair<const char*, const ThreadConfig*> threads[] = {

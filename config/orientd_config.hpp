@@ -10,7 +10,11 @@
 namespace orientd {
 
 struct OutputConfig {
-  double rate_hz = 10.0;            // output instants t_j = j / rate_hz on the monotonic timeline
+  double rate_hz = 10.0;            // output instants t_j = j / rate_hz + phase on the monotonic timeline
+  // Where t_j sits within the period. Not on a multiple of the kernel tick (4 ms at HZ=250, aligned
+  // to the monotonic clock): a send on the tick instant waits for the tick's interrupt work, which
+  // measured 30–270 µs here (docs/results.md); 2 ms is half a 250 Hz tick.
+  Duration phase = Duration::from_ms(2);
 };
 
 // The live runtime's timing (daemon/): when the output thread wakes, which inputs a cycle uses.
@@ -23,6 +27,10 @@ struct RunConfig {
   // a sample may take from its stamp into the ring, so every cycle sees exactly the inputs its
   // cutoff names and replay can reproduce it. Later arrivals are counted (`late_inputs`).
   Duration input_guard = Duration::from_ms(1);
+  // The output thread sleeps until t_j − send_spin and spins on the clock for the rest, so the
+  // wake-up latency of the scheduler (tens to hundreds of µs on a stock kernel) does not land on
+  // the send time. 0: sleep until t_j. Costs send_spin of one CPU per output period.
+  Duration send_spin = Duration::from_ms(1);
   // A frame set sent later than this after t_j is a deadline miss (1 ms at 2 °/s is 7″).
   Duration send_deadline = Duration::from_ms(1);
   Duration status_interval = Duration::from_s(1);

@@ -29,4 +29,21 @@ inline void sleep_until(Timestamp t) {
   }
 }
 
+// Sleeps until `t` − spin, then busy-waits on the clock until `t`: the send instant no longer
+// carries the scheduler's wake-up latency, as long as that latency is below `spin`. Bounded:
+// at most `spin` (plus one clock read) of busy CPU per call.
+inline Timestamp sleep_then_spin_until(Timestamp t, Duration spin) {
+  if (spin.ns() > 0) sleep_until(t - spin);
+  Timestamp now = monotonic_now();
+  while (now < t) {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#elif defined(__aarch64__)
+    asm volatile("yield");
+#endif
+    now = monotonic_now();
+  }
+  return now;
+}
+
 }  // namespace orientd

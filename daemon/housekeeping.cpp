@@ -73,6 +73,12 @@ void Housekeeping::on_output(const OutputWire& w) {
   sent_by_counter_[w.counter] = w.sent_ns;
   const EstimatorOutput o = from_wire(w);
   if (output_csv_) io::write_output_row(output_csv_, o);
+  // A late frame set is reported with what made it late (throttled: the first 20, then counted).
+  if (Duration::from_ns(w.sent_ns) - Duration::from_ns(w.t_ns) > opt_.config.run.send_deadline && late_reports_++ < 20)
+    std::fprintf(stderr, "orientd: warning: output for t=%s sent %.3f ms late (wake-up %.3f ms late, compute %.3f ms)%s\n",
+                 io::format_seconds(o.t).c_str(), static_cast<double>(w.sent_ns - w.t_ns) * 1e-6,
+                 static_cast<double>(w.wake_late_ns) * 1e-6, static_cast<double>(w.compute_ns) * 1e-6,
+                 late_reports_ == 20 ? "; further late outputs are only counted" : "");
   if (rec_output_) io::write_output_row(rec_output_, o);
   if (!world_ || o.source == OutputSource::kNone || world_->data.truth.empty()) return;
   // Truth rows sit on the output grid from t0: index by time, check the time matches exactly.

@@ -70,6 +70,7 @@ class Housekeeping {
   std::uint64_t outputs_seen_ = 0;
   bool write_error_ = false;
   std::uint64_t unhealthy_checks_ = 0;
+  int late_reports_ = 0;
 };
 
 }  // namespace orientd

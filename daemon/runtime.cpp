@@ -210,12 +210,13 @@ struct Runtime::Impl {
 
   void output_loop(ThreadHealth& h) {
     const Duration lead = cfg.run.compute_lead, guard = cfg.run.input_guard, deadline = cfg.run.send_deadline;
-    Timestamp prev_cutoff = Timestamp::from_ns(first_j * period.ns()) - lead - guard - period;
+    const Duration phase = cfg.output.phase;
+    Timestamp prev_cutoff = Timestamp::from_ns(first_j * period.ns()) + phase - lead - guard - period;
     std::uint8_t counter = 0;
     std::uint64_t cycles = 0;
     h.running.store(true, std::memory_order_relaxed);
     for (std::int64_t j = first_j; !stop.load(std::memory_order_acquire); ++j) {
-      const Timestamp tj = Timestamp::from_ns(j * period.ns());
+      const Timestamp tj = Timestamp::from_ns(j * period.ns()) + phase;
       if (tj > last_tj) break;
       const Timestamp wake = tj - lead;
       sleep_until(wake);
@@ -233,7 +234,7 @@ struct Runtime::Impl {
       const io::OutputFrames frames = io::encode_output(out, counter, codec);
       const Timestamp encoded = monotonic_now();
       hist.encode.record(encoded - predicted);
-      sleep_until(tj);
+      sleep_then_spin_until(tj, cfg.run.send_spin);
       const bool ok = sink->send(frames);
       const Timestamp sent = monotonic_now();
       if (!ok) bump(counters.sink_failures);
@@ -247,6 +248,7 @@ struct Runtime::Impl {
       w.counter = counter;
       w.sent_ns = sent.ns();
       w.compute_ns = (predicted - woke).ns();
+      w.wake_late_ns = (woke - wake).ns();
       if (!output_ring->try_push(w)) bump(counters.output_ring_drops);  // policy: drop newest, count
       publish_snapshot(w, cycles);
       ++counter;
@@ -346,20 +348,24 @@ RunResult Runtime::run() {
     }
   }
 
-  // The timeline: simulator time 0 on an output instant shortly after now, so truth rows land on
-  // the t_j grid and the first cycle sees the first sample.
+  // The timeline: the first output instant shortly after now; simulator time 0 half a sample
+  // period after the instant before it (sim_edge_phase), so truth rows land on the t_j grid, no
+  // edge falls on a t_j, and the first output is the first t_j after the first sample (as in
+  // replay).
   const Timestamp now = monotonic_now() + Duration::from_ms(300);
   const std::int64_t p = m.period.ns();
-  m.first_j = (now.ns() + p - 1) / p;
-  const Timestamp t0 = Timestamp::from_ns(m.first_j * p);
+  const Duration phase = m.cfg.output.phase;
+  m.first_j = ((now - phase).ns() + p - 1) / p;
+  const Timestamp t_first = Timestamp::from_ns(m.first_j * p) + phase;
+  const Timestamp t0 = t_first - m.period + sim_edge_phase(m.cfg);
   shift_sim_world(*m.world, t0);
-  m.last_tj = t0 + m.cfg.run.duration;
+  m.last_tj = t_first + m.cfg.run.duration;
   m.trigger = std::make_unique<TimerTrigger>(t0, m.estimator_cfg.gyro.nominal_rate_hz, m.stop);
   m.gyro_src = std::make_unique<SimGyroSource>(*m.world);
   m.tracker_src = std::make_unique<SimTrackerSource>(*m.world);
   if (m.cfg.io.output == OutputSinkKind::kStdout) m.sink = std::make_unique<FrameRingSink>(*m.frame_ring, m.counters.frame_ring_drops);
   else m.sink = std::make_unique<NullSink>();
-  hk.set_world(m.world.get(), t0);
+  hk.set_world(m.world.get(), t_first);
   m.go.store(true, std::memory_order_release);
   m.go.notify_all();
 
@@ -390,7 +396,7 @@ RunResult Runtime::run() {
   close(sig_fd);
   result.counters = m.counters.load();
   result.estimator = m.snapshot.load();
-  result.run_s = (monotonic_now() - t0).to_seconds();
+  result.run_s = (monotonic_now() - t_first).to_seconds();
   hk.finish(result);
   std::fflush(stdout);
   return result;

@@ -16,9 +16,17 @@ std::unique_ptr<SimWorld> make_sim_world(const OrientdConfig& cfg, Duration run)
   spec.outlier_probability = cfg.sim.outlier_probability;
   spec.duration_s = run.to_seconds() + 2.0;  // covers the last cycle's inputs and a late stop
   spec.base_config = cfg.estimator;
+  // Sim time 0 sits half a sample period after an output instant (sim_edge_phase), so truth
+  // rows on the output grid are at k·period − half a sample period of sim time.
+  const std::int64_t period_ns = Duration::from_seconds(1.0 / cfg.output.rate_hz).ns();
+  spec.truth_offset_s = static_cast<double>(period_ns - sim_edge_phase(cfg).ns()) * 1e-9;
   auto w = std::make_unique<SimWorld>();
   w->data = sim::generate(spec);
   return w;
+}
+
+Duration sim_edge_phase(const OrientdConfig& cfg) {
+  return Duration::from_ns(std::llround(0.5e9 / cfg.estimator.gyro.nominal_rate_hz));
 }
 
 void shift_sim_world(SimWorld& w, Timestamp t0) {

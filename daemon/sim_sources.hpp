@@ -20,6 +20,10 @@ struct SimWorld {
 
 // Generates the scenario for `run` (plus a margin) from cfg.sim, starting from cfg.estimator.
 std::unique_ptr<SimWorld> make_sim_world(const OrientdConfig& cfg, Duration run);
+// Where the simulated edges sit relative to the output grid: half a sample period after each
+// t_j. Real data-ready edges have an arbitrary phase; edges exactly on t_j would be the worst
+// case, an interrupt and a wake-up on the very instant the output thread sends.
+Duration sim_edge_phase(const OrientdConfig& cfg);
 // Moves every sample and truth row to start at t0 on the monotonic timeline.
 void shift_sim_world(SimWorld& w, Timestamp t0);
 

@@ -55,6 +55,7 @@ struct OutputWire {
   std::uint8_t counter = 0;
   std::int64_t sent_ns = 0;     // measured just after the sink accepted the frames
   std::int64_t compute_ns = 0;  // feeding plus prediction for this cycle
+  std::int64_t wake_late_ns = 0;  // output thread wake-up − (t_j − compute_lead)
 };
 inline OutputWire to_wire(const EstimatorOutput& o) {
   OutputWire w;

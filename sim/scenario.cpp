@@ -161,8 +161,9 @@ ScenarioData generate(const ScenarioSpec& s) {
   for (const auto& st : s.gyro_steps) phase("gyrostep", st.t_s + 30.0, s.duration_s + 1.0);
 
   // Truth at the 10 Hz output instants.
-  for (int j = 0; j * 0.1 <= s.duration_s + 1e-9; ++j) {
-    const Timestamp t = Timestamp::from_ns(static_cast<std::int64_t>(j) * 100000000);
+  const auto offset_ns = static_cast<std::int64_t>(std::llround(s.truth_offset_s * 1e9));
+  for (int j = 0; j * 0.1 + s.truth_offset_s <= s.duration_s + 1e-9; ++j) {
+    const Timestamp t = Timestamp::from_ns(static_cast<std::int64_t>(j) * 100000000 + offset_ns);
     out.truth.push_back({t, truth.q_at(t.to_seconds()), truth.omega_at(t.to_seconds())});
   }
   return out;

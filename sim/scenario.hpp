@@ -49,6 +49,9 @@ struct ScenarioSpec {
   double lambda_ground_error_arcsec = 2.0;  // ground Λ vs true mounting
   GyroNoiseParams noise = default_gyro_noise();
   bool jitter = true;
+  // Truth rows at j·0.1 s + truth_offset_s (0 ≤ offset < 0.1): the live daemon puts the rate-sensor
+  // edges half a sample period off its output grid and needs the truth on that grid.
+  double truth_offset_s = 0.0;
   // The estimator config the scenario starts from; the simulator then sets what it simulates
   // (ground Λ of its mounting, tracker accuracies) and keeps the rest (ground k, b, axes, filters).
   EstimatorConfig base_config{};

@@ -11,14 +11,27 @@ endfunction()
 # One executable per test file; the test is named after the file.
 foreach(src pipeline/quat_test pipeline/rate_filters_test pipeline/pair_fusion_test pipeline/predictor_test
             pipeline/calibration_test pipeline/gyro_history_test pipeline/estimator_input_test pipeline/spsc_ring_test sim/gyro_noise_test
+            io/output_codec_test daemon/histogram_test
             io/csv_test config/config_test replay/accuracy_test replay/golden_test)
   get_filename_component(name ${src} NAME)
   orientd_test(${name} ${src}.cpp)
 endforeach()
 set_tests_properties(accuracy_test PROPERTIES LABELS accuracy TIMEOUT 1200)
 
+# Real-time threads allocate nothing after start-up (62 s live run). The sanitizers interpose the
+# allocator themselves, so this test exists only in plain builds.
+if(NOT ORIENTD_SANITIZE)
+  orientd_test(rt_alloc_test daemon/rt_alloc_test.cpp)
+  set_tests_properties(rt_alloc_test PROPERTIES TIMEOUT 300)
+endif()
+
 # End-to-end through the installed command-line tools: sim → replay twice → byte-identical.
 add_test(NAME replay_determinism_cli
   COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:orientd-sim> -DORIENTD=$<TARGET_FILE:orientd>
           -DEVAL=$<TARGET_FILE:orientd-eval> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/determinism
           -P ${CMAKE_CURRENT_SOURCE_DIR}/replay/determinism.cmake)
+
+# The live daemon through its command line: frames, record → replay byte for byte, SIGTERM.
+add_test(NAME live_cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon/live_cli_test.sh $<TARGET_FILE:orientd>
+         ${CMAKE_CURRENT_BINARY_DIR}/live_cli)
+set_tests_properties(live_cli_test PROPERTIES TIMEOUT 300)
