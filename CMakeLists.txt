@@ -39,6 +39,27 @@ add_subdirectory(io)
 add_subdirectory(sim)
 add_subdirectory(daemon)
 
+# The service: unit, system user, docs (paths relative to CMAKE_INSTALL_PREFIX, /usr for the .deb).
+install(FILES systemd/orientd.service DESTINATION lib/systemd/system)
+install(FILES systemd/orientd.sysusers DESTINATION lib/sysusers.d RENAME orientd.conf)
+install(FILES README.md docs/runtime.md docs/config.md docs/can-interface.md docs/orientd.dbc
+        DESTINATION share/doc/orientd)
+
+# `cpack -G DEB` in a build configured with -DCMAKE_INSTALL_PREFIX=/usr: scripts/build-deb.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME orientd)
+set(CPACK_PACKAGE_VENDOR "orientd developers")
+set(CPACK_PACKAGE_CONTACT "orientd developers <orientd@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "star-tracker + MEMS rate-sensor attitude daemon (real time, CAN output)")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION misc)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
+    ${PROJECT_SOURCE_DIR}/systemd/deb/conffiles ${PROJECT_SOURCE_DIR}/systemd/deb/postinst
+    ${PROJECT_SOURCE_DIR}/systemd/deb/prerm ${PROJECT_SOURCE_DIR}/systemd/deb/postrm)
+set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
+include(CPack)
+
 if(BUILD_TESTING)
   add_subdirectory(tests)
   add_subdirectory(bench)

@@ -271,9 +271,10 @@ int main(int argc, char** argv) {
           "tracker 2 dead the attitude about tracker 1's boresight (Z) rests on one tracker's 20″ axis.\n";
   }
 
-  const std::string bench_md = docs + "/results-speed.md";
-  std::ifstream speed(bench_md);
-  if (speed) md << "\n" << speed.rdbuf();
+  for (const char* part : {"/results-speed.md", "/results-runtime.md"}) {
+    std::ifstream in(docs + part);
+    if (in) md << "\n" << in.rdbuf();
+  }
 
   std::ofstream(docs + "/results.md") << md.str();
   std::printf("wrote %s/results.md in %.0f s\n", docs.c_str(),

@@ -6,4 +6,4 @@ configure_file(embedded_default.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_defa
 add_library(orientd_config STATIC schema.cpp load.cpp write.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_default.cpp)
 target_include_directories(orientd_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(orientd_config PUBLIC orientd_pipeline PRIVATE PkgConfig::TOMLPP orientd_warnings)
-install(FILES default.toml replay-example.toml DESTINATION /etc/orientd)
+install(FILES orientd.toml default.toml replay-example.toml DESTINATION /etc/orientd)

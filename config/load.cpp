@@ -50,6 +50,7 @@ std::string allowed(const KeySpec& s) {
     case Kind::kUnitVec3: return "an array of 3 numbers forming a unit vector";
     case Kind::kQuat: return "an array [q0, q1, q2, q3] of unit norm";
     case Kind::kEnum: return "one of: " + std::string(s.choices);
+    case Kind::kPath: return "an absolute path (printable characters, at most 1024)";
   }
   return {};
 }
@@ -137,6 +138,16 @@ class Loader {
         if (s.kind == Kind::kDouble) *static_cast<double*>(f) = v * s.scale;
         else *static_cast<Duration*>(f) = Duration::from_seconds(v);
         return;
+      case Kind::kPath: {
+        const auto str = n.as_string();
+        if (!str) return bad(n, s, key, type_name(n));
+        const std::string& val = str->get();
+        bool printable = !val.empty() && val.size() <= 1024 && val[0] == '/';
+        for (const char ch : val) printable = printable && static_cast<unsigned char>(ch) >= 0x20 && ch != 0x7f;
+        if (!printable) return bad(n, s, key, "'" + val.substr(0, 64) + "'");
+        *static_cast<std::string*>(f) = val;
+        return;
+      }
       case Kind::kEnum: {
         const auto str = n.as_string();
         if (!str) return bad(n, s, key, type_name(n));

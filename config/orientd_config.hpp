@@ -83,6 +83,19 @@ struct SimConfig {
   double outlier_probability = 0.0;
 };
 
+// Persistent calibration (daemon/state_file.hpp).
+struct PersistConfig {
+  bool enabled = false;                                   // the shipped hardware config turns it on
+  std::string path = "/var/lib/orientd/calibration.state";  // in systemd's StateDirectory
+  Duration interval = Duration::from_s(60);               // save this often, and at shutdown
+};
+
+// `orientd status` answers here (daemon/status_socket.hpp).
+struct StatusConfig {
+  bool enabled = true;
+  std::string socket = "/run/orientd/status.sock";  // systemd's RuntimeDirectory
+};
+
 struct OrientdConfig {
   EstimatorConfig estimator{};
   OutputConfig output{};
@@ -91,6 +104,8 @@ struct OrientdConfig {
   IoConfig io{};
   CanConfig can{};
   SimConfig sim{};
+  PersistConfig persist{};
+  StatusConfig status{};
 };
 
 const char* to_string(SimMotion m);

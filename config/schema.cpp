@@ -182,6 +182,15 @@ const std::vector<KeySpec>& key_specs() {
       {"can.fd", Kind::kBool, "-", 0, 1, 1, "CAN FD: the output set as one 48-byte frame instead of six classic frames",
        FIELD(can.fd)},
 
+      {"persist.enabled", Kind::kBool, "-", 0, 1, 1, "save calibrated k, b and Lambda, and restore them at start-up",
+       FIELD(persist.enabled)},
+      {"persist.path", Kind::kPath, "-", 0, 0, 1, "the state file (written atomically)", FIELD(persist.path)},
+      {"persist.interval_s", Kind::kDuration, "s", 1.0, 86400.0, 1, "save interval (also saved at shutdown)",
+       FIELD(persist.interval)},
+
+      {"status.enabled", Kind::kBool, "-", 0, 1, 1, "answer `orientd status` on a Unix socket", FIELD(status.enabled)},
+      {"status.socket", Kind::kPath, "-", 0, 0, 1, "the status socket", FIELD(status.socket)},
+
       {"sim.motion", Kind::kEnum, "-", 0, 0, 1, "simulated motion", FIELD(sim.motion), "hold|orbital|constant|accel|slew|slew2",
        set_enum<SimMotion>, get_enum<SimMotion>},
       {"sim.seed", Kind::kInt, "-", 0, 2147483647, 1, "simulator seed", FIELD(sim.seed)},

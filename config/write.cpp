@@ -26,6 +26,14 @@ std::string value_text(const KeySpec& s, OrientdConfig& c) {
     case Kind::kInt: return std::to_string(*static_cast<int*>(f));
     case Kind::kDouble: return num(*static_cast<double*>(f) / s.scale);
     case Kind::kDuration: return num(static_cast<Duration*>(f)->to_seconds());
+    case Kind::kPath: {
+      std::string q = "\"";
+      for (const char ch : *static_cast<std::string*>(f)) {
+        if (ch == '"' || ch == '\\') q += '\\';
+        q += ch;
+      }
+      return q + "\"";
+    }
     case Kind::kEnum: {
       std::string_view choices = s.choices;
       for (int i = s.get_choice(f); i > 0; --i) choices = choices.substr(choices.find('|') + 1);
@@ -51,6 +59,7 @@ const char* kind_name(Kind k) {
     case Kind::kDouble: return "float";
     case Kind::kDuration: return "float (s)";
     case Kind::kEnum: return "string";
+    case Kind::kPath: return "string (path)";
     case Kind::kVec3: return "array of 3 floats";
     case Kind::kUnitVec3: return "unit vector (3 floats)";
     case Kind::kQuat: return "quaternion (4 floats)";
@@ -99,6 +108,7 @@ std::vector<KeyDoc> config_keys() {
     d.default_value = value_text(s, defaults);
     if (s.kind == Kind::kEnum) d.range = std::string(s.choices);
     else if (s.kind == Kind::kBool) d.range = "true, false";
+    else if (s.kind == Kind::kPath) d.range = "absolute path";
     else if (s.kind == Kind::kQuat || s.kind == Kind::kUnitVec3) d.range = "unit norm";
     else d.range = "[" + num(s.min) + ", " + num(s.max) + "]";
     d.help = s.help;

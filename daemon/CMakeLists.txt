@@ -1,13 +1,14 @@
 # The daemon: command line, live runtime (threads, rings, sources, housekeeping), replay and
 # latency commands. Links the simulator for the built-in simulated sensors.
 find_package(Threads REQUIRED)
+pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 add_library(orientd_daemon STATIC
   replay_command.cpp counters_text.cpp
   rt_setup.cpp histogram.cpp sim_sources.cpp housekeeping.cpp runtime.cpp
-  run_command.cpp latency_command.cpp)
+  run_command.cpp latency_command.cpp state_file.cpp sd_notify.cpp status_socket.cpp)
 target_include_directories(orientd_daemon PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(orientd_daemon PUBLIC orientd_pipeline orientd_io orientd_config orientd_sim Threads::Threads
-  PRIVATE orientd_warnings)
+  PRIVATE PkgConfig::LIBSYSTEMD orientd_warnings)
 
 add_executable(orientd main.cpp)
 target_link_libraries(orientd PRIVATE orientd_daemon CLI11::CLI11 orientd_warnings)

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "config/orientd_config.hpp"
+#include "daemon/state_file.hpp"
 #include "daemon/clock.hpp"
 #include "io/csv.hpp"
 
@@ -22,6 +23,7 @@ Housekeeping::~Housekeeping() {
 }
 
 std::string Housekeeping::open_files(const EstimatorConfig& estimator_cfg) {
+  ground_ = ground_fingerprint(estimator_cfg);
   if (!opt_.output_csv.empty()) {
     output_csv_ = std::fopen(opt_.output_csv.c_str(), "w");
     if (!output_csv_) return "cannot write " + opt_.output_csv;
@@ -57,6 +59,7 @@ void Housekeeping::set_world(const SimWorld* world, Timestamp t0) {
   world_ = world;
   t0_ = t0;
   next_status_ = t0 + opt_.config.run.status_interval;
+  next_persist_ = t0 + opt_.config.persist.interval;
   if (!world_ || opt_.record_dir.empty()) return;
   if (std::FILE* f = std::fopen((opt_.record_dir + "/truth.csv").c_str(), "w")) {
     io::write_truth_header(f);
@@ -68,7 +71,7 @@ void Housekeeping::set_world(const SimWorld* world, Timestamp t0) {
 }
 
 void Housekeeping::on_output(const OutputWire& w) {
-  ++outputs_seen_;
+  if (++outputs_seen_ == 1) systemd_.ready();  // every thread runs and the first output is out
   last_ = w;
   sent_by_counter_[w.counter] = w.sent_ns;
   const EstimatorOutput o = from_wire(w);
@@ -97,7 +100,9 @@ void Housekeeping::on_output(const OutputWire& w) {
 }
 
 void Housekeeping::check_health(Timestamp now) {
-  if (!healthy(now)) ++unhealthy_checks_;
+  const bool ok = healthy(now);
+  if (!ok) ++unhealthy_checks_;
+  systemd_.watchdog(now, ok);  // WATCHDOG=1 only while every real-time thread checks in
 }
 
 void Housekeeping::drain() {
@@ -157,12 +162,121 @@ std::string Housekeeping::status_line(Timestamp now, bool final_line) const {
 void Housekeeping::maybe_status(Timestamp now) {
   if (now < next_status_) return;
   while (next_status_ <= now) next_status_ += opt_.config.run.status_interval;
-  if (opt_.print_status) std::printf("%s\n", status_line(now, false).c_str());
+  const std::string line = status_line(now, false);
+  if (opt_.print_status) std::printf("%s\n", line.c_str());
+  systemd_.status(line.substr(line.find("orientd") + 8));
   std::fflush(stdout);
   interval_ = {};
 }
 
+std::string Housekeeping::render_status(bool json, Timestamp now) const {
+  const EstimatorSnapshot snap = snapshot_.load();
+  const RuntimeCounterValues c = counters_.load();
+  const auto& cal = snap.calibration;
+  const OutputWire& o = snap.last;
+  const bool ok = healthy(now);
+  const LatencySummary send = hist_.send_minus_tj.summary(), wake = hist_.trigger_wake.summary(),
+                       out_wake = hist_.output_wake.summary();
+  std::string s;
+  char b[512];
+  auto lat = [&](const char* name, const LatencySummary& l) {
+    if (json)
+      std::snprintf(b, sizeof b, "\"%s\": {\"count\": %llu, \"median_us\": %.1f, \"p99_us\": %.1f, \"p99_9_us\": %.1f, \"max_us\": %.1f}",
+                    name, static_cast<unsigned long long>(l.count), l.median_us, l.p99_us, l.p999_us, l.max_us);
+    else
+      std::snprintf(b, sizeof b, "  %-14s median %.1f  p99 %.1f  p99.9 %.1f  max %.1f us (%llu)\n", name, l.median_us, l.p99_us,
+                    l.p999_us, l.max_us, static_cast<unsigned long long>(l.count));
+    return std::string(b);
+  };
+  const char* src = to_string(static_cast<OutputSource>(o.source));
+  const bool t1 = o.flags & kFlagTracker1Valid, t2 = o.flags & kFlagTracker2Valid;
+  if (json) {
+    std::snprintf(b, sizeof b,
+                  "{\"healthy\": %s, \"uptime_s\": %.1f, \"cycles\": %llu, \"source\": \"%s\", \"window\": %d, "
+                  "\"epoch_age_s\": %.1f, \"flags\": %u, \"tracker1_in_epoch\": %s, \"tracker2_in_epoch\": %s,\n",
+                  ok ? "true" : "false", (now - t0_).to_seconds(), static_cast<unsigned long long>(snap.cycles), src, o.window,
+                  static_cast<double>(o.epoch_age_ns) * 1e-9, o.flags, t1 ? "true" : "false", t2 ? "true" : "false");
+    s += b;
+    s += " \"calibration\": {";
+    for (int i = 0; i < 3; ++i) {
+      std::snprintf(b, sizeof b, "%s\"sensor%d\": {\"scale_per_rad_s\": %.9g, \"offset\": %.9g, \"offset_updates\": %u, \"scale_updates\": %u}",
+                    i ? ", " : "", i + 1, cal.params.scale_per_rad_s[i], cal.params.offset[i], cal.offset_updates[i],
+                    cal.scale_updates[i]);
+      s += b;
+    }
+    std::snprintf(b, sizeof b, "},\n \"lambda\": [%.12f, %.12f, %.12f, %.12f],\n \"runtime_counters\": {", snap.lambda[0],
+                  snap.lambda[1], snap.lambda[2], snap.lambda[3]);
+    s += b;
+    bool first = true;
+#define ORIENTD_STATUS_JSON(name) \
+  s += (first ? "\"" : ", \"") + std::string(#name) + "\": " + std::to_string(c.name), first = false;
+    ORIENTD_RUNTIME_COUNTERS(ORIENTD_STATUS_JSON)
+#undef ORIENTD_STATUS_JSON
+    s += "},\n \"estimator_counters\": {";
+    first = true;
+#define ORIENTD_STATUS_JSON_E(name) \
+  s += (first ? "\"" : ", \"") + std::string(#name) + "\": " + std::to_string(snap.counters.name), first = false;
+    ORIENTD_ESTIMATOR_COUNTERS(ORIENTD_STATUS_JSON_E)
+#undef ORIENTD_STATUS_JSON_E
+    s += "},\n \"latency\": {" + lat("send_minus_tj", send) + ", " + lat("trigger_wake", wake) + ", " +
+         lat("output_wake", out_wake) + "}}\n";
+    return s;
+  }
+  std::snprintf(b, sizeof b,
+                "orientd: %s, up %.1f s, %llu output cycles\n  output     source %s, window M=%d, newest tracker epoch %.1f s old, "
+                "trackers in it: %s%s\n",
+                ok ? "healthy" : "UNHEALTHY", (now - t0_).to_seconds(), static_cast<unsigned long long>(snap.cycles), src,
+                o.window, static_cast<double>(o.epoch_age_ns) * 1e-9, t1 ? "1 " : "", t2 ? "2" : (t1 ? "" : "none"));
+  s += b;
+  for (int i = 0; i < 3; ++i) {
+    std::snprintf(b, sizeof b, "  sensor %d   k %.6f unit/(deg/s), b %.4f unit (%u offset, %u scale updates)\n", i + 1,
+                  cal.params.scale_per_rad_s[i] * kRadPerDeg, cal.params.offset[i], cal.offset_updates[i], cal.scale_updates[i]);
+    s += b;
+  }
+  std::snprintf(b, sizeof b, "  lambda     [%.9f, %.9f, %.9f, %.9f]\n  latency\n", snap.lambda[0], snap.lambda[1], snap.lambda[2],
+                snap.lambda[3]);
+  s += b;
+  s += lat("send - t_j", send) + lat("trigger wake", wake) + lat("output wake", out_wake);
+  s += "  runtime counters\n";
+#define ORIENTD_STATUS_TEXT(name) \
+  std::snprintf(b, sizeof b, "    %-24s %llu\n", #name, static_cast<unsigned long long>(c.name)), s += b;
+  ORIENTD_RUNTIME_COUNTERS(ORIENTD_STATUS_TEXT)
+#undef ORIENTD_STATUS_TEXT
+  s += "  estimator counters\n";
+#define ORIENTD_STATUS_TEXT_E(name) \
+  std::snprintf(b, sizeof b, "    %-24s %llu\n", #name, static_cast<unsigned long long>(snap.counters.name)), s += b;
+  ORIENTD_ESTIMATOR_COUNTERS(ORIENTD_STATUS_TEXT_E)
+#undef ORIENTD_STATUS_TEXT_E
+  return s;
+}
+
+void Housekeeping::persist_now() {
+  const EstimatorSnapshot snap = snapshot_.load();
+  if (snap.cycles == 0) return;  // nothing computed yet: keep the file as it is
+  PersistentState st;
+  st.calibration = snap.calibration;
+  st.lambda = quat_wxyz(snap.lambda[0], snap.lambda[1], snap.lambda[2], snap.lambda[3]);
+  std::string err;
+  if (save_state_atomic(opt_.config.persist.path, st, ground_, err)) {
+    ++persist_saves_;
+  } else if (persist_failures_++ < 5) {
+    std::fprintf(stderr, "orientd: warning: calibration not saved: %s\n", err.c_str());
+  }
+}
+
+void Housekeeping::maybe_persist(Timestamp now) {
+  if (!opt_.config.persist.enabled || now < next_persist_) return;
+  while (next_persist_ <= now) next_persist_ += opt_.config.persist.interval;
+  persist_now();
+}
+
 void Housekeeping::finish(RunResult& r) {
+  systemd_.stopping();
+  if (opt_.config.persist.enabled) {
+    persist_now();
+    std::printf("# calibration saved %llu times to %s (%llu failures)\n", static_cast<unsigned long long>(persist_saves_),
+                opt_.config.persist.path.c_str(), static_cast<unsigned long long>(persist_failures_));
+  }
   if (total_.n > 0) {
     r.att_rms_arcsec = (total_.att_sq / static_cast<double>(total_.n)).cwiseSqrt();
     r.rate_rms_arcsec_s = std::sqrt(total_.rate_sq / static_cast<double>(total_.n));

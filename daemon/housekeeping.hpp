@@ -9,6 +9,7 @@
 
 #include "daemon/rings.hpp"
 #include "daemon/runtime.hpp"
+#include "daemon/sd_notify.hpp"
 #include "daemon/sim_sources.hpp"
 
 namespace orientd {
@@ -29,6 +30,10 @@ class Housekeeping {
   void set_world(const SimWorld* world, Timestamp t0);
   void drain();
   void maybe_status(Timestamp now);
+  // The answer to `orientd status` (human text, or JSON).
+  std::string render_status(bool json, Timestamp now) const;
+  // Saves the calibration at persist.interval_s (persist.enabled); finish() saves once more.
+  void maybe_persist(Timestamp now);
   // Every real-time thread's heartbeat is younger than run.heartbeat_timeout_s.
   bool healthy(Timestamp now) const;
   // Called while the run is in progress: remembers any unhealthy moment.
@@ -43,6 +48,7 @@ class Housekeeping {
     std::uint64_t n = 0;
   };
   void on_output(const OutputWire& w);
+  void persist_now();
   std::string status_line(Timestamp now, bool final_line) const;
 
   const RuntimeOptions& opt_;
@@ -71,6 +77,10 @@ class Housekeeping {
   bool write_error_ = false;
   std::uint64_t unhealthy_checks_ = 0;
   int late_reports_ = 0;
+  std::uint32_t ground_ = 0;
+  Timestamp next_persist_;
+  std::uint64_t persist_saves_ = 0, persist_failures_ = 0;
+  SystemdNotifier systemd_;
 };
 
 }  // namespace orientd

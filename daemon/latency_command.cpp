@@ -186,7 +186,9 @@ int run_latency_command(LatencyOptions o) {
 #define ORIENTD_RC_JSON(name) j << (first ? "" : ", ") << "\"" #name "\": " << r.counters.name, first = false;
   ORIENTD_RUNTIME_COUNTERS(ORIENTD_RC_JSON)
 #undef ORIENTD_RC_JSON
-  j << "},\n  \"truth_rms\": {\"outputs\": " << r.truth_compared << ", \"attitude_arcsec\": [" << r.att_rms_arcsec.x() << ", "
+  j << "},\n  \"worst_cycle_us\": {\"acquisition\": " << r.worst_cycle_us_acquisition << ", \"trackers\": "
+    << r.worst_cycle_us_trackers << ", \"output\": " << r.worst_cycle_us_output << "}";
+  j << ",\n  \"truth_rms\": {\"outputs\": " << r.truth_compared << ", \"attitude_arcsec\": [" << r.att_rms_arcsec.x() << ", "
     << r.att_rms_arcsec.y() << ", " << r.att_rms_arcsec.z() << "], \"rate_arcsec_s\": " << r.rate_rms_arcsec_s << "}\n}\n";
   j.close();
   write_plot(o.plot_png, hs, have_cyc ? &cyc_bins : nullptr);

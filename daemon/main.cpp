@@ -10,6 +10,8 @@
 #include "daemon/latency_command.hpp"
 #include "daemon/replay_command.hpp"
 #include "daemon/run_command.hpp"
+#include "daemon/status_socket.hpp"
+#include <unistd.h>
 
 using namespace orientd;
 
@@ -35,6 +37,13 @@ int main(int argc, char** argv) {
   lat->add_option("--report", lo.report_json, "JSON report to write")->capture_default_str();
   lat->add_option("--plot", lo.plot_png, "histogram PNG to write")->capture_default_str();
   lat->add_flag("--cyclictest", lo.cyclictest, "run cyclictest beside it (same CPU and priority as acquisition)");
+
+  auto* st = app.add_subcommand("status", "ask the running daemon for its status");
+  std::string status_socket, status_config;
+  bool status_json = false;
+  st->add_option("--socket", status_socket, "the daemon's status socket (default: status.socket of the config)");
+  st->add_option("--config", status_config, "config whose status.socket to use (default: /etc/orientd/orientd.toml if present, else the built-in default)");
+  st->add_flag("--json", status_json, "JSON instead of text");
 
   auto* replay = app.add_subcommand("replay", "run the estimator over recorded inputs on a virtual clock");
   ReplayOptions ro;
@@ -65,6 +74,15 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (*run) return run_run_command(rn);
+  if (*st) {
+    if (status_socket.empty()) {
+      if (status_config.empty() && access("/etc/orientd/orientd.toml", R_OK) == 0) status_config = "/etc/orientd/orientd.toml";
+      OrientdConfig c;
+      if (!load_run_config(status_config, -1, c)) return 1;
+      status_socket = c.status.socket;
+    }
+    return run_status_command(status_socket, status_json);
+  }
   if (*lat) return run_latency_command(lo);
   if (*replay) return run_replay_command(ro);
   if (*check) {

@@ -31,6 +31,7 @@ bool load_run_config(const std::string& path, double duration_s, OrientdConfig& 
 int run_run_command(const RunOptions& o) {
   RuntimeOptions ro;
   if (!load_run_config(o.config_path, o.duration_s, ro.config)) return 1;
+  ro.config_path = o.config_path;
   ro.require_rt = o.require_rt;
   ro.record_dir = o.record_dir;
   ro.output_csv = o.output_csv;
@@ -43,6 +44,8 @@ int run_run_command(const RunOptions& o) {
 #define ORIENTD_RC_PRINT(name) std::printf("#   %-26s %llu\n", #name, static_cast<unsigned long long>(r.counters.name));
   ORIENTD_RUNTIME_COUNTERS(ORIENTD_RC_PRINT)
 #undef ORIENTD_RC_PRINT
+  std::printf("#   worst cycle (us)           acquisition %.1f, trackers %.1f, output %.1f (output includes its spin)\n",
+              r.worst_cycle_us_acquisition, r.worst_cycle_us_trackers, r.worst_cycle_us_output);
   if (!o.quiet) {
     const std::string est = format_counters(r.estimator.counters);
     std::size_t b = 0;

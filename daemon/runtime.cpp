@@ -12,12 +12,15 @@
 #include <cstdio>
 #include <cstring>
 #include <latch>
+#include <sstream>
 #include <thread>
 
 #include "daemon/clock.hpp"
 #include "daemon/housekeeping.hpp"
 #include "daemon/rt_setup.hpp"
 #include "daemon/sim_sources.hpp"
+#include "daemon/state_file.hpp"
+#include "daemon/status_socket.hpp"
 #include "pipeline/estimator.hpp"
 #include "daemon/rings.hpp"
 
@@ -48,6 +51,56 @@ class NullSink final : public OutputSink {
 };
 
 const char* signal_name(int sig) { return sig == SIGTERM ? "SIGTERM" : sig == SIGINT ? "SIGINT" : "signal"; }
+
+// Keys SIGHUP may change while running: read only by housekeeping. Everything else is fixed at
+// start-up (threads, rings, sources, estimator) and needs a restart.
+bool reloadable(const std::string& key) {
+  return key == "run.status_interval_s" || key == "run.heartbeat_timeout_s" || key == "persist.interval_s";
+}
+
+// SIGHUP: re-reads the config file; applies the reloadable keys that changed, refuses the rest.
+void reload_config(const std::string& path, OrientdConfig& live) {
+  const ConfigResult r = path.empty() ? load_config_text(embedded_default_config(), "<built-in default.toml>")
+                                      : load_config_file(path);
+  if (!r.ok()) {
+    std::fprintf(stderr, "orientd: SIGHUP: %s not reloaded (%zu error(s)); first: %s\n", path.c_str(), r.errors.size(),
+                 r.errors.front().format().c_str());
+    return;
+  }
+  // Compare key by key through the TOML writer (one line per key, "key = value  # unit").
+  auto lines = [](const OrientdConfig& c) {
+    std::vector<std::pair<std::string, std::string>> out;
+    std::string section, text = to_toml(c), line;
+    std::istringstream in(text);
+    while (std::getline(in, line)) {
+      if (line.size() > 2 && line.front() == '[') section = line.substr(1, line.size() - 2);
+      const auto eq = line.find(" = ");
+      if (eq == std::string::npos) continue;
+      std::string value = line.substr(eq + 3);
+      if (const auto hash = value.rfind("  # "); hash != std::string::npos) value.resize(hash);  // the unit comment
+      out.emplace_back(section + "." + line.substr(0, eq), value);
+    }
+    return out;
+  };
+  const auto old_l = lines(live), new_l = lines(r.config);
+  int applied = 0, refused = 0;
+  for (std::size_t i = 0; i < old_l.size() && i < new_l.size(); ++i) {
+    if (old_l[i].second == new_l[i].second) continue;
+    const std::string& key = old_l[i].first;
+    if (reloadable(key)) {
+      ++applied;
+      std::fprintf(stderr, "orientd: SIGHUP: %s = %s applied\n", key.c_str(), new_l[i].second.c_str());
+    } else {
+      ++refused;
+      std::fprintf(stderr, "orientd: SIGHUP: %s changed but is fixed at start-up: refused (restart to apply)\n", key.c_str());
+    }
+  }
+  live.run.status_interval = r.config.run.status_interval;
+  live.run.heartbeat_timeout = r.config.run.heartbeat_timeout;
+  live.persist.interval = r.config.persist.interval;
+  std::fprintf(stderr, "orientd: SIGHUP: reloaded %s: %d applied, %d refused\n", path.empty() ? "the built-in default" : path.c_str(),
+               applied, refused);
+}
 
 }  // namespace
 
@@ -291,6 +344,7 @@ RunResult Runtime::run() {
   sigemptyset(&sigs);
   sigaddset(&sigs, SIGTERM);
   sigaddset(&sigs, SIGINT);
+  sigaddset(&sigs, SIGHUP);
   if (pthread_sigmask(SIG_BLOCK, &sigs, nullptr) != 0) return fail("cannot block SIGTERM/SIGINT");
   const int sig_fd = signalfd(-1, &sigs, SFD_CLOEXEC | SFD_NONBLOCK);
   if (sig_fd < 0) return fail(std::string("signalfd: ") + std::strerror(errno));
@@ -302,6 +356,31 @@ RunResult Runtime::run() {
   m.estimator_cfg = m.world->data.config;  // the file's estimator config with the simulator's ground Λ and tracker accuracies
   m.est = make_estimator(m.estimator_cfg);
   if (!m.est) return close(sig_fd), fail("unknown estimator kind");
+  if (m.cfg.persist.enabled) {
+    // A saved calibration for these ground values replaces them; anything wrong with the file is
+    // one warning and the ground values, never a failed start.
+    PersistentState st;
+    std::string why;
+    switch (load_state(m.cfg.persist.path, m.estimator_cfg, st, why)) {
+      case StateLoad::kLoaded:
+        if (m.est->import_calibration(st.calibration) && m.est->set_lambda(st.lambda)) {
+          std::fprintf(stderr, "orientd: calibration restored from %s (%u/%u/%u offset and %u/%u/%u scale updates)\n",
+                       m.cfg.persist.path.c_str(), st.calibration.offset_updates[0], st.calibration.offset_updates[1],
+                       st.calibration.offset_updates[2], st.calibration.scale_updates[0], st.calibration.scale_updates[1],
+                       st.calibration.scale_updates[2]);
+        } else {
+          m.est = make_estimator(m.estimator_cfg);
+          std::fprintf(stderr, "orientd: warning: the estimator refused the saved calibration; starting from the ground values\n");
+        }
+        break;
+      case StateLoad::kMissing:
+        std::fprintf(stderr, "orientd: no saved calibration at %s: starting from the ground values\n", m.cfg.persist.path.c_str());
+        break;
+      case StateLoad::kRejected:
+        std::fprintf(stderr, "orientd: warning: ignoring %s; starting from the ground values\n", why.c_str());
+        break;
+    }
+  }
   m.codec.base_id = static_cast<std::uint32_t>(m.cfg.can.output_base_id);
   m.codec.fd = m.cfg.can.fd;
   m.recording = !m.opt.record_dir.empty();
@@ -369,15 +448,27 @@ RunResult Runtime::run() {
   m.go.store(true, std::memory_order_release);
   m.go.notify_all();
 
+  StatusServer status_server;
+  if (m.cfg.status.enabled)
+    if (const std::string e = status_server.open(m.cfg.status.socket); !e.empty())
+      std::fprintf(stderr, "orientd: warning: no status socket: %s\n", e.c_str());
+
   // Housekeeping: the calling thread, until the run ends or a signal arrives.
-  pollfd pfd{sig_fd, POLLIN, 0};
+  pollfd pfds[2] = {{sig_fd, POLLIN, 0}, {status_server.fd(), POLLIN, 0}};
+  pollfd& pfd = pfds[0];
   while (true) {
-    poll(&pfd, 1, 20);
+    poll(pfds, status_server.fd() >= 0 ? 2 : 1, 20);
+    if (pfds[1].revents & POLLIN)
+      status_server.serve_one([&](bool json) { return hk.render_status(json, monotonic_now()); });
     if (pfd.revents & POLLIN) {
       signalfd_siginfo si{};
       if (read(sig_fd, &si, sizeof si) == static_cast<ssize_t>(sizeof si)) {
-        result.stop_reason = signal_name(static_cast<int>(si.ssi_signo));
-        break;
+        if (si.ssi_signo == SIGHUP) {
+          reload_config(m.opt.config_path, m.cfg);
+        } else {
+          result.stop_reason = signal_name(static_cast<int>(si.ssi_signo));
+          break;
+        }
       }
     }
     hk.drain();
@@ -389,12 +480,17 @@ RunResult Runtime::run() {
     // Health once the first cycles had time to run (heartbeats start with the loops).
     if (t > m.last_tj - m.cfg.run.duration + m.cfg.run.heartbeat_timeout) hk.check_health(t);
     hk.maybe_status(t);
+    hk.maybe_persist(t);
   }
   m.request_stop();
   join_all();
   hk.drain();
   close(sig_fd);
   result.counters = m.counters.load();
+  auto worst_us = [](const ThreadHealth& h) { return static_cast<double>(h.worst_cycle_ns.load(std::memory_order_relaxed)) * 1e-3; };
+  result.worst_cycle_us_acquisition = worst_us(m.acq_health);
+  result.worst_cycle_us_trackers = worst_us(m.trk_health);
+  result.worst_cycle_us_output = worst_us(m.out_health);
   result.estimator = m.snapshot.load();
   result.run_s = (monotonic_now() - t_first).to_seconds();
   hk.finish(result);

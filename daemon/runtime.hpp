@@ -29,6 +29,7 @@ namespace orientd {
 
 struct RuntimeOptions {
   OrientdConfig config{};
+  std::string config_path;        // re-read on SIGHUP ("" = the built-in default)
   bool require_rt = false;        // missing real-time privileges refuse start-up
   std::string record_dir;         // record inputs, truth, config and output here ("" = no)
   std::string output_csv;         // write the outputs here too ("" = no)
@@ -54,6 +55,8 @@ struct RunResult {
   int exit_code = 0;
   std::string stop_reason;        // "duration", "SIGTERM", "SIGINT", "setup"
   RuntimeCounterValues counters{};
+  // Longest loop body of each real-time thread (wake-up to going back to sleep), µs.
+  double worst_cycle_us_acquisition = 0, worst_cycle_us_trackers = 0, worst_cycle_us_output = 0;
   EstimatorSnapshot estimator{};
   bool healthy = false;
   double run_s = 0;

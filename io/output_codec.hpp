@@ -1,14 +1,17 @@
 // The 10 Hz output set to the flight computer: one estimator output as CAN frames and back.
-// Pure (no socket). Layout (docs/can-interface.md, docs/orientd.dbc): a 42-byte PDU
-//   0..7   time tag, uint64 ns on the daemon's timeline (the scheduled send instant t_j)
-//   8..23  q0..q3 of q_inertial_from_body, int32 each, scale 2^-30 (resolution 0.0002″)
-//   24..35 ω body x, y, z, int32 each, 0.001 ″/s
-//   36     source (0 none, 1 predict, 2 gyro, 3 single)     37  window M
-//   38     status flags (OutputFlag bits 0..7)               39  epoch age, 0.1 s (255 = ≥ 25.5 s)
-//   40..41 CRC-16/CCITT-FALSE over the counter byte and PDU bytes 0..39, big-endian
-// Classic CAN: six 8-byte frames, IDs base+0..base+5; byte 0 of each is the cycle counter shared
-// by the six, bytes 1..7 carry PDU bytes 7i..7i+6. CAN FD: one 48-byte frame at the base ID,
-// byte 0 the counter, bytes 1..42 the PDU, the rest zero. Multi-byte fields are little-endian.
+// Pure (no socket). Layout (docs/can-interface.md, docs/orientd.dbc), Intel (little-endian) bit
+// order, no signal crossing a frame boundary so a DBC describes every field:
+//   classic CAN, six 8-byte frames at IDs base+0 .. base+5, byte 0 of each = the set's counter:
+//     base+0  time tag          u56  µs on the daemon's timeline (the scheduled send instant t_j)
+//     base+1  q0, q1            i28 each, 2^-26 per count (q_inertial_from_body, Hamilton, scalar first)
+//     base+2  q2, q3            i28 each, 2^-26
+//     base+3  ω x, ω y          i28 each, 0.005 ″/s per count (body frame)
+//     base+4  ω z i28 0.005 ″/s; source u4 (0 none, 1 predict, 2 gyro, 3 single); window M u8;
+//             flags u8 (OutputFlag bits 0..7); epoch age u8 (0.1 s, 255 = ≥ 25.5 s)
+//     base+5  CRC-16/CCITT-FALSE u16 over the counter byte and bytes 1..7 of base+0..base+4
+//   CAN FD, one 48-byte frame at the base ID: byte 0 the counter, bytes 1..35 the five 7-byte
+//   blocks above in order, bytes 36..37 the CRC (same coverage), the rest zero.
+// Resolution: 0.006″ for the attitude, 0.005 ″/s for the rate; ±186 °/s range.
 #pragma once
 
 #include <array>
@@ -21,10 +24,9 @@
 
 namespace orientd::io {
 
-inline constexpr std::size_t kOutputPduBytes = 42;
 inline constexpr std::size_t kOutputClassicFrames = 6;
-inline constexpr double kOutputQuatScale = 1073741824.0;  // 2^30 counts per unit
-inline constexpr double kOutputRateLsbArcsecS = 0.001;
+inline constexpr double kOutputQuatLsb = 1.0 / 67108864.0;  // 2^-26
+inline constexpr double kOutputRateLsbArcsecS = 0.005;
 
 struct OutputCodecConfig {
   std::uint32_t base_id = 0x180;

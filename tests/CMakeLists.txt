@@ -11,7 +11,7 @@ endfunction()
 # One executable per test file; the test is named after the file.
 foreach(src pipeline/quat_test pipeline/rate_filters_test pipeline/pair_fusion_test pipeline/predictor_test
             pipeline/calibration_test pipeline/gyro_history_test pipeline/estimator_input_test pipeline/spsc_ring_test sim/gyro_noise_test
-            io/output_codec_test daemon/histogram_test
+            io/output_codec_test io/dbc_decode_test daemon/histogram_test daemon/state_file_test
             io/csv_test config/config_test replay/accuracy_test replay/golden_test)
   get_filename_component(name ${src} NAME)
   orientd_test(${name} ${src}.cpp)
@@ -33,5 +33,5 @@ add_test(NAME replay_determinism_cli
 
 # The live daemon through its command line: frames, record → replay byte for byte, SIGTERM.
 add_test(NAME live_cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon/live_cli_test.sh $<TARGET_FILE:orientd>
-         ${CMAKE_CURRENT_BINARY_DIR}/live_cli)
+         ${CMAKE_CURRENT_BINARY_DIR}/live_cli ${PROJECT_SOURCE_DIR})
 set_tests_properties(live_cli_test PROPERTIES TIMEOUT 300)

@@ -2,18 +2,25 @@
 # The live daemon end to end through its command line, on the built-in simulated sensors:
 #   1. `orientd run` prints six can-utils frame lines per 10 Hz cycle and its status;
 #   2. a recording replays (`orientd replay`) to the live output.csv byte for byte;
-#   3. SIGTERM during full operation: exit 0 within 1 s, with a final status line.
-# Usage: live_cli_test.sh ORIENTD WORKDIR
+#   3. SIGTERM during full operation: exit 0 within 1 s, with a final status line;
+#   4. `orientd status` (text and JSON) over the status socket; SIGHUP applies what may change
+#      and refuses the rest.
+# Usage: live_cli_test.sh ORIENTD WORKDIR SOURCEDIR
 set -euo pipefail
 orientd=$1
 work=$2
+src=$3
 rm -rf "$work"
 mkdir -p "$work"
+# The shipped default with this test's own status socket (tests may run in parallel).
+cfg=$work/default.toml
+sed "s|^socket = .*|socket = \"$work/status.sock\"|" "$src/config/default.toml" > "$cfg"
+"$orientd" check-config "$cfg" > /dev/null
 fail() { echo "FAIL: $*" >&2; exit 1; }
 counter() { awk -v k="$1" '$2 == k {print $3}' "$2"; }
 
 echo "--- 1. frames on stdout"
-"$orientd" run --duration 5 --quiet > "$work/frames.log"
+"$orientd" run --config "$cfg" --duration 5 --quiet > "$work/frames.log"
 cycles=$(counter output_cycles "$work/frames.log")
 for id in 180 181 182 183 184 185; do
   n=$(grep -c " out $id#" "$work/frames.log" || true)
@@ -23,7 +30,7 @@ grep -Eq '^\([0-9]+\.[0-9]{6}\) out 180#[0-9A-F]{16}$' "$work/frames.log" || fai
 echo "$cycles cycles, 6 frames each"
 
 echo "--- 2. record, then replay byte for byte"
-"$orientd" run --duration 15 --record "$work/rec" --no-frames --quiet > "$work/run.log"
+"$orientd" run --config "$cfg" --duration 15 --record "$work/rec" --no-frames --quiet > "$work/run.log"
 grep -q "stopped by duration" "$work/run.log" || fail "run did not end by its duration"
 late=$(counter late_inputs "$work/run.log")
 drops=$(counter record_drops "$work/run.log")
@@ -35,7 +42,7 @@ cmp "$work/rec/output.csv" "$work/replay.csv" || fail "replay of the recording d
 echo "replay identical: $(($(wc -l < "$work/replay.csv") - 1)) outputs"
 
 echo "--- 3. SIGTERM during operation"
-"$orientd" run --duration 120 --no-frames > "$work/term.log" 2>&1 &
+"$orientd" run --config "$cfg" --duration 120 --no-frames > "$work/term.log" 2>&1 &
 pid=$!
 for _ in $(seq 600); do
   grep -q "^# orientd .* 3\.0 s" "$work/term.log" 2>/dev/null && break
@@ -52,3 +59,25 @@ ms=$(((t1 - t0) / 1000000))
 [ $ms -lt 1000 ] || fail "took $ms ms to exit after SIGTERM"
 grep -q "^# orientd final .*stopped by SIGTERM" "$work/term.log" || fail "no final status line"
 echo "exit 0 in $ms ms: $(grep '^# orientd final' "$work/term.log")"
+
+echo "--- 4. status socket and SIGHUP"
+"$orientd" run --config "$cfg" --duration 60 --no-frames --quiet > "$work/st.log" 2> "$work/st.err" &
+pid=$!
+for _ in $(seq 600); do [ -S "$work/status.sock" ] && break; sleep 0.1; done
+sleep 4
+"$orientd" status --socket "$work/status.sock" > "$work/status.txt" || { kill -9 $pid; fail "orientd status failed"; }
+for want in "orientd: healthy" "sensor 1" "lambda" "send - t_j" "gyro_edges" "cond4_fail"; do
+  grep -q "$want" "$work/status.txt" || { kill -9 $pid; fail "status text lacks '$want'"; }
+done
+"$orientd" status --socket "$work/status.sock" --json > "$work/status.json"
+grep -q '"healthy": true' "$work/status.json" || { kill -9 $pid; fail "status JSON not healthy"; }
+grep -q '"runtime_counters": {"gyro_edges": [1-9]' "$work/status.json" || { kill -9 $pid; fail "status JSON lacks counters"; }
+sed -i "s/^seed = .*/seed = 9/" "$cfg"
+printf '\n[persist]\ninterval_s = 5.0\n' >> "$cfg"
+kill -HUP $pid
+sleep 1
+grep -q "SIGHUP: persist.interval_s = 5.0 applied" "$work/st.err" || { kill -9 $pid; cat "$work/st.err"; fail "SIGHUP did not apply persist.interval_s"; }
+grep -q "SIGHUP: sim.seed changed but is fixed at start-up: refused" "$work/st.err" || { kill -9 $pid; fail "SIGHUP did not refuse sim.seed"; }
+kill -TERM $pid
+wait $pid || fail "daemon did not exit 0 after SIGHUP and SIGTERM"
+echo "status: $(head -1 "$work/status.txt"); SIGHUP: $(grep 'reloaded' "$work/st.err")"

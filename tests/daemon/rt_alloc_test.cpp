@@ -76,6 +76,7 @@ TEST(RtAllocations, NoneInRealTimeThreadsOver60SecondsOfOperation) {
   ASSERT_TRUE(load_run_config("", 62.0, o.config));
   o.print_frames = false;
   o.print_status = false;
+  o.config.status.enabled = false;  // no shared socket path between parallel tests
   o.record_dir = ::testing::TempDir() + "/rt_alloc_record";  // recording on: its rings are in the path too
   std::atomic<int> marked{0};
   o.on_rt_loop_start = [&] {

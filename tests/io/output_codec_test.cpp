@@ -13,7 +13,7 @@ namespace {
 
 EstimatorOutput sample_output() {
   EstimatorOutput o;
-  o.t = Timestamp::from_ns(123456789012345678);
+  o.t = Timestamp::from_ns(123456789012345000);  // µs on the wire
   o.q_inertial_from_body = quat_wxyz(0.5, -0.5, 0.5, -0.5) * exp_rotvec(Vec3(1e-5, -2e-5, 3e-6));
   o.omega_body_rad_s = Vec3(0.0261799, -1.234e-5, 7.5e-4);  // 1.5 °/s on x
   o.source = OutputSource::kPredict;
@@ -60,7 +60,7 @@ TEST(OutputCodec, ClassicRoundTripAtTheStatedResolution) {
   EXPECT_EQ(d->counter, 42);
   EXPECT_EQ(d->output.t, o.t);
   EXPECT_LT(angle_between(d->output.q_inertial_from_body, o.q_inertial_from_body) / kRadPerArcsec, 0.01);
-  EXPECT_LT((d->output.omega_body_rad_s - o.omega_body_rad_s).cwiseAbs().maxCoeff() / kRadPerArcsec, 0.0006);
+  EXPECT_LE((d->output.omega_body_rad_s - o.omega_body_rad_s).cwiseAbs().maxCoeff() / kRadPerArcsec, 0.0025 + 1e-9);
   EXPECT_EQ(d->output.source, o.source);
   EXPECT_EQ(d->output.window, 17);
   EXPECT_EQ(d->output.flags, o.flags);

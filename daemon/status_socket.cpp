@@ -1,0 +1,106 @@
+#include "daemon/status_socket.hpp"
+
+#include <fcntl.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
+namespace orientd {
+namespace {
+
+bool make_address(const std::string& path, sockaddr_un& a) {
+  std::memset(&a, 0, sizeof a);
+  a.sun_family = AF_UNIX;
+  if (path.empty() || path.size() >= sizeof a.sun_path) return false;
+  std::memcpy(a.sun_path, path.c_str(), path.size() + 1);
+  return true;
+}
+
+void set_timeouts(int fd, int ms) {
+  timeval tv{ms / 1000, (ms % 1000) * 1000};
+  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &tv, sizeof tv);
+}
+
+}  // namespace
+
+StatusServer::~StatusServer() {
+  if (fd_ >= 0) {
+    close(fd_);
+    unlink(path_.c_str());
+  }
+}
+
+std::string StatusServer::open(const std::string& path) {
+  sockaddr_un a;
+  if (!make_address(path, a)) return "status socket path too long or empty: " + path;
+  const int fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
+  if (fd < 0) return std::string("status socket: ") + std::strerror(errno);
+  unlink(path.c_str());  // a socket file left by a killed daemon
+  if (bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || listen(fd, 8) != 0) {
+    const std::string e = std::strerror(errno);
+    close(fd);
+    return "cannot listen on " + path + ": " + e;
+  }
+  chmod(path.c_str(), 0660);
+  fd_ = fd;
+  path_ = path;
+  return {};
+}
+
+void StatusServer::serve_one(const std::function<std::string(bool json)>& render) {
+  const int c = accept4(fd_, nullptr, nullptr, SOCK_CLOEXEC);
+  if (c < 0) return;
+  set_timeouts(c, 200);
+  char req[64];
+  const ssize_t n = recv(c, req, sizeof req - 1, 0);
+  if (n > 0) {
+    req[n] = '\0';
+    const bool json = std::strncmp(req, "json", 4) == 0;
+    const std::string answer = render(json);
+    std::size_t done = 0;
+    while (done < answer.size()) {
+      const ssize_t w = send(c, answer.data() + done, answer.size() - done, MSG_NOSIGNAL);
+      if (w <= 0) break;
+      done += static_cast<std::size_t>(w);
+    }
+    ++served_;
+  }
+  close(c);
+}
+
+int run_status_command(const std::string& path, bool json) {
+  sockaddr_un a;
+  if (!make_address(path, a)) return std::fprintf(stderr, "orientd status: bad socket path %s\n", path.c_str()), 1;
+  const int fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) return std::fprintf(stderr, "orientd status: %s\n", std::strerror(errno)), 1;
+  set_timeouts(fd, 2000);
+  if (connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+    std::fprintf(stderr, "orientd status: cannot reach the daemon at %s: %s (is it running? see status.socket)\n",
+                 path.c_str(), std::strerror(errno));
+    close(fd);
+    return 1;
+  }
+  const char* req = json ? "json\n" : "text\n";
+  if (send(fd, req, std::strlen(req), MSG_NOSIGNAL) < 0) {
+    close(fd);
+    return std::fprintf(stderr, "orientd status: %s\n", std::strerror(errno)), 1;
+  }
+  char buf[4096];
+  ssize_t n;
+  std::size_t total = 0;
+  while ((n = recv(fd, buf, sizeof buf, 0)) > 0) {
+    std::fwrite(buf, 1, static_cast<std::size_t>(n), stdout);
+    total += static_cast<std::size_t>(n);
+  }
+  close(fd);
+  if (total == 0) return std::fprintf(stderr, "orientd status: no answer from %s\n", path.c_str()), 1;
+  return 0;
+}
+
+}  // namespace orientd

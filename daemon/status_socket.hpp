@@ -1,0 +1,35 @@
+// `orientd status`: the running daemon answers on a Unix stream socket, as chronyd does for
+// chronyc. The client sends one line ("text" or "json") and reads the answer until EOF.
+// The server side runs in housekeeping (never on a real-time thread); a client that does not
+// send its request within 200 ms is dropped.
+#pragma once
+
+#include <functional>
+#include <string>
+
+namespace orientd {
+
+class StatusServer {
+ public:
+  StatusServer() = default;
+  ~StatusServer();
+  StatusServer(const StatusServer&) = delete;
+  StatusServer& operator=(const StatusServer&) = delete;
+
+  // Binds and listens at `path` (a stale socket file is replaced). "" on success, else why.
+  std::string open(const std::string& path);
+  int fd() const { return fd_; }
+  // Accepts one pending client and answers it with render(json).
+  void serve_one(const std::function<std::string(bool json)>& render);
+  std::uint64_t served() const { return served_; }
+
+ private:
+  int fd_ = -1;
+  std::string path_;
+  std::uint64_t served_ = 0;
+};
+
+// Client: asks the daemon at `path`; returns 0 and prints the answer, or 1 with a reason.
+int run_status_command(const std::string& path, bool json);
+
+}  // namespace orientd

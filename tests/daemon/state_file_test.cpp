@@ -1,0 +1,132 @@
+// Persistent calibration: round trip; every kind of damaged or foreign file is rejected with a
+// reason (never a crash); and a writer killed at random points always leaves either the old or
+// the new state on disk.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "daemon/state_file.hpp"
+
+using namespace orientd;
+
+namespace {
+
+PersistentState sample_state(std::uint32_t n) {
+  EstimatorConfig cfg;
+  PersistentState s;
+  for (int i = 0; i < 3; ++i) {
+    s.calibration.params.scale_per_rad_s[i] = cfg.gyro.sensors[i].scale_per_rad_s * (1.0 + 0.001 * (i + 1));
+    s.calibration.params.offset[i] = cfg.gyro.sensors[i].offset + 0.25 * (i + 1);
+  }
+  s.calibration.offset_updates = {n, n + 1, n + 2};
+  s.calibration.scale_updates = {3, 2, 1};
+  s.lambda = (cfg.fusion.lambda_ground * exp_rotvec(Vec3(1e-5, -2e-5, 3e-6))).normalized();
+  return s;
+}
+
+std::string temp_dir(const char* name) {
+  const std::string d = ::testing::TempDir() + "/" + name;
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+}  // namespace
+
+TEST(StateFile, Crc32CheckValue) { EXPECT_EQ(crc32_ieee("123456789"), 0xCBF43926u); }
+
+TEST(StateFile, RoundTripsExactly) {
+  const EstimatorConfig cfg;
+  const PersistentState s = sample_state(7);
+  const std::string text = encode_state(s, ground_fingerprint(cfg));
+  PersistentState back;
+  std::string err;
+  ASSERT_TRUE(decode_state(text, cfg, back, err)) << err;
+  EXPECT_EQ(back.calibration.params.scale_per_rad_s, s.calibration.params.scale_per_rad_s);
+  EXPECT_EQ(back.calibration.params.offset, s.calibration.params.offset);
+  EXPECT_EQ(back.calibration.offset_updates, s.calibration.offset_updates);
+  EXPECT_EQ(back.calibration.scale_updates, s.calibration.scale_updates);
+  EXPECT_EQ(back.lambda.coeffs(), s.lambda.coeffs());
+}
+
+TEST(StateFile, RejectsDamagedAndForeignFilesWithAReason) {
+  const EstimatorConfig cfg;
+  const std::string good = encode_state(sample_state(1), ground_fingerprint(cfg));
+  PersistentState out;
+  std::string err;
+  // Every truncation and every single flipped bit.
+  for (std::size_t n = 0; n < good.size(); ++n) EXPECT_FALSE(decode_state(good.substr(0, n), cfg, out, err)) << n;
+  for (std::size_t i = 0; i < good.size(); ++i)
+    for (int bit = 0; bit < 8; ++bit) {
+      std::string bad = good;
+      bad[i] = static_cast<char>(bad[i] ^ (1 << bit));
+      EXPECT_FALSE(decode_state(bad, cfg, out, err)) << "byte " << i << " bit " << bit;
+      EXPECT_FALSE(err.empty());
+    }
+  // Well-formed but foreign: other ground values, implausible values, another version.
+  EstimatorConfig other = cfg;
+  other.gyro.sensors[1].offset += 1.0;
+  EXPECT_FALSE(decode_state(good, other, out, err));
+  EXPECT_NE(err.find("other ground values"), std::string::npos) << err;
+  PersistentState far = sample_state(1);
+  far.calibration.params.scale_per_rad_s[2] *= 1.5;
+  EXPECT_FALSE(decode_state(encode_state(far, ground_fingerprint(cfg)), cfg, out, err));
+  EXPECT_NE(err.find("10 %"), std::string::npos) << err;
+  std::string v2 = good;
+  v2.replace(v2.find("state 1"), 7, "state 2");
+  const auto crc_at = v2.rfind("crc32 ");
+  char line[32];
+  std::snprintf(line, sizeof line, "crc32 %08x\n", crc32_ieee(v2.substr(0, crc_at)));
+  v2 = v2.substr(0, crc_at) + line;
+  EXPECT_FALSE(decode_state(v2, cfg, out, err));
+  EXPECT_NE(err.find("version 2"), std::string::npos) << err;
+  for (const char* garbage : {"", "\x7f" "ELF\x02\x01", "crc32 00000000\n", "orientd-state 1\ncrc32 zzzz\n"})
+    EXPECT_FALSE(decode_state(garbage, cfg, out, err));
+}
+
+TEST(StateFile, MissingFileIsNotAnError) {
+  PersistentState out;
+  std::string err;
+  EXPECT_EQ(load_state(temp_dir("state_missing") + "/none.state", EstimatorConfig{}, out, err), StateLoad::kMissing);
+}
+
+// A child saves states with increasing counters as fast as it can; the parent kills it at a
+// random moment, 200 times. After each kill the file must load, and hold either the state that
+// was there before this child started or one this child wrote completely.
+TEST(StateFile, KilledWriterLeavesOldOrNewState) {
+  const EstimatorConfig cfg;
+  const std::uint32_t ground = ground_fingerprint(cfg);
+  const std::string path = temp_dir("state_kill") + "/calibration.state";
+  std::string err;
+  ASSERT_TRUE(save_state_atomic(path, sample_state(0), ground, err)) << err;
+  std::mt19937 rng(12345);
+  std::uint32_t previous = 0;
+  int saw_new = 0;
+  for (std::uint32_t round = 1; round <= 200; ++round) {
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      std::string e;
+      for (std::uint32_t i = 0;; ++i) save_state_atomic(path, sample_state(round * 100000 + i), ground, e);
+    }
+    usleep(std::uniform_int_distribution<int>(0, 3000)(rng));
+    kill(pid, SIGKILL);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    PersistentState got;
+    ASSERT_EQ(load_state(path, cfg, got, err), StateLoad::kLoaded) << "round " << round << ": " << err;
+    const std::uint32_t n = got.calibration.offset_updates[0];
+    const bool old_state = n == previous;
+    const bool new_state = n / 100000 == round;
+    ASSERT_TRUE(old_state || new_state) << "round " << round << ": counter " << n << ", previous " << previous;
+    saw_new += new_state;
+    previous = n;
+  }
+  EXPECT_GT(saw_new, 50);  // the kills did land in the middle of writing, not only before it
+}

@@ -1,0 +1,152 @@
+// docs/orientd.dbc against the codec: frames in can-utils text (a committed capture and fresh
+// encodings) decoded signal by signal with the DBC's own start bits, lengths, signs and factors,
+// and compared with the values that went in. Every frame of the set and every signal of the DBC
+// is exercised, so the DBC cannot drift from the codec.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+
+#include "io/can_frame.hpp"
+#include "io/output_codec.hpp"
+
+using namespace orientd;
+using namespace orientd::io;
+
+namespace {
+
+struct Signal {
+  std::string name;
+  unsigned start = 0, length = 0;
+  bool is_signed = false;
+  double factor = 1, offset = 0;
+};
+struct Message {
+  std::string name;
+  std::vector<Signal> signals;
+};
+
+std::map<std::uint32_t, Message> load_dbc(const std::string& path) {
+  std::ifstream in(path);
+  std::map<std::uint32_t, Message> msgs;
+  const std::regex bo(R"(^BO_ (\d+) (\w+): (\d+) \w+)");
+  const std::regex sg(R"(^ SG_ (\w+) : (\d+)\|(\d+)@1([+-]) \(([-0-9.eE+]+),([-0-9.eE+]+)\))");
+  std::string line;
+  std::uint32_t current = 0;
+  std::smatch m;
+  while (std::getline(in, line)) {
+    if (std::regex_search(line, m, bo)) {
+      current = static_cast<std::uint32_t>(std::stoul(m[1]));
+      msgs[current].name = m[2];
+    } else if (std::regex_search(line, m, sg)) {
+      msgs[current].signals.push_back({m[1], static_cast<unsigned>(std::stoul(m[2])), static_cast<unsigned>(std::stoul(m[3])),
+                                       m[4] == "-", std::stod(m[5]), std::stod(m[6])});
+    }
+  }
+  return msgs;
+}
+
+// Intel byte order: bit k of the frame is bit (k % 8) of byte k / 8.
+double decode_signal(const CanFrame& f, const Signal& s) {
+  std::uint64_t raw = 0;
+  for (unsigned i = 0; i < s.length; ++i) {
+    const unsigned bit = s.start + i;
+    if ((f.data[bit / 8] >> (bit % 8)) & 1u) raw |= std::uint64_t{1} << i;
+  }
+  if (s.is_signed && s.length < 64 && ((raw >> (s.length - 1)) & 1u)) raw |= ~std::uint64_t{0} << s.length;
+  const double v = s.is_signed ? static_cast<double>(static_cast<std::int64_t>(raw)) : static_cast<double>(raw);
+  return v * s.factor + s.offset;
+}
+
+EstimatorOutput make_output(int k) {
+  EstimatorOutput o;
+  o.t = Timestamp::from_ns(7829502000000 + 100000000LL * k);
+  o.q_inertial_from_body = exp_rotvec(Vec3(0.3 * k - 1.0, 0.7, -0.2 * k).normalized() * (0.4 * k + 0.1));
+  if (o.q_inertial_from_body.w() < 0) o.q_inertial_from_body.coeffs() *= -1.0;
+  o.omega_body_rad_s = Vec3(0.026 - 0.01 * k, -1.2e-4 * k, 3.0e-3) ;
+  o.source = static_cast<OutputSource>(k % 4);
+  o.window = 4 + k;
+  o.flags = static_cast<std::uint32_t>(0x5A >> (k % 3));
+  o.epoch_age = Duration::from_ms(1100 + 100 * k);
+  return o;
+}
+
+void check_set(const std::map<std::uint32_t, Message>& dbc, const std::vector<CanFrame>& frames, const EstimatorOutput& o) {
+  std::map<std::string, double> v;
+  for (const CanFrame& f : frames) {
+    const auto it = dbc.find(f.id);
+    ASSERT_NE(it, dbc.end()) << "frame " << std::hex << f.id << " not in the DBC";
+    for (const Signal& s : it->second.signals) v[it->second.name + "." + s.name] = decode_signal(f, s);
+  }
+  const double q_lsb = 1.0 / 67108864.0;
+  EXPECT_EQ(v["ORIENTD_TIME.TimeTag"], static_cast<double>(o.t.ns() / 1000));  // µs
+  const Quat& q = o.q_inertial_from_body;
+  EXPECT_NEAR(v["ORIENTD_Q01.Q0"], q.w(), q_lsb);
+  EXPECT_NEAR(v["ORIENTD_Q01.Q1"], q.x(), q_lsb);
+  EXPECT_NEAR(v["ORIENTD_Q23.Q2"], q.y(), q_lsb);
+  EXPECT_NEAR(v["ORIENTD_Q23.Q3"], q.z(), q_lsb);
+  const Vec3 w_as = o.omega_body_rad_s / kRadPerArcsec;
+  EXPECT_NEAR(v["ORIENTD_RATE_XY.OmegaX"], w_as.x(), 0.005);
+  EXPECT_NEAR(v["ORIENTD_RATE_XY.OmegaY"], w_as.y(), 0.005);
+  EXPECT_NEAR(v["ORIENTD_RATE_Z_STATUS.OmegaZ"], w_as.z(), 0.005);
+  EXPECT_EQ(v["ORIENTD_RATE_Z_STATUS.Source"], static_cast<double>(o.source));
+  EXPECT_EQ(v["ORIENTD_RATE_Z_STATUS.Window"], o.window);
+  EXPECT_EQ(v["ORIENTD_RATE_Z_STATUS.Flags"], o.flags & 0xFF);
+  EXPECT_NEAR(v["ORIENTD_RATE_Z_STATUS.EpochAge"], static_cast<double>(o.epoch_age.ns() / 100000000) * 0.1, 1e-9);
+  for (const auto& [id, m] : dbc) EXPECT_EQ(v[m.name + ".Counter"], v["ORIENTD_TIME.Counter"]) << m.name;
+  // 12 signals above + 6 counters + the CRC: every signal of the DBC was decoded.
+  std::size_t n = 0;
+  for (const auto& [id, m] : dbc) n += m.signals.size();
+  EXPECT_EQ(n, 19u);
+  EXPECT_TRUE(decode_output(frames, OutputCodecConfig{0x180, false})) << "the codec rejects the set";
+}
+
+}  // namespace
+
+TEST(Dbc, DescribesEveryFrameOfTheOutputSet) {
+  const auto dbc = load_dbc(std::string(ORIENTD_SOURCE_DIR) + "/docs/orientd.dbc");
+  ASSERT_EQ(dbc.size(), 6u);
+  for (std::uint32_t id = 0x180; id < 0x186; ++id) EXPECT_TRUE(dbc.count(id)) << std::hex << id;
+}
+
+TEST(Dbc, DecodesFreshEncodingsThroughTheTextFormat) {
+  const auto dbc = load_dbc(std::string(ORIENTD_SOURCE_DIR) + "/docs/orientd.dbc");
+  for (int k = 0; k < 8; ++k) {
+    const EstimatorOutput o = make_output(k);
+    const OutputFrames fr = encode_output(o, static_cast<std::uint8_t>(250 + k), OutputCodecConfig{0x180, false});
+    std::vector<CanFrame> frames;
+    for (std::size_t i = 0; i < fr.count; ++i) {
+      CanFrame f;
+      ASSERT_TRUE(parse_can_text(to_can_text(fr.frames[i]), f));
+      frames.push_back(f);
+    }
+    check_set(dbc, frames, o);
+  }
+}
+
+// tests/io/vectors/output_set_classic.log: a captured set (candump -L lines) of make_output(3)
+// with counter 42. A layout change shows here as a failure and as a reviewable diff.
+TEST(Dbc, DecodesTheCommittedCapture) {
+  const auto dbc = load_dbc(std::string(ORIENTD_SOURCE_DIR) + "/docs/orientd.dbc");
+  const std::string path = std::string(ORIENTD_SOURCE_DIR) + "/tests/io/vectors/output_set_classic.log";
+  const OutputFrames fr = encode_output(make_output(3), 42, OutputCodecConfig{0x180, false});
+  if (const char* upd = std::getenv("ORIENTD_UPDATE_GOLDEN"); upd && std::string(upd) == "1") {
+    std::ofstream out(path);
+    for (std::size_t i = 0; i < fr.count; ++i) out << "(7829.802000) vcan0 " << to_can_text(fr.frames[i]) << "\n";
+    GTEST_SKIP() << "capture rewritten: " << path;
+  }
+  std::ifstream in(path);
+  ASSERT_TRUE(in) << path;
+  std::vector<CanFrame> frames;
+  std::string ts, iface, text;
+  while (in >> ts >> iface >> text) {
+    CanFrame f;
+    ASSERT_TRUE(parse_can_text(text, f)) << text;
+    frames.push_back(f);
+  }
+  ASSERT_EQ(frames.size(), 6u);
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(to_can_text(frames[i]), to_can_text(fr.frames[i])) << "frame " << i;
+  check_set(dbc, frames, make_output(3));
+}
