@@ -60,6 +60,11 @@ set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
 include(CPack)
 
+option(ORIENTD_FUZZ "Build the libFuzzer targets (clang; scripts/fuzz)" OFF)
+if(ORIENTD_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
+
 if(BUILD_TESTING)
   add_subdirectory(tests)
   add_subdirectory(bench)

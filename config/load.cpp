@@ -51,6 +51,7 @@ std::string allowed(const KeySpec& s) {
     case Kind::kQuat: return "an array [q0, q1, q2, q3] of unit norm";
     case Kind::kEnum: return "one of: " + std::string(s.choices);
     case Kind::kPath: return "an absolute path (printable characters, at most 1024)";
+    case Kind::kIfName: return "a network interface name (1..15 of A-Z a-z 0-9 _ . -)";
   }
   return {};
 }
@@ -145,6 +146,17 @@ class Loader {
         bool printable = !val.empty() && val.size() <= 1024 && val[0] == '/';
         for (const char ch : val) printable = printable && static_cast<unsigned char>(ch) >= 0x20 && ch != 0x7f;
         if (!printable) return bad(n, s, key, "'" + val.substr(0, 64) + "'");
+        *static_cast<std::string*>(f) = val;
+        return;
+      }
+      case Kind::kIfName: {
+        const auto str = n.as_string();
+        if (!str) return bad(n, s, key, type_name(n));
+        const std::string& val = str->get();
+        bool ok = !val.empty() && val.size() <= 15;
+        for (const char ch : val)
+          ok = ok && ((ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_' || ch == '.' || ch == '-');
+        if (!ok) return bad(n, s, key, "'" + val.substr(0, 32) + "'");
         *static_cast<std::string*>(f) = val;
         return;
       }

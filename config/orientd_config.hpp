@@ -58,16 +58,17 @@ struct ThreadsConfig {
 enum class TriggerKind : int { kTimer = 0 };
 enum class GyroSourceKind : int { kSim = 0 };
 enum class TrackerSourceKind : int { kSim = 0 };
-enum class OutputSinkKind : int { kStdout = 0, kNone = 1 };
+enum class OutputSinkKind : int { kStdout = 0, kNone = 1, kCan = 2 };
 
 struct IoConfig {
   TriggerKind trigger = TriggerKind::kTimer;  // timer: an absolute-deadline timer stands in for the GPIO edge
   GyroSourceKind gyro = GyroSourceKind::kSim;
   TrackerSourceKind trackers = TrackerSourceKind::kSim;
-  OutputSinkKind output = OutputSinkKind::kStdout;  // stdout: frames in can-utils text format
+  OutputSinkKind output = OutputSinkKind::kStdout;  // stdout: frames in can-utils text format; can: SocketCAN
 };
 
 struct CanConfig {
+  std::string interface = "can0";     // io.output = "can": the SocketCAN interface
   int output_base_id = 0x180;         // output set: base .. base+5 (classic) or base (FD)
   bool fd = false;
 };

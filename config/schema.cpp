@@ -174,9 +174,11 @@ const std::vector<KeySpec>& key_specs() {
        set_enum<GyroSourceKind>, get_enum<GyroSourceKind>},
       {"io.trackers", Kind::kEnum, "-", 0, 0, 1, "star-tracker source (sim: the built-in simulator)", FIELD(io.trackers), "sim",
        set_enum<TrackerSourceKind>, get_enum<TrackerSourceKind>},
-      {"io.output", Kind::kEnum, "-", 0, 0, 1, "where output frames go (stdout: can-utils text lines; none)", FIELD(io.output),
-       "stdout|none", set_enum<OutputSinkKind>, get_enum<OutputSinkKind>},
+      {"io.output", Kind::kEnum, "-", 0, 0, 1, "where output frames go (stdout: can-utils text lines; none; can: SocketCAN can.interface)",
+       FIELD(io.output), "stdout|none|can", set_enum<OutputSinkKind>, get_enum<OutputSinkKind>},
 
+      {"can.interface", Kind::kIfName, "-", 0, 0, 1, "SocketCAN interface of the flight computer's bus (io.output = \"can\")",
+       FIELD(can.interface)},
       {"can.output_base_id", Kind::kInt, "-", 0, 0x7FA, 1, "CAN ID of the first output frame (classic: 6 IDs from it)",
        FIELD(can.output_base_id)},
       {"can.fd", Kind::kBool, "-", 0, 1, 1, "CAN FD: the output set as one 48-byte frame instead of six classic frames",

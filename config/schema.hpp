@@ -9,7 +9,7 @@
 
 namespace orientd::config_detail {
 
-enum class Kind { kDouble, kInt, kBool, kDuration, kVec3, kUnitVec3, kQuat, kEnum, kPath };
+enum class Kind { kDouble, kInt, kBool, kDuration, kVec3, kUnitVec3, kQuat, kEnum, kPath, kIfName };
 
 struct KeySpec {
   std::string_view key;       // dotted path

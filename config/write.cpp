@@ -26,6 +26,7 @@ std::string value_text(const KeySpec& s, OrientdConfig& c) {
     case Kind::kInt: return std::to_string(*static_cast<int*>(f));
     case Kind::kDouble: return num(*static_cast<double*>(f) / s.scale);
     case Kind::kDuration: return num(static_cast<Duration*>(f)->to_seconds());
+    case Kind::kIfName:
     case Kind::kPath: {
       std::string q = "\"";
       for (const char ch : *static_cast<std::string*>(f)) {
@@ -60,6 +61,7 @@ const char* kind_name(Kind k) {
     case Kind::kDuration: return "float (s)";
     case Kind::kEnum: return "string";
     case Kind::kPath: return "string (path)";
+    case Kind::kIfName: return "string (interface)";
     case Kind::kVec3: return "array of 3 floats";
     case Kind::kUnitVec3: return "unit vector (3 floats)";
     case Kind::kQuat: return "quaternion (4 floats)";
@@ -109,6 +111,7 @@ std::vector<KeyDoc> config_keys() {
     if (s.kind == Kind::kEnum) d.range = std::string(s.choices);
     else if (s.kind == Kind::kBool) d.range = "true, false";
     else if (s.kind == Kind::kPath) d.range = "absolute path";
+    else if (s.kind == Kind::kIfName) d.range = "1..15 of A-Za-z0-9_.-";
     else if (s.kind == Kind::kQuat || s.kind == Kind::kUnitVec3) d.range = "unit norm";
     else d.range = "[" + num(s.min) + ", " + num(s.max) + "]";
     d.help = s.help;

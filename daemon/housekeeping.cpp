@@ -144,7 +144,7 @@ std::string Housekeeping::status_line(Timestamp now, bool final_line) const {
                   std::sqrt(e.rate_sq / static_cast<double>(e.n)));
   }
   const std::uint64_t losses = c.gyro_ring_drops + c.tracker_ring_drops + c.output_ring_drops + c.frame_ring_drops +
-                               c.record_drops + c.missed_edges + c.gyro_read_failures + c.sink_failures;
+                               c.record_drops + c.missed_edges + c.gyro_read_failures + c.can_queue_full + c.can_write_errors;
   char b[512];
   std::snprintf(b, sizeof b,
                 "# orientd %s%6.1f s | %s M=%d | %s | gyro %llu trk %llu out %llu | late %llu lost %llu miss %llu/%llu "

@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "config/orientd_config.hpp"
+#include "daemon/can_decode_command.hpp"
 #include "daemon/latency_command.hpp"
 #include "daemon/replay_command.hpp"
 #include "daemon/run_command.hpp"
@@ -45,6 +46,15 @@ int main(int argc, char** argv) {
   st->add_option("--config", status_config, "config whose status.socket to use (default: /etc/orientd/orientd.toml if present, else the built-in default)");
   st->add_flag("--json", status_json, "JSON instead of text");
 
+  auto* dec = app.add_subcommand("can-decode", "decode output sets from a candump -L capture");
+  std::string dec_file;
+  int dec_base = 0x180;
+  bool dec_fd = false, dec_print = false;
+  dec->add_option("file", dec_file, "candump -L log")->required();
+  dec->add_option("--base-id", dec_base, "CAN ID of the first output frame")->capture_default_str();
+  dec->add_flag("--fd", dec_fd, "CAN FD output sets");
+  dec->add_flag("--print", dec_print, "print every decoded set");
+
   auto* replay = app.add_subcommand("replay", "run the estimator over recorded inputs on a virtual clock");
   ReplayOptions ro;
   replay->add_option("--config", ro.config_path, "config TOML (the daemon's own format)")->required();
@@ -74,6 +84,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (*run) return run_run_command(rn);
+  if (*dec) return run_can_decode_command(dec_file, dec_base, dec_fd, dec_print);
   if (*st) {
     if (status_socket.empty()) {
       if (status_config.empty() && access("/etc/orientd/orientd.toml", R_OK) == 0) status_config = "/etc/orientd/orientd.toml";

@@ -21,6 +21,7 @@
 #include "daemon/sim_sources.hpp"
 #include "daemon/state_file.hpp"
 #include "daemon/status_socket.hpp"
+#include "io/socketcan.hpp"
 #include "pipeline/estimator.hpp"
 #include "daemon/rings.hpp"
 
@@ -43,6 +44,27 @@ class FrameRingSink final : public OutputSink {
  private:
   FrameRing& ring_;
   std::atomic<std::uint64_t>& drops_;
+};
+
+// SocketCAN: each frame written once, non-blocking; a full queue or an error is counted and the
+// rest of the set is still tried (a receiver drops an incomplete set by its counter and CRC).
+class CanSink final : public OutputSink {
+ public:
+  CanSink(io::CanSocket& sock, RuntimeCounters& c) : sock_(sock), c_(c) {}
+  bool send(const io::OutputFrames& f) noexcept override {
+    bool all = true;
+    for (std::size_t i = 0; i < f.count; ++i) {
+      const auto r = sock_.write(f.frames[i]);
+      if (r == io::CanSocket::Write::kOk) continue;
+      all = false;
+      bump(r == io::CanSocket::Write::kQueueFull ? c_.can_queue_full : c_.can_write_errors);
+    }
+    return all;
+  }
+
+ private:
+  io::CanSocket& sock_;
+  RuntimeCounters& c_;
 };
 
 class NullSink final : public OutputSink {
@@ -136,6 +158,7 @@ struct Runtime::Impl {
   std::unique_ptr<GyroSource> gyro_src;
   std::unique_ptr<TrackerSource> tracker_src;
   std::unique_ptr<OutputSink> sink;
+  io::CanSocket can_socket;
   io::OutputCodecConfig codec;
   std::int64_t first_j = 0;
   Timestamp last_tj;
@@ -384,6 +407,9 @@ RunResult Runtime::run() {
   m.codec.base_id = static_cast<std::uint32_t>(m.cfg.can.output_base_id);
   m.codec.fd = m.cfg.can.fd;
   m.recording = !m.opt.record_dir.empty();
+  if (m.cfg.io.output == OutputSinkKind::kCan)
+    if (const std::string e = m.can_socket.open(m.cfg.can.interface, m.cfg.can.fd); !e.empty())
+      return close(sig_fd), fail("io.output = \"can\": " + e);
 
   Housekeeping hk(m.opt, m.counters, m.hist, m.snapshot, *m.output_ring, *m.frame_ring, *m.record_gyro,
                   *m.record_trackers, m.acq_health, m.trk_health, m.out_health);
@@ -443,6 +469,7 @@ RunResult Runtime::run() {
   m.gyro_src = std::make_unique<SimGyroSource>(*m.world);
   m.tracker_src = std::make_unique<SimTrackerSource>(*m.world);
   if (m.cfg.io.output == OutputSinkKind::kStdout) m.sink = std::make_unique<FrameRingSink>(*m.frame_ring, m.counters.frame_ring_drops);
+  else if (m.cfg.io.output == OutputSinkKind::kCan) m.sink = std::make_unique<CanSink>(m.can_socket, m.counters);
   else m.sink = std::make_unique<NullSink>();
   hk.set_world(m.world.get(), t_first);
   m.go.store(true, std::memory_order_release);

@@ -27,6 +27,8 @@ namespace orientd {
   X(compute_overruns)    /* the estimate for t_j was not ready at t_j */                      \
   X(late_inputs)         /* inputs stamped before a cycle's cutoff that came after it */      \
   X(sink_failures)       /* the output sink refused frames */                                 \
+  X(can_queue_full)      /* SocketCAN: ENOBUFS/EAGAIN, frame not sent (never waited for) */   \
+  X(can_write_errors)    /* SocketCAN: other write errors (interface down, bus-off) */        \
   X(output_ring_drops)   /* output → housekeeping ring full (output.csv / status incomplete) */ \
   X(frame_ring_drops)    /* stdout sink: frame ring full (frame lines lost, not the output) */ \
   X(record_drops)        /* recording rings full: the recording is incomplete */

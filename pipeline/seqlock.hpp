@@ -6,9 +6,12 @@
 //     (overwrite-oldest is its overflow policy: a reader that is slow sees the newest state);
 //   - store() never blocks or fails; try_load() returns false only when it overlapped a store, and
 //     load() retries until it did not (a store is a few dozen word copies, so this is short).
-// The payload is kept as relaxed atomic words, with fences around the copies, so the
-// concurrent read of a half-written value is not a data race in the C++ model (and ThreadSanitizer
-// agrees); the sequence number tells the reader to discard such a copy.
+// The payload is kept as atomic words, so the concurrent read of a half-written value is not a
+// data race in the C++ model (and ThreadSanitizer agrees); the sequence number tells the reader to
+// discard such a copy. Ordering without standalone fences (which GCC's ThreadSanitizer does not
+// support): the writer stores the words with release after making the sequence odd, so a reader
+// that acquires any word of a write in progress also sees the odd sequence when it re-reads it
+// after its (acquire) word loads. On x86 these are plain loads and stores.
 #pragma once
 
 #include <array>
@@ -33,8 +36,7 @@ class Seqlock {
     std::memcpy(buf.data(), &v, sizeof(T));
     const std::uint64_t s = seq_.load(std::memory_order_relaxed);
     seq_.store(s + 1, std::memory_order_relaxed);  // odd: a write is in progress
-    std::atomic_thread_fence(std::memory_order_release);
-    for (std::size_t i = 0; i < kWords; ++i) words_[i].store(buf[i], std::memory_order_relaxed);
+    for (std::size_t i = 0; i < kWords; ++i) words_[i].store(buf[i], std::memory_order_release);
     seq_.store(s + 2, std::memory_order_release);
   }
 
@@ -42,8 +44,7 @@ class Seqlock {
     const std::uint64_t s1 = seq_.load(std::memory_order_acquire);
     if (s1 & 1u) return false;
     std::array<std::uint64_t, kWords> buf{};
-    for (std::size_t i = 0; i < kWords; ++i) buf[i] = words_[i].load(std::memory_order_relaxed);
-    std::atomic_thread_fence(std::memory_order_acquire);
+    for (std::size_t i = 0; i < kWords; ++i) buf[i] = words_[i].load(std::memory_order_acquire);
     if (seq_.load(std::memory_order_relaxed) != s1) return false;
     std::memcpy(static_cast<void*>(&out), buf.data(), sizeof(T));
     return true;

@@ -96,9 +96,11 @@ TEST(StateFile, MissingFileIsNotAnError) {
   EXPECT_EQ(load_state(temp_dir("state_missing") + "/none.state", EstimatorConfig{}, out, err), StateLoad::kMissing);
 }
 
-// A child saves states with increasing counters as fast as it can; the parent kills it at a
-// random moment, 200 times. After each kill the file must load, and hold either the state that
-// was there before this child started or one this child wrote completely.
+// A child saves states with increasing counters as fast as it can; once its first save is done
+// it tells the parent, which kills it at a random moment 0–3 ms later (in the middle of a later
+// save, or between two), 200 times. After each kill the file must load and hold a state this
+// child wrote completely: the last one it finished (old) or the one it was writing (new), never a
+// torn or empty file.
 TEST(StateFile, KilledWriterLeavesOldOrNewState) {
   const EstimatorConfig cfg;
   const std::uint32_t ground = ground_fingerprint(cfg);
@@ -106,27 +108,33 @@ TEST(StateFile, KilledWriterLeavesOldOrNewState) {
   std::string err;
   ASSERT_TRUE(save_state_atomic(path, sample_state(0), ground, err)) << err;
   std::mt19937 rng(12345);
-  std::uint32_t previous = 0;
-  int saw_new = 0;
+  std::uint64_t saves_seen = 0;
   for (std::uint32_t round = 1; round <= 200; ++round) {
+    int ready[2];
+    ASSERT_EQ(pipe(ready), 0);
     const pid_t pid = fork();
     ASSERT_GE(pid, 0);
     if (pid == 0) {
+      close(ready[0]);
       std::string e;
-      for (std::uint32_t i = 0;; ++i) save_state_atomic(path, sample_state(round * 100000 + i), ground, e);
+      for (std::uint32_t i = 0;; ++i) {
+        save_state_atomic(path, sample_state(round * 100000 + i), ground, e);
+        if (i == 0 && write(ready[1], "x", 1) != 1) _exit(1);
+      }
     }
-    usleep(std::uniform_int_distribution<int>(0, 3000)(rng));
+    close(ready[1]);
+    char x = 0;
+    ASSERT_EQ(read(ready[0], &x, 1), 1);
+    close(ready[0]);
+    usleep(static_cast<useconds_t>(std::uniform_int_distribution<int>(0, 3000)(rng)));
     kill(pid, SIGKILL);
     int status = 0;
     waitpid(pid, &status, 0);
     PersistentState got;
     ASSERT_EQ(load_state(path, cfg, got, err), StateLoad::kLoaded) << "round " << round << ": " << err;
     const std::uint32_t n = got.calibration.offset_updates[0];
-    const bool old_state = n == previous;
-    const bool new_state = n / 100000 == round;
-    ASSERT_TRUE(old_state || new_state) << "round " << round << ": counter " << n << ", previous " << previous;
-    saw_new += new_state;
-    previous = n;
+    ASSERT_EQ(n / 100000, round) << "round " << round << ": counter " << n << " is not this writer's";
+    saves_seen += n % 100000;
   }
-  EXPECT_GT(saw_new, 50);  // the kills did land in the middle of writing, not only before it
+  EXPECT_GT(saves_seen, 200u);  // the kills landed while the child was busy writing, not only after its first save
 }

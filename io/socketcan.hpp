@@ -1,0 +1,39 @@
+// SocketCAN CAN_RAW, classic or FD: open an interface, write whole frames without ever blocking.
+// A full transmit queue (ENOBUFS, or EAGAIN on a non-blocking socket: the default txqueuelen is
+// 10 frames) is a refused frame for the caller to count, never a wait.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "io/can_frame.hpp"
+
+namespace orientd::io {
+
+class CanSocket {
+ public:
+  CanSocket() = default;
+  ~CanSocket();
+  CanSocket(const CanSocket&) = delete;
+  CanSocket& operator=(const CanSocket&) = delete;
+
+  // Opens `ifname` (e.g. "vcan0"), FD frames enabled when `fd`. "" on success, else one line why.
+  std::string open(const std::string& ifname, bool fd);
+  int fd() const { return fd_; }
+
+  enum class Write { kOk, kQueueFull, kError };
+  // One frame; never blocks. kQueueFull: ENOBUFS/EAGAIN (count and go on); kError: anything else
+  // (e.g. ENETDOWN when the interface is down or bus-off), with errno in last_errno().
+  Write write(const CanFrame& f) noexcept;
+  int last_errno() const { return last_errno_; }
+
+ private:
+  int fd_ = -1;
+  bool fd_frames_ = false;
+  int last_errno_ = 0;
+};
+
+// A valid interface name (1..15 of [A-Za-z0-9_.-]).
+bool valid_ifname(const std::string& name);
+
+}  // namespace orientd::io

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# orientd on Debian's real kernel SocketCAN under QEMU: the embedded default with io.output = "can"
+# on vcan0 for 12 s; candump captures; `orientd can-decode` assembles and checks every output set
+# (counter, CRC, layout). Passes when the sets arrive at 10 Hz, all valid, none lost.
+# Emulated timing jitter is milliseconds: this checks function and counts, not latency.
+#   tests/vm/can_output_test.sh ORIENTD WORKDIR SOURCEDIR
+set -euo pipefail
+orientd=$1; work=$2; src=$3
+mkdir -p "$work"
+cfg=$work/vm.toml
+sed -e 's/^output = "stdout".*/output = "can"/' -e 's/^cpu = 1/cpu = 0/' -e 's|^socket = .*|socket = "/tmp/orientd.sock"|' \
+  "$src/config/default.toml" > "$cfg"
+printf '\n[can]\ninterface = "vcan0"\n' >> "$cfg"
+"$orientd" check-config "$cfg" > /dev/null
+"$src/scripts/vm/boot-initramfs" "$work" "$src/tests/vm/can_output_init.sh" "$orientd:/usr/bin/orientd" "$cfg:/etc/orientd/vm.toml" \
+  > "$work/console.log" 2>&1 || true
+grep "^VM" "$work/console.log" || true
+fail() { echo "FAIL: $*" >&2; exit 1; }
+grep -q "^VM-TEST-END" "$work/console.log" || fail "the guest did not finish (console in $work/console.log)"
+grep -q "^VM: orientd exit 0" "$work/console.log" || fail "orientd did not exit 0 in the guest"
+line=$(grep -m1 "^VM: can-decode:" "$work/console.log" | tr -d "\r")
+valid=$(echo "$line" | sed -E 's/.* ([0-9]+) output sets valid.*/\1/')
+invalid=$(echo "$line" | sed -E 's/.* ([0-9]+) invalid or incomplete.*/\1/')
+gaps=$(echo "$line" | sed -E 's/.* ([0-9]+) counter gaps.*/\1/')
+cycles=$(grep "^VM: #   output_cycles" "$work/console.log" | tr -d '\r' | awk '{print $4}')
+echo "sets: $valid valid, $invalid invalid, $gaps gaps, $cycles cycles sent"
+[ "$valid" -ge 110 ] || fail "only $valid valid sets in 12 s (want ≥ 110 at 10 Hz)"
+[ "$invalid" = 0 ] || fail "$invalid damaged or incomplete sets"
+[ "$gaps" = 0 ] || fail "$gaps counter gaps (lost sets)"
+[ "$valid" = "$cycles" ] || fail "$cycles sets sent but $valid received"
+echo "can_output_test: $valid output sets on vcan0 at 10 Hz, every one valid"
