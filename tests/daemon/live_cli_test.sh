@@ -4,7 +4,8 @@
 #   2. a recording replays (`orientd replay`) to the live output.csv byte for byte;
 #   3. SIGTERM during full operation: exit 0 within 1 s, with a final status line;
 #   4. `orientd status` (text and JSON) over the status socket; SIGHUP applies what may change
-#      and refuses the rest.
+#      and refuses the rest;
+#   5. persistent calibration: saved, restored at the next start, a corrupt file one warning.
 # Usage: live_cli_test.sh ORIENTD WORKDIR SOURCEDIR
 set -euo pipefail
 orientd=$1
@@ -30,7 +31,13 @@ grep -Eq '^\([0-9]+\.[0-9]{6}\) out 180#[0-9A-F]{16}$' "$work/frames.log" || fai
 echo "$cycles cycles, 6 frames each"
 
 echo "--- 2. record, then replay byte for byte"
-"$orientd" run --config "$cfg" --duration 15 --record "$work/rec" --no-frames --quiet > "$work/run.log"
+# A 20 ms input guard: on a loaded stock kernel (parallel tests, sanitizers) a FIFO thread's
+# wake-up can be ms late, and an input that misses its cycle makes live and replay differ (it is
+# counted as late_inputs; the 1 ms default is for the machine the daemon runs on alone).
+rcfg=$work/record.toml
+sed 's/^duration_s = 30.0 .*/duration_s = 30.0\ninput_guard_s = 0.02/' "$cfg" > "$rcfg"
+grep -q "^input_guard_s = 0.02" "$rcfg" || fail "could not set input_guard_s"
+"$orientd" run --config "$rcfg" --duration 15 --record "$work/rec" --no-frames --quiet > "$work/run.log"
 grep -q "stopped by duration" "$work/run.log" || fail "run did not end by its duration"
 late=$(counter late_inputs "$work/run.log")
 drops=$(counter record_drops "$work/run.log")
@@ -81,3 +88,19 @@ grep -q "SIGHUP: sim.seed changed but is fixed at start-up: refused" "$work/st.e
 kill -TERM $pid
 wait $pid || fail "daemon did not exit 0 after SIGHUP and SIGTERM"
 echo "status: $(head -1 "$work/status.txt"); SIGHUP: $(grep 'reloaded' "$work/st.err")"
+
+echo "--- 5. calibration saved, restored at the next start; a corrupt file is one warning"
+pcfg=$work/persist.toml
+sed "s|^socket = .*|socket = \"$work/status5.sock\"|" "$src/config/default.toml" > "$pcfg"
+printf '\n[persist]\nenabled = true\npath = "%s/cal.state"\ninterval_s = 2.0\n' "$work" >> "$pcfg"
+"$orientd" run --config "$pcfg" --duration 8 --no-frames --quiet > "$work/p1.log" 2> "$work/p1.err"
+grep -q "no saved calibration" "$work/p1.err" || fail "first start did not report a missing state file"
+grep -q "^orientd-state 1" "$work/cal.state" || fail "no state file written"
+grep -q "# calibration saved [1-9]" "$work/p1.log" || fail "no save reported"
+"$orientd" run --config "$pcfg" --duration 2 --no-frames --quiet > "$work/p2.log" 2> "$work/p2.err"
+grep -q "calibration restored from $work/cal.state" "$work/p2.err" || fail "calibration not restored: $(cat "$work/p2.err")"
+head -c 100 /dev/urandom > "$work/cal.state"
+"$orientd" run --config "$pcfg" --duration 2 --no-frames --quiet > "$work/p3.log" 2> "$work/p3.err" || fail "corrupt state stopped the daemon"
+grep -q "warning: ignoring $work/cal.state" "$work/p3.err" || fail "corrupt state not reported: $(cat "$work/p3.err")"
+[ "$(grep -c "cal.state" "$work/p3.err")" = 1 ] || fail "more than one message about the corrupt state"
+echo "persist: $(cat "$work/p2.err" | head -1); corrupt: $(head -1 "$work/p3.err")"
