@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The live daemon end to end through its command line, on the built-in simulated sensors:
-#   1. `orientd run` prints six can-utils frame lines per 10 Hz cycle and its status;
+#   1. `orientd run` prints six can-utils frame lines per 10 Hz cycle and its status; `orientd
+#      can-decode` checks them and tells a capture cut mid-set from a lost frame;
 #   2. a recording replays (`orientd replay`) to the live output.csv byte for byte;
 #   3. SIGTERM during full operation: exit 0 within 1 s, with a final status line;
 #   4. `orientd status` (text and JSON) over the status socket; SIGHUP applies what may change
@@ -29,6 +30,18 @@ for id in 180 181 182 183 184 185; do
 done
 grep -Eq '^\([0-9]+\.[0-9]{6}\) out 180#[0-9A-F]{16}$' "$work/frames.log" || fail "frame lines not in candump -L form"
 echo "$cycles cycles, 6 frames each"
+# can-decode: every set valid; a capture cut mid-set at both ends counts two cut sets, not damage.
+grep " out 18" "$work/frames.log" > "$work/capture.log"
+d=$("$orientd" can-decode "$work/capture.log") || fail "can-decode: $d"
+grep -q " $cycles output sets valid, 0 invalid or incomplete, 0 cut" <<< "$d" || fail "can-decode: $d"
+sed '1,2d;$d' "$work/capture.log" > "$work/cut.log"
+d=$("$orientd" can-decode "$work/cut.log") || fail "can-decode of a cut capture: $d"
+grep -q " $((cycles - 2)) output sets valid, 0 invalid or incomplete, 2 cut" <<< "$d" || fail "can-decode of a cut capture: $d"
+# A frame lost inside the capture is damage.
+sed '9d' "$work/capture.log" > "$work/lost.log"
+if d=$("$orientd" can-decode "$work/lost.log"); then fail "can-decode accepted a set with a lost frame: $d"; fi
+grep -q " 1 invalid or incomplete" <<< "$d" || fail "can-decode of a lost frame: $d"
+echo "can-decode: $cycles sets valid; cut edges and a lost frame told apart"
 
 echo "--- 2. record, then replay byte for byte"
 # A 20 ms input guard: on a loaded stock kernel (parallel tests, sanitizers) a FIFO thread's
