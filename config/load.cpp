@@ -238,6 +238,9 @@ void check_consistency(const std::string& name, ConfigResult& r) {
   if (run.send_spin >= run.compute_lead) err("run.send_spin_s", "must be below run.compute_lead_s");
   if (r.config.io.gyro == GyroSourceKind::kSim && (run.duration.ns() == 0 || run.duration > Duration::from_s(7200)))
     err("run.duration_s", "the built-in simulator (io.gyro = \"sim\") pre-computes its run: give 1..7200 s");
+  if (r.config.io.trigger == TriggerKind::kGpio &&
+      r.config.gpio.timeout < Duration::from_seconds(2.0 / e.gyro.nominal_rate_hz))
+    err("gpio.timeout_s", "must be at least two trigger periods (2 / gyro.nominal_rate_hz)");
   const std::pair<const char*, const ThreadConfig*> threads[] = {
       {"acquisition", &r.config.threads.acquisition}, {"trackers", &r.config.threads.trackers}, {"output", &r.config.threads.output}};
   for (const auto& [thread_name, t] : threads) {

@@ -55,16 +55,23 @@ struct ThreadsConfig {
 };
 
 // Where samples come from and frames go (hardware sources join in issue 4).
-enum class TriggerKind : int { kTimer = 0 };
+enum class TriggerKind : int { kTimer = 0, kGpio = 1 };
 enum class GyroSourceKind : int { kSim = 0 };
 enum class TrackerSourceKind : int { kSim = 0 };
 enum class OutputSinkKind : int { kStdout = 0, kNone = 1, kCan = 2 };
 
 struct IoConfig {
-  TriggerKind trigger = TriggerKind::kTimer;  // timer: an absolute-deadline timer stands in for the GPIO edge
+  TriggerKind trigger = TriggerKind::kTimer;  // timer: an absolute-deadline timer stands in for the GPIO edge; gpio: gpio.*
   GyroSourceKind gyro = GyroSourceKind::kSim;
   TrackerSourceKind trackers = TrackerSourceKind::kSim;
   OutputSinkKind output = OutputSinkKind::kStdout;  // stdout: frames in can-utils text format; can: SocketCAN
+};
+
+// io.trigger = "gpio": the rate-sensor ADC's data-ready line (rising edges, libgpiod).
+struct GpioConfig {
+  std::string chip = "/dev/gpiochip0";     // the GPIO character device
+  int line = 0;                            // line offset on that chip
+  Duration timeout = Duration::from_ms(50); // no edge this long: trigger lost (fault)
 };
 
 struct CanConfig {
@@ -103,6 +110,7 @@ struct OrientdConfig {
   RunConfig run{};
   ThreadsConfig threads{};
   IoConfig io{};
+  GpioConfig gpio{};
   CanConfig can{};
   SimConfig sim{};
   PersistConfig persist{};

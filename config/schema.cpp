@@ -168,14 +168,21 @@ const std::vector<KeySpec>& key_specs() {
       {"threads.lock_memory", Kind::kBool, "-", 0, 1, 1, "mlockall at start-up so no page fault stalls a real-time thread",
        FIELD(threads.lock_memory)},
 
-      {"io.trigger", Kind::kEnum, "-", 0, 0, 1, "what wakes the acquisition thread (timer: a 700 Hz absolute-deadline timer)",
-       FIELD(io.trigger), "timer", set_enum<TriggerKind>, get_enum<TriggerKind>},
+      {"io.trigger", Kind::kEnum, "-", 0, 0, 1,
+       "what wakes the acquisition thread (timer: an absolute-deadline timer at gyro.nominal_rate_hz; gpio: rising edges on gpio.chip/gpio.line)",
+       FIELD(io.trigger), "timer|gpio", set_enum<TriggerKind>, get_enum<TriggerKind>},
       {"io.gyro", Kind::kEnum, "-", 0, 0, 1, "rate-sensor sample source (sim: the built-in simulator)", FIELD(io.gyro), "sim",
        set_enum<GyroSourceKind>, get_enum<GyroSourceKind>},
       {"io.trackers", Kind::kEnum, "-", 0, 0, 1, "star-tracker source (sim: the built-in simulator)", FIELD(io.trackers), "sim",
        set_enum<TrackerSourceKind>, get_enum<TrackerSourceKind>},
       {"io.output", Kind::kEnum, "-", 0, 0, 1, "where output frames go (stdout: can-utils text lines; none; can: SocketCAN can.interface)",
        FIELD(io.output), "stdout|none|can", set_enum<OutputSinkKind>, get_enum<OutputSinkKind>},
+
+      {"gpio.chip", Kind::kPath, "-", 0, 0, 1, "GPIO character device of the data-ready line (io.trigger = \"gpio\")",
+       FIELD(gpio.chip)},
+      {"gpio.line", Kind::kInt, "-", 0, 1023, 1, "line offset of the data-ready line on gpio.chip", FIELD(gpio.line)},
+      {"gpio.timeout_s", Kind::kDuration, "s", 0.002, 10.0, 1, "no edge this long is a trigger loss (counted, unhealthy)",
+       FIELD(gpio.timeout)},
 
       {"can.interface", Kind::kIfName, "-", 0, 0, 1, "SocketCAN interface of the flight computer's bus (io.output = \"can\")",
        FIELD(can.interface)},

@@ -124,13 +124,18 @@ void Housekeeping::drain() {
     if (rec_trackers_csv_) io::write_trackers_row(rec_trackers_csv_, from_wire(t), true);
 }
 
-bool Housekeeping::healthy(Timestamp now) const {
+const char* Housekeeping::unhealthy_reason(Timestamp now) const {
   const std::int64_t limit = opt_.config.run.heartbeat_timeout.ns();
-  for (const ThreadHealth* h : {&acq_, &trk_, &out_}) {
-    if (!h->running.load(std::memory_order_relaxed)) return false;
-    if (now.ns() - h->heartbeat_ns.load(std::memory_order_relaxed) > limit) return false;
+  const std::pair<const ThreadHealth*, const char*> threads[] = {{&acq_, "acquisition"}, {&trk_, "trackers"}, {&out_, "output"}};
+  static constexpr const char* kStopped[] = {"acquisition thread stopped", "tracker thread stopped", "output thread stopped"};
+  static constexpr const char* kSilent[] = {"acquisition thread silent", "tracker thread silent", "output thread silent"};
+  for (int i = 0; i < 3; ++i) {
+    const ThreadHealth& h = *threads[i].first;
+    if (!h.running.load(std::memory_order_relaxed)) return kStopped[i];
+    if (now.ns() - h.heartbeat_ns.load(std::memory_order_relaxed) > limit) return kSilent[i];
   }
-  return true;
+  if (acq_.fault.load(std::memory_order_relaxed)) return "trigger lost";
+  return nullptr;
 }
 
 std::string Housekeeping::status_line(Timestamp now, bool final_line) const {
@@ -155,8 +160,11 @@ std::string Housekeeping::status_line(Timestamp now, bool final_line) const {
                 static_cast<unsigned long long>(c.late_inputs), static_cast<unsigned long long>(losses),
                 static_cast<unsigned long long>(c.deadline_misses), static_cast<unsigned long long>(c.missed_ticks),
                 static_cast<unsigned long long>(c.compute_overruns), send.p999_us, send.max_us,
-                final_line ? "" : (healthy(now) ? "healthy" : "UNHEALTHY"));
-  return b;
+                final_line ? "" : (healthy(now) ? "healthy" : "UNHEALTHY: "));
+  std::string line = b;
+  if (!final_line)
+    if (const char* why = unhealthy_reason(now)) line += why;
+  return line;
 }
 
 void Housekeeping::maybe_status(Timestamp now) {
@@ -192,9 +200,9 @@ std::string Housekeeping::render_status(bool json, Timestamp now) const {
   const bool t1 = o.flags & kFlagTracker1Valid, t2 = o.flags & kFlagTracker2Valid;
   if (json) {
     std::snprintf(b, sizeof b,
-                  "{\"healthy\": %s, \"uptime_s\": %.1f, \"cycles\": %llu, \"source\": \"%s\", \"window\": %d, "
+                  "{\"healthy\": %s, \"unhealthy_reason\": \"%s\", \"uptime_s\": %.1f, \"cycles\": %llu, \"source\": \"%s\", \"window\": %d, "
                   "\"epoch_age_s\": %.1f, \"flags\": %u, \"tracker1_in_epoch\": %s, \"tracker2_in_epoch\": %s,\n",
-                  ok ? "true" : "false", (now - t0_).to_seconds(), static_cast<unsigned long long>(snap.cycles), src, o.window,
+                  ok ? "true" : "false", ok ? "" : unhealthy_reason(now), (now - t0_).to_seconds(), static_cast<unsigned long long>(snap.cycles), src, o.window,
                   static_cast<double>(o.epoch_age_ns) * 1e-9, o.flags, t1 ? "true" : "false", t2 ? "true" : "false");
     s += b;
     s += " \"calibration\": {";
@@ -223,10 +231,10 @@ std::string Housekeeping::render_status(bool json, Timestamp now) const {
     return s;
   }
   std::snprintf(b, sizeof b,
-                "orientd: %s, up %.1f s, %llu output cycles\n  output     source %s, window M=%d, newest tracker epoch %.1f s old, "
+                "orientd: %s%s, up %.1f s, %llu output cycles\n  output     source %s, window M=%d, newest tracker epoch %.1f s old, "
                 "trackers in it: %s%s\n",
-                ok ? "healthy" : "UNHEALTHY", (now - t0_).to_seconds(), static_cast<unsigned long long>(snap.cycles), src,
-                o.window, static_cast<double>(o.epoch_age_ns) * 1e-9, t1 ? "1 " : "", t2 ? "2" : (t1 ? "" : "none"));
+                ok ? "healthy" : "UNHEALTHY: ", ok ? "" : unhealthy_reason(now), (now - t0_).to_seconds(),
+                static_cast<unsigned long long>(snap.cycles), src, o.window, static_cast<double>(o.epoch_age_ns) * 1e-9, t1 ? "1 " : "", t2 ? "2" : (t1 ? "" : "none"));
   s += b;
   for (int i = 0; i < 3; ++i) {
     std::snprintf(b, sizeof b, "  sensor %d   k %.6f unit/(deg/s), b %.4f unit (%u offset, %u scale updates)\n", i + 1,

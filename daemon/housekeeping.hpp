@@ -34,8 +34,10 @@ class Housekeeping {
   std::string render_status(bool json, Timestamp now) const;
   // Saves the calibration at persist.interval_s (persist.enabled); finish() saves once more.
   void maybe_persist(Timestamp now);
-  // Every real-time thread's heartbeat is younger than run.heartbeat_timeout_s.
-  bool healthy(Timestamp now) const;
+  // Every real-time thread runs, its heartbeat is younger than run.heartbeat_timeout_s, and the
+  // trigger delivers edges. unhealthy_reason: nullptr when healthy, else what is wrong.
+  bool healthy(Timestamp now) const { return unhealthy_reason(now) == nullptr; }
+  const char* unhealthy_reason(Timestamp now) const;
   // Called while the run is in progress: remembers any unhealthy moment.
   void check_health(Timestamp now);
   // Final status line and summary (healthy = never found unhealthy); closes the files.

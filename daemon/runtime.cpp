@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "daemon/clock.hpp"
+#include "daemon/gpio_trigger.hpp"
 #include "daemon/housekeeping.hpp"
 #include "daemon/rt_setup.hpp"
 #include "daemon/sim_sources.hpp"
@@ -159,6 +160,7 @@ struct Runtime::Impl {
   std::unique_ptr<TrackerSource> tracker_src;
   std::unique_ptr<OutputSink> sink;
   io::CanSocket can_socket;
+  io::GpioEdgeLine gpio_line;
   io::OutputCodecConfig codec;
   std::int64_t first_j = 0;
   Timestamp last_tj;
@@ -195,11 +197,20 @@ struct Runtime::Impl {
       const auto r = trigger->wait(edge);
       if (r == TriggerSource::Result::kStop) break;
       const Timestamp woke = monotonic_now();
-      if (r == TriggerSource::Result::kTimeout) {
-        bump(counters.trigger_timeouts);
-        heartbeat(h, woke, Duration{});
+      if (r == TriggerSource::Result::kTimeout || r == TriggerSource::Result::kError) {
+        // Trigger lost: a fault until the next edge; the thread itself stays alive.
+        h.fault.store(true, std::memory_order_relaxed);
+        if (r == TriggerSource::Result::kTimeout) {
+          bump(counters.trigger_timeouts);
+        } else {
+          bump(counters.trigger_errors);
+          sleep_until(woke + Duration::from_ms(10));  // a failing source is not retried in a busy loop
+        }
+        heartbeat(h, monotonic_now(), Duration{});
+        have_last = false;  // the gap across a loss is not counted again as missed edges
         continue;
       }
+      h.fault.store(false, std::memory_order_relaxed);
       hist.trigger_wake.record(woke - edge);
       bump(counters.gyro_edges);
       if (have_last && edge - last_edge > gyro_period * 3 / 2) {
@@ -374,6 +385,13 @@ RunResult Runtime::run() {
   m.stop_fd = eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
   if (m.stop_fd < 0) return close(sig_fd), fail(std::string("eventfd: ") + std::strerror(errno));
 
+  // Devices first: a missing one fails start-up before the long set-up steps.
+  if (m.cfg.io.output == OutputSinkKind::kCan)
+    if (const std::string e = m.can_socket.open(m.cfg.can.interface, m.cfg.can.fd); !e.empty())
+      return close(sig_fd), fail("io.output = \"can\": " + e);
+  if (m.cfg.io.trigger == TriggerKind::kGpio)
+    if (const std::string e = m.gpio_line.open(m.cfg.gpio.chip, m.cfg.gpio.line, "orientd"); !e.empty())
+      return close(sig_fd), fail("io.trigger = \"gpio\": " + e);
   // The built-in simulator pre-computes the run (allocation happens here, not on a real-time thread).
   m.world = make_sim_world(m.cfg, m.cfg.run.duration);
   m.estimator_cfg = m.world->data.config;  // the file's estimator config with the simulator's ground Λ and tracker accuracies
@@ -407,9 +425,6 @@ RunResult Runtime::run() {
   m.codec.base_id = static_cast<std::uint32_t>(m.cfg.can.output_base_id);
   m.codec.fd = m.cfg.can.fd;
   m.recording = !m.opt.record_dir.empty();
-  if (m.cfg.io.output == OutputSinkKind::kCan)
-    if (const std::string e = m.can_socket.open(m.cfg.can.interface, m.cfg.can.fd); !e.empty())
-      return close(sig_fd), fail("io.output = \"can\": " + e);
 
   Housekeeping hk(m.opt, m.counters, m.hist, m.snapshot, *m.output_ring, *m.frame_ring, *m.record_gyro,
                   *m.record_trackers, m.acq_health, m.trk_health, m.out_health);
@@ -465,8 +480,10 @@ RunResult Runtime::run() {
   const Timestamp t0 = t_first - m.period + sim_edge_phase(m.cfg);
   shift_sim_world(*m.world, t0);
   m.last_tj = t_first + m.cfg.run.duration;
-  m.trigger = std::make_unique<TimerTrigger>(t0, m.estimator_cfg.gyro.nominal_rate_hz, m.stop);
-  m.gyro_src = std::make_unique<SimGyroSource>(*m.world);
+  const bool gpio = m.cfg.io.trigger == TriggerKind::kGpio;
+  if (gpio) m.trigger = std::make_unique<GpioTrigger>(m.gpio_line, m.stop_fd, m.cfg.gpio.timeout, monotonic_now());
+  else m.trigger = std::make_unique<TimerTrigger>(t0, m.estimator_cfg.gyro.nominal_rate_hz, m.stop);
+  m.gyro_src = std::make_unique<SimGyroSource>(*m.world, gpio);
   m.tracker_src = std::make_unique<SimTrackerSource>(*m.world);
   if (m.cfg.io.output == OutputSinkKind::kStdout) m.sink = std::make_unique<FrameRingSink>(*m.frame_ring, m.counters.frame_ring_drops);
   else if (m.cfg.io.output == OutputSinkKind::kCan) m.sink = std::make_unique<CanSink>(m.can_socket, m.counters);

@@ -15,6 +15,7 @@ namespace orientd {
   X(trigger_gaps)        /* an edge later than 1.5 periods after the previous one */          \
   X(missed_edges)        /* edges estimated lost in those gaps */                             \
   X(trigger_timeouts)    /* no edge within the trigger timeout (fault) */                     \
+  X(trigger_errors)      /* the trigger source failed (GPIO read or poll error) */            \
   X(gyro_read_failures)  /* the sample source had nothing for an edge */                      \
   X(gyro_ring_drops)     /* acquisition → output ring full: newest sample dropped */          \
   /* tracker thread */                                                                        \
@@ -66,6 +67,7 @@ struct ThreadHealth {
   std::atomic<std::int64_t> heartbeat_ns{0};   // monotonic time of the last loop pass
   std::atomic<std::int64_t> worst_cycle_ns{0}; // longest loop body (wake-up to sleep)
   std::atomic<bool> running{false};
+  std::atomic<bool> fault{false};              // the thread runs but its input is lost (trigger lost)
 };
 
 }  // namespace orientd

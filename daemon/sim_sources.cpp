@@ -49,6 +49,12 @@ TriggerSource::Result TimerTrigger::wait(Timestamp& edge_time) {
 }
 
 bool SimGyroSource::read(Timestamp edge_time, GyroSample& out) {
+  if (follow_edges_) {
+    if (next_ >= gyro_.size()) return false;
+    out = gyro_[next_++];
+    out.t = edge_time;
+    return true;
+  }
   // Skip simulated samples before this edge (none unless an edge was lost), then take it.
   while (next_ < gyro_.size() && gyro_[next_].t < edge_time) ++next_;
   if (next_ >= gyro_.size() || gyro_[next_].t != edge_time) return false;

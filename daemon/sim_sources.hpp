@@ -41,13 +41,17 @@ class TimerTrigger final : public TriggerSource {
   std::int64_t k_ = 0;
 };
 
+// With the timer trigger each edge is exactly a simulated sample's instant. With a real trigger
+// (io.trigger = "gpio") the edges keep their own clock: `follow_edges` hands out the simulated
+// samples one per edge, in order, each stamped with its edge's time.
 class SimGyroSource final : public GyroSource {
  public:
-  explicit SimGyroSource(const SimWorld& w) : gyro_(w.data.gyro) {}
+  SimGyroSource(const SimWorld& w, bool follow_edges) : gyro_(w.data.gyro), follow_edges_(follow_edges) {}
   bool read(Timestamp edge_time, GyroSample& out) override;
 
  private:
   const std::vector<GyroSample>& gyro_;
+  bool follow_edges_;
   std::size_t next_ = 0;
 };
 

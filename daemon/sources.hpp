@@ -14,10 +14,11 @@ namespace orientd {
 // Wakes the acquisition thread once per sample (a data-ready edge).
 class TriggerSource {
  public:
-  enum class Result { kEdge, kTimeout, kStop };
+  enum class Result { kEdge, kTimeout, kError, kStop };
   virtual ~TriggerSource() = default;
   // Blocks until the next edge and gives its time (the sample time). kTimeout: no edge within
-  // the source's timeout (a fault, counted); kStop: shutdown was requested.
+  // the source's timeout (a fault, counted); kError: the source failed (counted; the caller
+  // backs off before it waits again); kStop: shutdown was requested.
   virtual Result wait(Timestamp& edge_time) = 0;
 };
 

@@ -6,7 +6,8 @@
 #   3. SIGTERM during full operation: exit 0 within 1 s, with a final status line;
 #   4. `orientd status` (text and JSON) over the status socket; SIGHUP applies what may change
 #      and refuses the rest;
-#   5. persistent calibration: saved, restored at the next start, a corrupt file one warning.
+#   5. persistent calibration: saved, restored at the next start, a corrupt file one warning;
+#   6. a GPIO trigger whose chip is missing refuses start-up with one line.
 # Usage: live_cli_test.sh ORIENTD WORKDIR SOURCEDIR
 set -euo pipefail
 orientd=$1
@@ -117,3 +118,14 @@ head -c 100 /dev/urandom > "$work/cal.state"
 grep -q "warning: ignoring $work/cal.state" "$work/p3.err" || fail "corrupt state not reported: $(cat "$work/p3.err")"
 [ "$(grep -c "cal.state" "$work/p3.err")" = 1 ] || fail "more than one message about the corrupt state"
 echo "persist: $(cat "$work/p2.err" | head -1); corrupt: $(head -1 "$work/p3.err")"
+
+echo "--- 6. io.trigger = gpio without the chip: refused at start-up with one line"
+gcfg=$work/gpio.toml
+sed "s|^socket = .*|socket = \"$work/status6.sock\"|" "$src/config/default.toml" > "$gcfg"
+printf '\n[gpio]\nchip = "/dev/orientd-no-such-gpiochip"\nline = 3\n' >> "$gcfg"
+sed -i 's/^trigger = "timer"/trigger = "gpio"/' "$gcfg"
+grep -q '^trigger = "gpio"' "$gcfg" || fail "could not set io.trigger in the test config"
+if "$orientd" run --config "$gcfg" --duration 2 --no-frames --quiet > "$work/g.log" 2> "$work/g.err"; then fail "started without its GPIO chip"; fi
+grep -q 'io.trigger = "gpio": cannot open GPIO chip /dev/orientd-no-such-gpiochip: No such file or directory' "$work/g.err" ||
+  fail "unclear GPIO error: $(cat "$work/g.err")"
+echo "gpio: $(cat "$work/g.err")"

@@ -1,0 +1,31 @@
+#include "daemon/gpio_trigger.hpp"
+
+#include <poll.h>
+
+#include <cerrno>
+
+namespace orientd {
+
+TriggerSource::Result GpioTrigger::wait(Timestamp& edge_time) {
+  while (true) {
+    while (batch_next_ < batch_size_) {
+      const Timestamp t = Timestamp::from_ns(batch_[batch_next_++].t_ns);
+      if (t < not_before_) continue;
+      edge_time = t;
+      return Result::kEdge;
+    }
+    pollfd fds[2] = {{stop_fd_, POLLIN, 0}, {line_.fd(), POLLIN, 0}};
+    const timespec ts{static_cast<time_t>(timeout_.ns() / 1000000000), static_cast<long>(timeout_.ns() % 1000000000)};
+    const int n = ppoll(fds, 2, &ts, nullptr);
+    if (fds[0].revents & POLLIN) return Result::kStop;
+    if (n == 0) return Result::kTimeout;
+    if (n < 0) return errno == EINTR ? Result::kTimeout : Result::kError;
+    if (fds[1].revents & (POLLERR | POLLHUP | POLLNVAL)) return Result::kError;
+    const int got = line_.read(batch_, io::GpioEdgeLine::kMaxBatch);
+    if (got <= 0) return Result::kError;
+    batch_size_ = got;
+    batch_next_ = 0;
+  }
+}
+
+}  // namespace orientd

@@ -1,0 +1,45 @@
+#include "io/gpio_edge_line.hpp"
+
+#include <gpiod.h>
+
+#include <cerrno>
+#include <cstring>
+
+namespace orientd::io {
+
+GpioEdgeLine::~GpioEdgeLine() {
+  if (line_) gpiod_line_release(line_);
+  if (chip_) gpiod_chip_close(chip_);
+}
+
+std::string GpioEdgeLine::open(const std::string& chip_path, int offset, const char* consumer) {
+  const std::string what = chip_path + " line " + std::to_string(offset);
+  chip_ = gpiod_chip_open(chip_path.c_str());
+  if (!chip_) return "cannot open GPIO chip " + chip_path + ": " + std::strerror(errno);
+  if (offset < 0 || static_cast<unsigned>(offset) >= gpiod_chip_num_lines(chip_))
+    return what + ": the chip has lines 0.." + std::to_string(gpiod_chip_num_lines(chip_) - 1);
+  line_ = gpiod_chip_get_line(chip_, static_cast<unsigned>(offset));
+  if (!line_) return what + ": " + std::strerror(errno);
+  if (gpiod_line_request_rising_edge_events(line_, consumer) != 0) {
+    const int e = errno;
+    line_ = nullptr;  // not requested: nothing to release
+    return what + ": cannot request rising-edge events: " + std::strerror(e) + (e == EBUSY ? " (line in use by another consumer)" : "");
+  }
+  fd_ = gpiod_line_event_get_fd(line_);
+  if (fd_ < 0) return what + ": no event file descriptor";
+  return {};
+}
+
+int GpioEdgeLine::read(GpioEdge* out, int max) noexcept {
+  gpiod_line_event ev[kMaxBatch];
+  if (max > kMaxBatch) max = kMaxBatch;
+  const int n = gpiod_line_event_read_multiple(line_, ev, static_cast<unsigned>(max));
+  if (n < 0) {
+    last_errno_ = errno;
+    return -1;
+  }
+  for (int i = 0; i < n; ++i) out[i].t_ns = static_cast<std::int64_t>(ev[i].ts.tv_sec) * 1000000000 + ev[i].ts.tv_nsec;
+  return n;
+}
+
+}  // namespace orientd::io
