@@ -7,6 +7,7 @@
 
 #include "config/orientd_config.hpp"
 #include "config/schema.hpp"
+#include "io/serial_port.hpp"  // the supported speeds (header only: config does not link io)
 
 namespace orientd {
 namespace {
@@ -238,6 +239,11 @@ void check_consistency(const std::string& name, ConfigResult& r) {
   if (run.send_spin >= run.compute_lead) err("run.send_spin_s", "must be below run.compute_lead_s");
   if (r.config.io.gyro == GyroSourceKind::kSim && (run.duration.ns() == 0 || run.duration > Duration::from_s(7200)))
     err("run.duration_s", "the built-in simulator (io.gyro = \"sim\") pre-computes its run: give 1..7200 s");
+  if (!io::supported_baud(r.config.tracker_link.baud))
+    err("tracker_link.baud", "not a termios speed: use 9600, 19200, 38400, 57600, 115200, 230400, 460800, 500000, 576000, "
+                             "921600, 1000000, 1152000, 1500000, 2000000, 2500000, 3000000 or 4000000");
+  if (r.config.io.trackers == TrackerSourceKind::kSerial && r.config.tracker_link.device1 == r.config.tracker_link.device2)
+    err("tracker_link.device2", "must differ from tracker_link.device1 (each tracker has its own line)");
   if (r.config.io.trigger == TriggerKind::kGpio &&
       r.config.gpio.timeout < Duration::from_seconds(2.0 / e.gyro.nominal_rate_hz))
     err("gpio.timeout_s", "must be at least two trigger periods (2 / gyro.nominal_rate_hz)");

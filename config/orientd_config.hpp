@@ -57,7 +57,7 @@ struct ThreadsConfig {
 // Where samples come from and frames go (hardware sources join in issue 4).
 enum class TriggerKind : int { kTimer = 0, kGpio = 1 };
 enum class GyroSourceKind : int { kSim = 0 };
-enum class TrackerSourceKind : int { kSim = 0 };
+enum class TrackerSourceKind : int { kSim = 0, kSerial = 1 };
 enum class OutputSinkKind : int { kStdout = 0, kNone = 1, kCan = 2 };
 
 struct IoConfig {
@@ -72,6 +72,14 @@ struct GpioConfig {
   std::string chip = "/dev/gpiochip0";     // the GPIO character device
   int line = 0;                            // line offset on that chip
   Duration timeout = Duration::from_ms(50); // no edge this long: trigger lost (fault)
+};
+
+// io.trackers = "serial": each tracker on its own serial line (docs/tracker-protocol.md).
+struct TrackerLinkConfig {
+  std::string device1 = "/dev/ttyS1";          // tracker 1's line
+  std::string device2 = "/dev/ttyS2";          // tracker 2's line
+  int baud = 460800;
+  Duration delivery_delay = Duration::from_s(1); // exposure time = arrival time - this
 };
 
 struct CanConfig {
@@ -111,6 +119,7 @@ struct OrientdConfig {
   ThreadsConfig threads{};
   IoConfig io{};
   GpioConfig gpio{};
+  TrackerLinkConfig tracker_link{};
   CanConfig can{};
   SimConfig sim{};
   PersistConfig persist{};

@@ -17,6 +17,7 @@
 
 #include "daemon/clock.hpp"
 #include "daemon/gpio_trigger.hpp"
+#include "daemon/serial_trackers.hpp"
 #include "daemon/housekeeping.hpp"
 #include "daemon/rt_setup.hpp"
 #include "daemon/sim_sources.hpp"
@@ -161,6 +162,7 @@ struct Runtime::Impl {
   std::unique_ptr<OutputSink> sink;
   io::CanSocket can_socket;
   io::GpioEdgeLine gpio_line;
+  io::SerialPort tracker_ports[2];
   io::OutputCodecConfig codec;
   std::int64_t first_j = 0;
   Timestamp last_tj;
@@ -234,10 +236,14 @@ struct Runtime::Impl {
   }
 
   void tracker_loop(ThreadHealth& h) {
-    pollfd fds[2] = {{stop_fd, POLLIN, 0}, {tracker_src->fd(), POLLIN, 0}};
-    const nfds_t nfds = tracker_src->fd() >= 0 ? 2 : 1;
     h.running.store(true, std::memory_order_relaxed);
     while (!stop.load(std::memory_order_acquire)) {
+      // The source's descriptors each pass: a link that failed drops out of the set.
+      pollfd fds[1 + TrackerSource::kMaxFds] = {{stop_fd, POLLIN, 0}};
+      int src_fds[TrackerSource::kMaxFds];
+      const int n_src = tracker_src->fds(src_fds, TrackerSource::kMaxFds);
+      for (int i = 0; i < n_src; ++i) fds[1 + i] = {src_fds[i], POLLIN, 0};
+      const nfds_t nfds = static_cast<nfds_t>(1 + n_src);
       const Timestamp now = monotonic_now();
       Duration wait = tracker_src->next_due() - now;
       if (wait > Duration::from_ms(100)) wait = Duration::from_ms(100);  // heartbeat at least 10 Hz
@@ -392,6 +398,12 @@ RunResult Runtime::run() {
   if (m.cfg.io.trigger == TriggerKind::kGpio)
     if (const std::string e = m.gpio_line.open(m.cfg.gpio.chip, m.cfg.gpio.line, "orientd"); !e.empty())
       return close(sig_fd), fail("io.trigger = \"gpio\": " + e);
+  if (m.cfg.io.trackers == TrackerSourceKind::kSerial)
+    for (int i = 0; i < 2; ++i)
+      if (const std::string e = m.tracker_ports[i].open(i == 0 ? m.cfg.tracker_link.device1 : m.cfg.tracker_link.device2,
+                                                       m.cfg.tracker_link.baud);
+          !e.empty())
+        return close(sig_fd), fail("io.trackers = \"serial\": tracker " + std::to_string(i + 1) + ": " + e);
   // The built-in simulator pre-computes the run (allocation happens here, not on a real-time thread).
   m.world = make_sim_world(m.cfg, m.cfg.run.duration);
   m.estimator_cfg = m.world->data.config;  // the file's estimator config with the simulator's ground Λ and tracker accuracies
@@ -484,7 +496,12 @@ RunResult Runtime::run() {
   if (gpio) m.trigger = std::make_unique<GpioTrigger>(m.gpio_line, m.stop_fd, m.cfg.gpio.timeout, monotonic_now());
   else m.trigger = std::make_unique<TimerTrigger>(t0, m.estimator_cfg.gyro.nominal_rate_hz, m.stop);
   m.gyro_src = std::make_unique<SimGyroSource>(*m.world, gpio);
-  m.tracker_src = std::make_unique<SimTrackerSource>(*m.world);
+  if (m.cfg.io.trackers == TrackerSourceKind::kSerial) {
+    io::SerialPort* ports[2] = {&m.tracker_ports[0], &m.tracker_ports[1]};
+    m.tracker_src = std::make_unique<SerialTrackerSource>(ports, m.cfg.tracker_link.delivery_delay, m.counters);
+  } else {
+    m.tracker_src = std::make_unique<SimTrackerSource>(*m.world);
+  }
   if (m.cfg.io.output == OutputSinkKind::kStdout) m.sink = std::make_unique<FrameRingSink>(*m.frame_ring, m.counters.frame_ring_drops);
   else if (m.cfg.io.output == OutputSinkKind::kCan) m.sink = std::make_unique<CanSink>(m.can_socket, m.counters);
   else m.sink = std::make_unique<NullSink>();

@@ -21,6 +21,13 @@ namespace orientd {
   /* tracker thread */                                                                        \
   X(tracker_samples)     /* tracker results read */                                           \
   X(tracker_ring_drops)  /* tracker → output ring full: newest dropped */                     \
+  X(tracker_bytes)       /* bytes read from the tracker serial lines */                       \
+  X(tracker_bytes_skipped) /* bytes outside any frame (noise, lost sync) */                   \
+  X(tracker_bad_frames)  /* frames with a bad length, CRC or content */                       \
+  X(tracker_id_mismatch) /* a valid frame from the other tracker's id on a line */            \
+  X(tracker_sequence_gaps) /* a tracker's sequence number skipped (results lost) */           \
+  X(tracker_link_overflow) /* more results in one read than the source holds: dropped */      \
+  X(tracker_link_errors) /* a tracker line failed (read error, hang-up); left out */          \
   /* output thread */                                                                         \
   X(output_cycles)       /* output sets sent */                                               \
   X(deadline_misses)     /* sent later than run.send_deadline_s after t_j */                  \

@@ -29,12 +29,17 @@ class GyroSource {
   virtual bool read(Timestamp edge_time, GyroSample& out) = 0;
 };
 
-// Both star trackers. The tracker thread waits on fd() (or until next_due()) and then takes
+// Both star trackers. The tracker thread waits on fds() (or until next_due()) and then takes
 // every result that is there.
 class TrackerSource {
  public:
+  static constexpr int kMaxFds = 4;
   virtual ~TrackerSource() = default;
-  virtual int fd() const { return -1; }   // readable when results may be waiting; -1: none
+  // Up to `max` descriptors readable when results may be waiting; returns how many (0: none).
+  virtual int fds(int* out, int max) const {
+    (void)out, (void)max;
+    return 0;
+  }
   virtual Timestamp next_due() const = 0; // look again at this time even without fd activity
   // One result available at `now`, with t_arrival stamped; false when there is none.
   virtual bool take(Timestamp now, TrackerSample& out) = 0;
