@@ -6,7 +6,6 @@
 
 #include <fstream>
 #include <map>
-#include <regex>
 #include <sstream>
 
 #include "io/can_frame.hpp"
@@ -28,21 +27,39 @@ struct Message {
   std::vector<Signal> signals;
 };
 
+// The two DBC line forms the file uses, parsed by hand (GCC 12 with the sanitizers warns inside
+// std::regex, and -Werror makes that an error):
+//   BO_ <id> <name>: <dlc> <sender>
+//    SG_ <name> : <start>|<length>@1<+|-> (<factor>,<offset>) ...
 std::map<std::uint32_t, Message> load_dbc(const std::string& path) {
   std::ifstream in(path);
   std::map<std::uint32_t, Message> msgs;
-  const std::regex bo(R"(^BO_ (\d+) (\w+): (\d+) \w+)");
-  const std::regex sg(R"(^ SG_ (\w+) : (\d+)\|(\d+)@1([+-]) \(([-0-9.eE+]+),([-0-9.eE+]+)\))");
   std::string line;
   std::uint32_t current = 0;
-  std::smatch m;
   while (std::getline(in, line)) {
-    if (std::regex_search(line, m, bo)) {
-      current = static_cast<std::uint32_t>(std::stoul(m[1]));
-      msgs[current].name = m[2];
-    } else if (std::regex_search(line, m, sg)) {
-      msgs[current].signals.push_back({m[1], static_cast<unsigned>(std::stoul(m[2])), static_cast<unsigned>(std::stoul(m[3])),
-                                       m[4] == "-", std::stod(m[5]), std::stod(m[6])});
+    std::istringstream ls(line);
+    std::string tag;
+    ls >> tag;
+    if (tag == "BO_" && line.rfind("BO_ ", 0) == 0) {
+      std::string name;
+      ls >> current >> name;
+      if (!ls || name.empty() || name.back() != ':') continue;
+      name.pop_back();
+      msgs[current].name = name;
+    } else if (tag == "SG_" && line.rfind(" SG_ ", 0) == 0) {
+      Signal sig;
+      std::string colon, layout, scale;
+      ls >> sig.name >> colon >> layout >> scale;
+      char bar = 0, at = 0, sign = 0, lp = 0, comma = 0, rp = 0;
+      int order = 0;
+      std::istringstream lay(layout), sc(scale);
+      lay >> sig.start >> bar >> sig.length >> at >> order >> sign;
+      sc >> lp >> sig.factor >> comma >> sig.offset >> rp;
+      if (colon != ":" || bar != '|' || at != '@' || order != 1 || (sign != '+' && sign != '-') || lp != '(' || comma != ',' ||
+          rp != ')')
+        ADD_FAILURE() << "unparsed DBC signal line: " << line;
+      sig.is_signed = sign == '-';
+      msgs[current].signals.push_back(sig);
     }
   }
   return msgs;
