@@ -7,3 +7,5 @@ add_library(orientd_config STATIC schema.cpp load.cpp write.cpp ${CMAKE_CURRENT_
 target_include_directories(orientd_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(orientd_config PUBLIC orientd_pipeline PRIVATE PkgConfig::TOMLPP orientd_warnings)
 install(FILES orientd.toml default.toml replay-example.toml DESTINATION /etc/orientd)
+# Examples to copy from, not configuration in use: docs, not conffiles.
+install(FILES hardware-example.toml DESTINATION share/doc/orientd/examples)

@@ -16,7 +16,7 @@ TEST(Config, DefaultsRoundTripThroughToml) {
 }
 
 TEST(Config, ShippedConfigsLoad) {
-  for (const char* f : {"/config/default.toml", "/config/replay-example.toml"}) {
+  for (const char* f : {"/config/default.toml", "/config/replay-example.toml", "/config/orientd.toml", "/config/hardware-example.toml"}) {
     const auto r = load_config_file(std::string(ORIENTD_SOURCE_DIR) + f);
     EXPECT_TRUE(r.ok()) << f << ": " << (r.ok() ? "" : r.errors.front().format());
   }
