@@ -42,7 +42,7 @@ add_subdirectory(daemon)
 # The service: unit, system user, docs (paths relative to CMAKE_INSTALL_PREFIX, /usr for the .deb).
 install(FILES systemd/orientd.service DESTINATION lib/systemd/system)
 install(FILES systemd/orientd.sysusers DESTINATION lib/sysusers.d RENAME orientd.conf)
-install(FILES README.md docs/runtime.md docs/config.md docs/can-interface.md docs/orientd.dbc docs/tracker-protocol.md docs/systemd.md
+install(FILES README.md docs/runtime.md docs/config.md docs/can-interface.md docs/orientd.dbc docs/tracker-protocol.md docs/adc-ads8688.md docs/systemd.md
         DESTINATION share/doc/orientd)
 
 # `cpack -G DEB` in a build configured with -DCMAKE_INSTALL_PREFIX=/usr: scripts/build-deb.

@@ -237,8 +237,9 @@ void check_consistency(const std::string& name, ConfigResult& r) {
     err("run.compute_lead_s", "compute_lead_s + input_guard_s must be under half the output period");
   if (r.config.output.phase >= period) err("output.phase_s", "must be below the output period 1 / output.rate_hz");
   if (run.send_spin >= run.compute_lead) err("run.send_spin_s", "must be below run.compute_lead_s");
-  if (r.config.io.gyro == GyroSourceKind::kSim && (run.duration.ns() == 0 || run.duration > Duration::from_s(7200)))
-    err("run.duration_s", "the built-in simulator (io.gyro = \"sim\") pre-computes its run: give 1..7200 s");
+  const bool any_sim = r.config.io.gyro == GyroSourceKind::kSim || r.config.io.trackers == TrackerSourceKind::kSim;
+  if (any_sim && (run.duration.ns() == 0 || run.duration > Duration::from_s(7200)))
+    err("run.duration_s", "the built-in simulator (io.gyro or io.trackers = \"sim\") pre-computes its run: give 1..7200 s");
   if (!io::supported_baud(r.config.tracker_link.baud))
     err("tracker_link.baud", "not a termios speed: use 9600, 19200, 38400, 57600, 115200, 230400, 460800, 500000, 576000, "
                              "921600, 1000000, 1152000, 1500000, 2000000, 2500000, 3000000 or 4000000");

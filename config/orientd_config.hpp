@@ -56,7 +56,7 @@ struct ThreadsConfig {
 
 // Where samples come from and frames go (hardware sources join in issue 4).
 enum class TriggerKind : int { kTimer = 0, kGpio = 1 };
-enum class GyroSourceKind : int { kSim = 0 };
+enum class GyroSourceKind : int { kSim = 0, kAds8688 = 1 };
 enum class TrackerSourceKind : int { kSim = 0, kSerial = 1 };
 enum class OutputSinkKind : int { kStdout = 0, kNone = 1, kCan = 2 };
 
@@ -72,6 +72,14 @@ struct GpioConfig {
   std::string chip = "/dev/gpiochip0";     // the GPIO character device
   int line = 0;                            // line offset on that chip
   Duration timeout = Duration::from_ms(50); // no edge this long: trigger lost (fault)
+};
+
+// io.gyro = "ads8688": the rate sensors on channels 0, 1, 2 of a TI ADS8688 on spidev.
+enum class AdcRange : int { kBipolar10V24 = 0, kBipolar5V12, kBipolar2V56, kUnipolar10V24, kUnipolar5V12 };
+struct AdcConfig {
+  std::string device = "/dev/spidev0.0";
+  int speed_hz = 10000000;                       // SCLK (the ADS8688 allows up to 17 MHz)
+  AdcRange range = AdcRange::kUnipolar5V12;      // 0..5.12 V: analog rate sensors around 2.5 V
 };
 
 // io.trackers = "serial": each tracker on its own serial line (docs/tracker-protocol.md).
@@ -119,6 +127,7 @@ struct OrientdConfig {
   ThreadsConfig threads{};
   IoConfig io{};
   GpioConfig gpio{};
+  AdcConfig adc{};
   TrackerLinkConfig tracker_link{};
   CanConfig can{};
   SimConfig sim{};

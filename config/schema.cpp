@@ -171,7 +171,9 @@ const std::vector<KeySpec>& key_specs() {
       {"io.trigger", Kind::kEnum, "-", 0, 0, 1,
        "what wakes the acquisition thread (timer: an absolute-deadline timer at gyro.nominal_rate_hz; gpio: rising edges on gpio.chip/gpio.line)",
        FIELD(io.trigger), "timer|gpio", set_enum<TriggerKind>, get_enum<TriggerKind>},
-      {"io.gyro", Kind::kEnum, "-", 0, 0, 1, "rate-sensor sample source (sim: the built-in simulator)", FIELD(io.gyro), "sim",
+      {"io.gyro", Kind::kEnum, "-", 0, 0, 1,
+       "rate-sensor sample source (sim: the built-in simulator; ads8688: the ADC on adc.device, read on each trigger edge)",
+       FIELD(io.gyro), "sim|ads8688",
        set_enum<GyroSourceKind>, get_enum<GyroSourceKind>},
       {"io.trackers", Kind::kEnum, "-", 0, 0, 1,
        "star-tracker source (sim: the built-in simulator; serial: tracker_link.* lines, docs/tracker-protocol.md)",
@@ -185,6 +187,11 @@ const std::vector<KeySpec>& key_specs() {
       {"gpio.line", Kind::kInt, "-", 0, 1023, 1, "line offset of the data-ready line on gpio.chip", FIELD(gpio.line)},
       {"gpio.timeout_s", Kind::kDuration, "s", 0.002, 10.0, 1, "no edge this long is a trigger loss (counted, unhealthy)",
        FIELD(gpio.timeout)},
+
+      {"adc.device", Kind::kPath, "-", 0, 0, 1, "spidev device of the ADS8688 (io.gyro = \"ads8688\")", FIELD(adc.device)},
+      {"adc.speed_hz", Kind::kInt, "Hz", 100000, 17000000, 1, "SPI clock", FIELD(adc.speed_hz)},
+      {"adc.range", Kind::kEnum, "-", 0, 0, 1, "input range of channels 0..2 (gyro.sensorN.offset and scale are in mV)",
+       FIELD(adc.range), "bipolar10v24|bipolar5v12|bipolar2v56|unipolar10v24|unipolar5v12", set_enum<AdcRange>, get_enum<AdcRange>},
 
       {"tracker_link.device1", Kind::kPath, "-", 0, 0, 1, "serial line of tracker 1 (io.trackers = \"serial\")",
        FIELD(tracker_link.device1)},

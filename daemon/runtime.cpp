@@ -12,9 +12,11 @@
 #include <cstdio>
 #include <cstring>
 #include <latch>
+#include <limits>
 #include <sstream>
 #include <thread>
 
+#include "daemon/adc_gyro_source.hpp"
 #include "daemon/clock.hpp"
 #include "daemon/gpio_trigger.hpp"
 #include "daemon/serial_trackers.hpp"
@@ -163,6 +165,8 @@ struct Runtime::Impl {
   io::CanSocket can_socket;
   io::GpioEdgeLine gpio_line;
   io::SerialPort tracker_ports[2];
+  io::SpidevTransport spi;
+  std::unique_ptr<io::Ads8688> adc;
   io::OutputCodecConfig codec;
   std::int64_t first_j = 0;
   Timestamp last_tj;
@@ -404,9 +408,21 @@ RunResult Runtime::run() {
                                                        m.cfg.tracker_link.baud);
           !e.empty())
         return close(sig_fd), fail("io.trackers = \"serial\": tracker " + std::to_string(i + 1) + ": " + e);
+  if (m.cfg.io.gyro == GyroSourceKind::kAds8688) {
+    if (const std::string e = m.spi.open(m.cfg.adc.device, 1, static_cast<std::uint32_t>(m.cfg.adc.speed_hz)); !e.empty())
+      return close(sig_fd), fail("io.gyro = \"ads8688\": " + e);
+    m.adc = std::make_unique<io::Ads8688>(m.spi);
+    if (const std::string e = m.adc->init(to_ads8688(m.cfg.adc.range)); !e.empty())
+      return close(sig_fd), fail("io.gyro = \"ads8688\": " + m.cfg.adc.device + ": " + e);
+  }
   // The built-in simulator pre-computes the run (allocation happens here, not on a real-time thread).
-  m.world = make_sim_world(m.cfg, m.cfg.run.duration);
-  m.estimator_cfg = m.world->data.config;  // the file's estimator config with the simulator's ground Λ and tracker accuracies
+  const bool sim = m.cfg.io.gyro == GyroSourceKind::kSim || m.cfg.io.trackers == TrackerSourceKind::kSim;
+  if (sim) {
+    m.world = make_sim_world(m.cfg, m.cfg.run.duration);
+    m.estimator_cfg = m.world->data.config;  // the file's estimator config with the simulator's ground Λ and tracker accuracies
+  } else {
+    m.estimator_cfg = m.cfg.estimator;  // all hardware: the config file describes the hardware
+  }
   m.est = make_estimator(m.estimator_cfg);
   if (!m.est) return close(sig_fd), fail("unknown estimator kind");
   if (m.cfg.persist.enabled) {
@@ -490,12 +506,15 @@ RunResult Runtime::run() {
   m.first_j = ((now - phase).ns() + p - 1) / p;
   const Timestamp t_first = Timestamp::from_ns(m.first_j * p) + phase;
   const Timestamp t0 = t_first - m.period + sim_edge_phase(m.cfg);
-  shift_sim_world(*m.world, t0);
-  m.last_tj = t_first + m.cfg.run.duration;
+  if (m.world) shift_sim_world(*m.world, t0);
+  // run.duration_s = 0 (hardware sources only): until a signal stops it.
+  m.last_tj = m.cfg.run.duration.ns() == 0 ? Timestamp::from_ns(std::numeric_limits<std::int64_t>::max() / 2)
+                                           : t_first + m.cfg.run.duration;
   const bool gpio = m.cfg.io.trigger == TriggerKind::kGpio;
   if (gpio) m.trigger = std::make_unique<GpioTrigger>(m.gpio_line, m.stop_fd, m.cfg.gpio.timeout, monotonic_now());
   else m.trigger = std::make_unique<TimerTrigger>(t0, m.estimator_cfg.gyro.nominal_rate_hz, m.stop);
-  m.gyro_src = std::make_unique<SimGyroSource>(*m.world, gpio);
+  if (m.adc) m.gyro_src = std::make_unique<AdcGyroSource>(*m.adc);
+  else m.gyro_src = std::make_unique<SimGyroSource>(*m.world, gpio);
   if (m.cfg.io.trackers == TrackerSourceKind::kSerial) {
     io::SerialPort* ports[2] = {&m.tracker_ports[0], &m.tracker_ports[1]};
     m.tracker_src = std::make_unique<SerialTrackerSource>(ports, m.cfg.tracker_link.delivery_delay, m.counters);
@@ -539,7 +558,7 @@ RunResult Runtime::run() {
     }
     const Timestamp t = monotonic_now();
     // Health once the first cycles had time to run (heartbeats start with the loops).
-    if (t > m.last_tj - m.cfg.run.duration + m.cfg.run.heartbeat_timeout) hk.check_health(t);
+    if (t > t_first + m.cfg.run.heartbeat_timeout) hk.check_health(t);
     hk.maybe_status(t);
     hk.maybe_persist(t);
   }
