@@ -240,6 +240,14 @@ void check_consistency(const std::string& name, ConfigResult& r) {
   const bool any_sim = r.config.io.gyro == GyroSourceKind::kSim || r.config.io.trackers == TrackerSourceKind::kSim;
   if (any_sim && (run.duration.ns() == 0 || run.duration > Duration::from_s(7200)))
     err("run.duration_s", "the built-in simulator (io.gyro or io.trackers = \"sim\") pre-computes its run: give 1..7200 s");
+  {
+    const auto& c = r.config.can;
+    const int out_end = c.output_base_id + (c.fd ? 1 : 6);
+    auto in_output = [&](int id) { return id >= c.output_base_id && id < out_end; };
+    if (c.command_id == c.time_sync_id) err("can.time_sync_id", "must differ from can.command_id");
+    if (in_output(c.command_id)) err("can.command_id", "collides with the output set's IDs (can.output_base_id ..)");
+    if (in_output(c.time_sync_id)) err("can.time_sync_id", "collides with the output set's IDs (can.output_base_id ..)");
+  }
   if (!io::supported_baud(r.config.tracker_link.baud))
     err("tracker_link.baud", "not a termios speed: use 9600, 19200, 38400, 57600, 115200, 230400, 460800, 500000, 576000, "
                              "921600, 1000000, 1152000, 1500000, 2000000, 2500000, 3000000 or 4000000");

@@ -94,6 +94,9 @@ struct CanConfig {
   std::string interface = "can0";     // io.output = "can": the SocketCAN interface
   int output_base_id = 0x180;         // output set: base .. base+5 (classic) or base (FD)
   bool fd = false;
+  bool inputs = true;                 // io.output = "can": also receive time sync and commands
+  int command_id = 0x190;
+  int time_sync_id = 0x191;
 };
 
 enum class SimMotion : int { kHold = 0, kOrbital, kConstant, kAccel, kSlew, kSlew2 };

@@ -207,6 +207,10 @@ const std::vector<KeySpec>& key_specs() {
        FIELD(can.output_base_id)},
       {"can.fd", Kind::kBool, "-", 0, 1, 1, "CAN FD: the output set as one 48-byte frame instead of six classic frames",
        FIELD(can.fd)},
+      {"can.inputs", Kind::kBool, "-", 0, 1, 1, "receive time sync and commands from the flight computer (io.output = \"can\")",
+       FIELD(can.inputs)},
+      {"can.command_id", Kind::kInt, "-", 0, 0x7FF, 1, "CAN ID of the flight computer's commands", FIELD(can.command_id)},
+      {"can.time_sync_id", Kind::kInt, "-", 0, 0x7FF, 1, "CAN ID of the flight computer's time sync", FIELD(can.time_sync_id)},
 
       {"persist.enabled", Kind::kBool, "-", 0, 1, 1, "save calibrated k, b and Lambda, and restore them at start-up",
        FIELD(persist.enabled)},

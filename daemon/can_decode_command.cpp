@@ -42,8 +42,8 @@ int run_can_decode_command(const std::string& path, int base_id, bool fd, bool p
       if (last_counter >= 0 && d->counter != static_cast<std::uint8_t>(last_counter + 1)) ++gaps;
       last_counter = d->counter;
       if (print_sets)
-        std::printf("set %3u t_j %s source %s M %d q [%.9f %.9f %.9f %.9f] w [%.3f %.3f %.3f] arcsec/s\n", d->counter,
-                    io::format_seconds(d->output.t).c_str(), to_string(d->output.source), d->output.window,
+        std::printf("set %3u t_j %s flags 0x%02X source %s M %d q [%.9f %.9f %.9f %.9f] w [%.3f %.3f %.3f] arcsec/s\n", d->counter,
+                    io::format_seconds(d->output.t).c_str(), d->output.flags & 0xFFu, to_string(d->output.source), d->output.window,
                     d->output.q_inertial_from_body.w(), d->output.q_inertial_from_body.x(), d->output.q_inertial_from_body.y(),
                     d->output.q_inertial_from_body.z(), d->output.omega_body_rad_s.x() / kRadPerArcsec,
                     d->output.omega_body_rad_s.y() / kRadPerArcsec, d->output.omega_body_rad_s.z() / kRadPerArcsec);

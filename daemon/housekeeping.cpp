@@ -1,5 +1,7 @@
 #include "daemon/housekeeping.hpp"
 
+#include "daemon/can_inputs.hpp"
+
 #include <cmath>
 #include <filesystem>
 
@@ -226,7 +228,9 @@ std::string Housekeeping::render_status(bool json, Timestamp now) const {
   s += (first ? "\"" : ", \"") + std::string(#name) + "\": " + std::to_string(snap.counters.name), first = false;
     ORIENTD_ESTIMATOR_COUNTERS(ORIENTD_STATUS_JSON_E)
 #undef ORIENTD_STATUS_JSON_E
-    s += "},\n \"latency\": {" + lat("send_minus_tj", send) + ", " + lat("trigger_wake", wake) + ", " +
+    s += "}";
+    if (inputs_) s += ",\n \"time_sync\": " + inputs_->status(true, now);
+    s += ",\n \"latency\": {" + lat("send_minus_tj", send) + ", " + lat("trigger_wake", wake) + ", " +
          lat("output_wake", out_wake) + "}}\n";
     return s;
   }
@@ -245,6 +249,7 @@ std::string Housekeeping::render_status(bool json, Timestamp now) const {
                 snap.lambda[3]);
   s += b;
   s += lat("send - t_j", send) + lat("trigger wake", wake) + lat("output wake", out_wake);
+  if (inputs_) s += inputs_->status(false, now);
   s += "  runtime counters\n";
 #define ORIENTD_STATUS_TEXT(name) \
   std::snprintf(b, sizeof b, "    %-24s %llu\n", #name, static_cast<unsigned long long>(c.name)), s += b;

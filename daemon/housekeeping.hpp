@@ -14,6 +14,8 @@
 
 namespace orientd {
 
+class CanInputs;
+
 class Housekeeping {
  public:
   Housekeeping(const RuntimeOptions& opt, const RuntimeCounters& counters, const RuntimeHistograms& hist,
@@ -28,6 +30,8 @@ class Housekeeping {
   std::string open_files(const EstimatorConfig& estimator_cfg);
   // The simulated truth (on the monotonic timeline) for live errors; written to the recording.
   void set_world(const SimWorld* world, Timestamp t0);
+  // The CAN inputs' time-sync state joins the status answer (nullptr: no CAN inputs).
+  void set_can_inputs(const CanInputs* inputs) { inputs_ = inputs; }
   void drain();
   void maybe_status(Timestamp now);
   // The answer to `orientd status` (human text, or JSON).
@@ -78,6 +82,7 @@ class Housekeeping {
   std::uint64_t outputs_seen_ = 0;
   bool write_error_ = false;
   std::uint64_t unhealthy_checks_ = 0;
+  const CanInputs* inputs_ = nullptr;
   int late_reports_ = 0;
   std::uint32_t ground_ = 0;
   Timestamp next_persist_;

@@ -12,6 +12,10 @@
 #include "daemon/replay_command.hpp"
 #include "daemon/run_command.hpp"
 #include "daemon/status_socket.hpp"
+#include "io/command_codec.hpp"
+
+#include <cmath>
+#include <vector>
 #include <unistd.h>
 
 using namespace orientd;
@@ -55,6 +59,17 @@ int main(int argc, char** argv) {
   dec->add_flag("--fd", dec_fd, "CAN FD output sets");
   dec->add_flag("--print", dec_print, "print every decoded set");
 
+  // The flight computer's side, for tests and integration: frames in can-utils text for cansend.
+  auto* cmdc = app.add_subcommand("can-command", "print a command or time-sync frame for cansend (the flight computer's side)");
+  std::string cmd_kind;
+  int cmd_counter = 0, cmd_id = -1;
+  std::vector<double> cmd_values;
+  cmdc->add_option("kind", cmd_kind, "reset-calibration | lambda X Y Z (arcsec) | time-sync US")->required()
+      ->check(CLI::IsMember({"reset-calibration", "lambda", "time-sync"}));
+  cmdc->add_option("values", cmd_values, "arguments of the kind");
+  cmdc->add_option("--counter", cmd_counter, "frame counter (lambda uses it and the next)")->check(CLI::Range(0, 255));
+  cmdc->add_option("--id", cmd_id, "CAN ID (default: can.command_id / can.time_sync_id defaults)")->check(CLI::Range(0, 0x7FF));
+
   auto* replay = app.add_subcommand("replay", "run the estimator over recorded inputs on a virtual clock");
   ReplayOptions ro;
   replay->add_option("--config", ro.config_path, "config TOML (the daemon's own format)")->required();
@@ -84,6 +99,29 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (*run) return run_run_command(rn);
+  if (*cmdc) {
+    io::InputCodecConfig cc;
+    if (cmd_id >= 0) cc.command_id = cc.time_sync_id = static_cast<std::uint32_t>(cmd_id);
+    const auto counter = static_cast<std::uint8_t>(cmd_counter);
+    const std::size_t want = cmd_kind == "lambda" ? 3 : cmd_kind == "time-sync" ? 1 : 0;
+    if (cmd_values.size() != want) return std::fprintf(stderr, "orientd can-command: %s takes %zu value(s)\n", cmd_kind.c_str(), want), 2;
+    if (cmd_kind == "reset-calibration") {
+      std::printf("%s\n", io::to_can_text(io::encode_command({counter, io::CommandCode::kResetCalibration, {}}, cc)).c_str());
+    } else if (cmd_kind == "time-sync") {
+      if (!(cmd_values[0] >= 0)) return std::fprintf(stderr, "orientd can-command: time must be ≥ 0 µs\n"), 2;
+      std::printf("%s\n", io::to_can_text(io::encode_time_sync({counter, static_cast<std::uint64_t>(cmd_values[0])}, cc)).c_str());
+    } else {
+      std::int16_t v[3];
+      for (int i = 0; i < 3; ++i) {
+        const double counts = std::nearbyint(cmd_values[static_cast<std::size_t>(i)] / io::kLambdaLsbArcsec);
+        if (!(counts >= -32768 && counts <= 32767)) return std::fprintf(stderr, "orientd can-command: Λ correction beyond ±3276.8″\n"), 2;
+        v[i] = static_cast<std::int16_t>(counts);
+      }
+      std::printf("%s\n", io::to_can_text(io::encode_command({counter, io::CommandCode::kLambdaXY, {v[0], v[1]}}, cc)).c_str());
+      std::printf("%s\n", io::to_can_text(io::encode_command({static_cast<std::uint8_t>(counter + 1), io::CommandCode::kLambdaZApply, {v[2], 0}}, cc)).c_str());
+    }
+    return 0;
+  }
   if (*dec) return run_can_decode_command(dec_file, dec_base, dec_fd, dec_print);
   if (*st) {
     if (status_socket.empty()) {

@@ -17,4 +17,12 @@ using RecordGyroRing = SpscRing<GyroSample, 16384>;     // output → housekeepi
 using RecordTrackerRing = SpscRing<TrackerWire, 256>;
 using SnapshotSlot = Seqlock<EstimatorSnapshot>;        // output → housekeeping, latest value
 
+// A command from the flight computer, accepted by housekeeping, applied by the output thread.
+struct ControlCommand {
+  enum Kind : std::uint8_t { kResetCalibration, kSetLambda };
+  Kind kind = kResetCalibration;
+  double rotvec_rad[3] = {0, 0, 0};  // kSetLambda: Λ = Λ_ground ⊗ exp(rotvec), tracker-1 frame
+};
+using ControlRing = SpscRing<ControlCommand, 16>;       // housekeeping → output
+
 }  // namespace orientd

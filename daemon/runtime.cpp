@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "daemon/adc_gyro_source.hpp"
+#include "daemon/can_inputs.hpp"
 #include "daemon/clock.hpp"
 #include "daemon/gpio_trigger.hpp"
 #include "daemon/serial_trackers.hpp"
@@ -153,6 +154,10 @@ struct Runtime::Impl {
   std::unique_ptr<FrameRing> frame_ring = std::make_unique<FrameRing>();
   std::unique_ptr<RecordGyroRing> record_gyro = std::make_unique<RecordGyroRing>();
   std::unique_ptr<RecordTrackerRing> record_trackers = std::make_unique<RecordTrackerRing>();
+  std::unique_ptr<ControlRing> control_ring = std::make_unique<ControlRing>();
+  TimeSyncSlot time_sync;                 // housekeeping → output: the flight computer's clock
+  CalibrationState ground_calibration{};  // what "reset calibration" goes back to
+  Quat ground_lambda = quat_identity();
   bool recording = false;
 
   std::unique_ptr<SimWorld> world;
@@ -305,6 +310,17 @@ struct Runtime::Impl {
     snapshot.store(s);
   }
 
+  // Flight-computer commands, between cycles: the output thread owns the estimator.
+  void apply_commands() {
+    ControlCommand c;
+    while (control_ring->try_pop(c)) {
+      bool ok = false;
+      if (c.kind == ControlCommand::kResetCalibration) ok = est->import_calibration(ground_calibration);
+      else ok = est->set_lambda(ground_lambda * exp_rotvec(Vec3(c.rotvec_rad[0], c.rotvec_rad[1], c.rotvec_rad[2])));
+      bump(ok ? counters.commands_applied : counters.commands_refused);
+    }
+  }
+
   void output_loop(ThreadHealth& h) {
     const Duration lead = cfg.run.compute_lead, guard = cfg.run.input_guard, deadline = cfg.run.send_deadline;
     const Duration phase = cfg.output.phase;
@@ -321,6 +337,7 @@ struct Runtime::Impl {
       const Timestamp woke = monotonic_now();
       hist.output_wake.record(woke - wake);
       const Timestamp cutoff = wake - guard;
+      apply_commands();
       feed(cutoff, prev_cutoff, woke);
       const Timestamp fed = monotonic_now();
       hist.feed.record(fed - woke);
@@ -328,7 +345,14 @@ struct Runtime::Impl {
       const Timestamp predicted = monotonic_now();
       hist.predict.record(predicted - fed);
       if (predicted > tj) bump(counters.compute_overruns);
-      const io::OutputFrames frames = io::encode_output(out, counter, codec);
+      // After a time sync the frames carry t_j on the flight computer's clock (flag bit 7);
+      // output.csv and the recording stay on the daemon's timeline (replay reproduces them).
+      EstimatorOutput on_bus = out;
+      if (time_sync.synced.load(std::memory_order_acquire)) {
+        on_bus.t = out.t + Duration::from_ns(time_sync.fc_minus_daemon_ns.load(std::memory_order_relaxed));
+        on_bus.flags |= kFlagFcTime;
+      }
+      const io::OutputFrames frames = io::encode_output(on_bus, counter, codec);
       const Timestamp encoded = monotonic_now();
       hist.encode.record(encoded - predicted);
       sleep_then_spin_until(tj, cfg.run.send_spin);
@@ -425,6 +449,8 @@ RunResult Runtime::run() {
   }
   m.est = make_estimator(m.estimator_cfg);
   if (!m.est) return close(sig_fd), fail("unknown estimator kind");
+  m.ground_calibration = m.est->calibration();
+  m.ground_lambda = m.estimator_cfg.fusion.lambda_ground;
   if (m.cfg.persist.enabled) {
     // A saved calibration for these ground values replaces them; anything wrong with the file is
     // one warning and the ground values, never a failed start.
@@ -528,16 +554,23 @@ RunResult Runtime::run() {
   m.go.store(true, std::memory_order_release);
   m.go.notify_all();
 
+  CanInputs can_inputs(m.cfg, m.counters, *m.control_ring, m.time_sync);
+  const bool inputs = m.cfg.io.output == OutputSinkKind::kCan && m.cfg.can.inputs;
+  if (inputs) {
+    if (const std::string e = can_inputs.open(); !e.empty()) std::fprintf(stderr, "orientd: warning: no CAN inputs: %s\n", e.c_str());
+    else hk.set_can_inputs(&can_inputs);
+  }
   StatusServer status_server;
   if (m.cfg.status.enabled)
     if (const std::string e = status_server.open(m.cfg.status.socket); !e.empty())
       std::fprintf(stderr, "orientd: warning: no status socket: %s\n", e.c_str());
 
   // Housekeeping: the calling thread, until the run ends or a signal arrives.
-  pollfd pfds[2] = {{sig_fd, POLLIN, 0}, {status_server.fd(), POLLIN, 0}};
+  pollfd pfds[3] = {{sig_fd, POLLIN, 0}, {status_server.fd(), POLLIN, 0}, {inputs ? can_inputs.fd() : -1, POLLIN, 0}};
   pollfd& pfd = pfds[0];
   while (true) {
-    poll(pfds, status_server.fd() >= 0 ? 2 : 1, 20);
+    poll(pfds, 3, 20);  // a negative fd is skipped
+    if (pfds[2].revents & POLLIN) can_inputs.drain(monotonic_now());
     if (pfds[1].revents & POLLIN)
       status_server.serve_one([&](bool json) { return hk.render_status(json, monotonic_now()); });
     if (pfd.revents & POLLIN) {

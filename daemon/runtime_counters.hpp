@@ -39,7 +39,22 @@ namespace orientd {
   X(can_write_errors)    /* SocketCAN: other write errors (interface down, bus-off) */        \
   X(output_ring_drops)   /* output → housekeeping ring full (output.csv / status incomplete) */ \
   X(frame_ring_drops)    /* stdout sink: frame ring full (frame lines lost, not the output) */ \
-  X(record_drops)        /* recording rings full: the recording is incomplete */
+  X(record_drops)        /* recording rings full: the recording is incomplete */          \
+  X(commands_applied)    /* flight-computer commands applied to the estimator */              \
+  X(commands_refused)    /* ... refused by the estimator (invalid Λ, calibration) */          \
+  /* housekeeping thread: CAN inputs (daemon/can_inputs) */                                   \
+  X(can_rx_frames)       /* frames received (own output sets excluded) */                     \
+  X(can_rx_other_ids)    /* frames on IDs that are neither commands nor time sync */          \
+  X(can_rx_bad_frames)   /* command / time-sync IDs with a bad length, CRC or content */      \
+  X(can_rx_stale_counter) /* valid frames with a repeated or old counter */                   \
+  X(commands_accepted)   /* valid, fresh command frames */                                    \
+  X(command_sequence_errors) /* a set-Λ Z half without its X/Y half just before it */         \
+  X(time_syncs)          /* valid, fresh time-sync frames */                                  \
+  X(control_ring_drops)  /* housekeeping → output command ring full */                        \
+  X(can_error_frames)    /* CAN error frames (controller, protocol, bus errors) */            \
+  X(can_bus_off)         /* error frames reporting bus-off */                                 \
+  X(can_rx_overflow)     /* frames the kernel dropped on a full receive queue (SO_RXQ_OVFL) */ \
+  X(can_rx_errors)       /* receive socket errors */
 
 struct RuntimeCounterValues {
 #define ORIENTD_RC_FIELD(name) std::uint64_t name = 0;
@@ -70,6 +85,13 @@ inline void raise_to(std::atomic<std::int64_t>& m, std::int64_t v) noexcept {
 }
 
 // Liveness of one real-time thread.
+// The flight computer's clock minus the daemon's (CLOCK_MONOTONIC), from time sync. Written by
+// housekeeping (daemon/can_inputs), read by the output thread for the CAN time tag.
+struct TimeSyncSlot {
+  std::atomic<bool> synced{false};
+  std::atomic<std::int64_t> fc_minus_daemon_ns{0};
+};
+
 struct ThreadHealth {
   std::atomic<std::int64_t> heartbeat_ns{0};   // monotonic time of the last loop pass
   std::atomic<std::int64_t> worst_cycle_ns{0}; // longest loop body (wake-up to sleep)

@@ -24,38 +24,42 @@ CanSocket::~CanSocket() {
   if (fd_ >= 0) close(fd_);
 }
 
-std::string CanSocket::open(const std::string& ifname, bool fd) {
-  if (!valid_ifname(ifname)) return "not a network interface name: '" + ifname + "'";
+namespace {
+
+// A non-blocking CAN_RAW socket bound to `ifname`, configured by `setup(fd)` before the bind
+// (which returns "" or why it failed). Returns the fd, or -1 with `err` set.
+template <class Setup>
+int open_bound(const std::string& ifname, std::string& err, Setup&& setup) {
+  if (!valid_ifname(ifname)) return err = "not a network interface name: '" + ifname + "'", -1;
   const int s = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
-  if (s < 0) return std::string("cannot open a CAN_RAW socket (") + std::strerror(errno) + "): is the can-raw module loaded?";
+  if (s < 0) return err = std::string("cannot open a CAN_RAW socket (") + std::strerror(errno) + "): is the can-raw module loaded?", -1;
   ifreq ifr{};
   std::memcpy(ifr.ifr_name, ifname.c_str(), ifname.size() + 1);
-  if (ioctl(s, SIOCGIFINDEX, &ifr) != 0) {
-    const std::string e = std::strerror(errno);
-    close(s);
-    return "no CAN interface " + ifname + " (" + e + ")";
-  }
-  if (fd) {
-    const int on = 1;
-    if (setsockopt(s, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof on) != 0) {
-      const std::string e = std::strerror(errno);
-      close(s);
-      return "CAN FD not available on " + ifname + " (" + e + "): set its MTU to 72 or use can.fd = false";
-    }
-  }
-  // Only transmit here: receive nothing (time sync and commands are a separate socket).
-  setsockopt(s, SOL_CAN_RAW, CAN_RAW_FILTER, nullptr, 0);
+  if (ioctl(s, SIOCGIFINDEX, &ifr) != 0) err = "no CAN interface " + ifname + " (" + std::strerror(errno) + ")";
+  if (err.empty()) err = setup(s);
   sockaddr_can addr{};
   addr.can_family = AF_CAN;
   addr.can_ifindex = ifr.ifr_ifindex;
-  if (bind(s, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
-    const std::string e = std::strerror(errno);
-    close(s);
-    return "cannot bind to " + ifname + " (" + e + ")";
-  }
-  fd_ = s;
+  if (err.empty() && bind(s, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0)
+    err = "cannot bind to " + ifname + " (" + std::strerror(errno) + ")";
+  if (!err.empty()) return close(s), -1;
+  return s;
+}
+
+}  // namespace
+
+std::string CanSocket::open(const std::string& ifname, bool fd) {
+  std::string err;
+  fd_ = open_bound(ifname, err, [&](int s) -> std::string {
+    const int on = 1;
+    if (fd && setsockopt(s, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof on) != 0)
+      return "CAN FD not available on " + ifname + " (" + std::strerror(errno) + "): set its MTU to 72 or use can.fd = false";
+    // Only transmit here: receive nothing (time sync and commands are a separate socket).
+    setsockopt(s, SOL_CAN_RAW, CAN_RAW_FILTER, nullptr, 0);
+    return {};
+  });
   fd_frames_ = fd;
-  return {};
+  return err;
 }
 
 CanSocket::Write CanSocket::write(const CanFrame& f) noexcept {
@@ -82,6 +86,50 @@ CanSocket::Write CanSocket::write(const CanFrame& f) noexcept {
   last_errno_ = n < 0 ? errno : EIO;
   if (n < 0 && (errno == ENOBUFS || errno == EAGAIN)) return Write::kQueueFull;
   return Write::kError;
+}
+
+CanReceiver::~CanReceiver() {
+  if (fd_ >= 0) close(fd_);
+}
+
+std::string CanReceiver::open(const std::string& ifname) {
+  std::string err;
+  fd_ = open_bound(ifname, err, [&](int s) -> std::string {
+    const can_err_mask_t errors = CAN_ERR_MASK;  // every error class: bus-off, controller, protocol, ...
+    const int on = 1;
+    if (setsockopt(s, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &errors, sizeof errors) != 0 ||
+        setsockopt(s, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on) != 0)
+      return "cannot configure the receive socket on " + ifname + " (" + std::strerror(errno) + ")";
+    return {};
+  });
+  return err;
+}
+
+CanReceiver::Read CanReceiver::read(CanFrame& out, std::uint32_t& error_class, std::uint32_t& kernel_drops) noexcept {
+  can_frame cf{};
+  iovec iov{&cf, sizeof cf};
+  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(std::uint32_t))];
+  msghdr msg{};
+  msg.msg_iov = &iov;
+  msg.msg_iovlen = 1;
+  msg.msg_control = control;
+  msg.msg_controllen = sizeof control;
+  const ssize_t n = recvmsg(fd_, &msg, MSG_DONTWAIT);
+  if (n < 0) return errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR ? Read::kNone : Read::kError;
+  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c; c = CMSG_NXTHDR(&msg, c))
+    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL) std::memcpy(&kernel_drops, CMSG_DATA(c), sizeof kernel_drops);
+  if (n != static_cast<ssize_t>(sizeof cf)) return Read::kError;  // not a classic frame (FD is not enabled here)
+  if (cf.can_id & CAN_ERR_FLAG) {
+    error_class = cf.can_id & CAN_ERR_MASK;
+    return Read::kErrorFrame;
+  }
+  out = CanFrame{};
+  out.extended = (cf.can_id & CAN_EFF_FLAG) != 0;
+  out.id = cf.can_id & (out.extended ? CAN_EFF_MASK : CAN_SFF_MASK);
+  out.len = cf.len > 8 ? 8 : cf.len;
+  if (cf.can_id & CAN_RTR_FLAG) out.len = 0;
+  std::memcpy(out.data.data(), cf.data, out.len);
+  return Read::kFrame;
 }
 
 }  // namespace orientd::io

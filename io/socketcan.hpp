@@ -33,6 +33,28 @@ class CanSocket {
   int last_errno_ = 0;
 };
 
+// Receiving (time sync and commands): every ID, plus error frames (bus-off, controller and
+// protocol errors), with the kernel's count of frames dropped on a full receive queue
+// (SO_RXQ_OVFL). Non-blocking; read it when fd() is readable.
+class CanReceiver {
+ public:
+  CanReceiver() = default;
+  ~CanReceiver();
+  CanReceiver(const CanReceiver&) = delete;
+  CanReceiver& operator=(const CanReceiver&) = delete;
+
+  std::string open(const std::string& ifname);
+  int fd() const { return fd_; }
+
+  enum class Read { kFrame, kErrorFrame, kNone, kError };
+  // kFrame: `out` holds it. kErrorFrame: `error_class` holds the CAN_ERR_* bits of its ID.
+  // `kernel_drops` is the kernel's cumulative drop count, updated with every read.
+  Read read(CanFrame& out, std::uint32_t& error_class, std::uint32_t& kernel_drops) noexcept;
+
+ private:
+  int fd_ = -1;
+};
+
 // A valid interface name (1..15 of [A-Za-z0-9_.-]).
 bool valid_ifname(const std::string& name);
 

@@ -36,6 +36,7 @@ enum OutputFlag : std::uint32_t {
   kFlagLambdaInFlight = 1u << 4,    // Λ re-estimated in flight (not the ground value)
   kFlagRateChanging = 1u << 5,      // some axis used filter (c)
   kFlagGyroDegraded = 1u << 6,      // recent gyro rejections or gaps
+  kFlagFcTime = 1u << 7,            // set by the daemon, not the estimator: the time tag is on the flight computer's clock
 };
 
 struct EstimatorOutput {

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "io/can_frame.hpp"
+#include "io/command_codec.hpp"
 #include "io/output_codec.hpp"
 
 using namespace orientd;
@@ -112,20 +113,47 @@ void check_set(const std::map<std::uint32_t, Message>& dbc, const std::vector<Ca
   EXPECT_EQ(v["ORIENTD_RATE_Z_STATUS.Window"], o.window);
   EXPECT_EQ(v["ORIENTD_RATE_Z_STATUS.Flags"], o.flags & 0xFF);
   EXPECT_NEAR(v["ORIENTD_RATE_Z_STATUS.EpochAge"], static_cast<double>(o.epoch_age.ns() / 100000000) * 0.1, 1e-9);
-  for (const auto& [id, m] : dbc) EXPECT_EQ(v[m.name + ".Counter"], v["ORIENTD_TIME.Counter"]) << m.name;
+  for (const auto& [id, m] : dbc)
+    if (id < 0x186) {
+      EXPECT_EQ(v[m.name + ".Counter"], v["ORIENTD_TIME.Counter"]) << m.name;
+    }
   // 12 signals above + 6 counters + the CRC: every signal of the DBC was decoded.
   std::size_t n = 0;
-  for (const auto& [id, m] : dbc) n += m.signals.size();
+  for (const auto& [id, m] : dbc)
+    if (id < 0x186) n += m.signals.size();
   EXPECT_EQ(n, 19u);
   EXPECT_TRUE(decode_output(frames, OutputCodecConfig{0x180, false})) << "the codec rejects the set";
 }
 
 }  // namespace
 
-TEST(Dbc, DescribesEveryFrameOfTheOutputSet) {
+TEST(Dbc, DescribesEveryFrameOfTheOutputSetAndTheInputs) {
   const auto dbc = load_dbc(std::string(ORIENTD_SOURCE_DIR) + "/docs/orientd.dbc");
-  ASSERT_EQ(dbc.size(), 6u);
+  ASSERT_EQ(dbc.size(), 8u);
   for (std::uint32_t id = 0x180; id < 0x186; ++id) EXPECT_TRUE(dbc.count(id)) << std::hex << id;
+  EXPECT_TRUE(dbc.count(0x190));
+  EXPECT_TRUE(dbc.count(0x191));
+}
+
+// The flight computer's frames: what the codec encodes, the DBC decodes to the same values.
+TEST(Dbc, DecodesCommandsAndTimeSync) {
+  auto dbc = load_dbc(std::string(ORIENTD_SOURCE_DIR) + "/docs/orientd.dbc");
+  auto values = [&](const CanFrame& f) {
+    std::map<std::string, double> v;
+    for (const auto& s : dbc.at(f.id).signals) v[s.name] = decode_signal(f, s);
+    return v;
+  };
+  const InputCodecConfig cfg;
+  auto c = values(encode_command({17, CommandCode::kLambdaXY, {-1234, 567}}, cfg));
+  EXPECT_EQ(c["Counter"], 17);
+  EXPECT_EQ(c["Command"], 2);
+  EXPECT_NEAR(c["Arg1"], -123.4, 1e-9);
+  EXPECT_NEAR(c["Arg2"], 56.7, 1e-9);
+  auto t = values(encode_time_sync({3, 1099511627775ull}, cfg));
+  EXPECT_EQ(t["Counter"], 3);
+  EXPECT_EQ(t["FcTime"], 1099511627775.0);
+  const CanFrame r = encode_command({1, CommandCode::kResetCalibration, {}}, cfg);
+  EXPECT_EQ(values(r)["Crc"], static_cast<double>(r.data[6] | (r.data[7] << 8)));
 }
 
 TEST(Dbc, DecodesFreshEncodingsThroughTheTextFormat) {

@@ -1,0 +1,112 @@
+#include "daemon/can_inputs.hpp"
+
+#include <linux/can/error.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "pipeline/quat.hpp"
+
+namespace orientd {
+
+CanInputs::CanInputs(const OrientdConfig& cfg, RuntimeCounters& counters, ControlRing& ring, TimeSyncSlot& sync)
+    : cfg_(cfg), c_(counters), ring_(ring), sync_slot_(sync) {
+  codec_.command_id = static_cast<std::uint32_t>(cfg.can.command_id);
+  codec_.time_sync_id = static_cast<std::uint32_t>(cfg.can.time_sync_id);
+}
+
+std::string CanInputs::open() { return rx_.open(cfg_.can.interface); }
+
+bool CanInputs::own_output_id(std::uint32_t id) const {
+  const auto base = static_cast<std::uint32_t>(cfg_.can.output_base_id);
+  return id >= base && id < base + (cfg_.can.fd ? 1u : 6u);
+}
+
+void CanInputs::drain(Timestamp now) {
+  io::CanFrame f;
+  std::uint32_t err = 0, drops = kernel_drops_seen_;
+  for (int i = 0; i < 4096; ++i) {  // bounded: housekeeping still reports during a flood
+    const auto r = rx_.read(f, err, drops);
+    if (r == io::CanReceiver::Read::kNone) break;
+    if (r == io::CanReceiver::Read::kError) {
+      bump(c_.can_rx_errors);
+      break;
+    }
+    if (r == io::CanReceiver::Read::kErrorFrame) {
+      bump(c_.can_error_frames);
+      if (err & CAN_ERR_BUSOFF) bump(c_.can_bus_off);
+      continue;
+    }
+    on_frame(f, now);
+  }
+  if (drops != kernel_drops_seen_) {
+    bump(c_.can_rx_overflow, static_cast<std::uint32_t>(drops - kernel_drops_seen_));
+    kernel_drops_seen_ = drops;
+  }
+}
+
+void CanInputs::on_frame(const io::CanFrame& f, Timestamp now) {
+  if (!f.extended && own_output_id(f.id)) return;  // our own output sets, looped back by the kernel
+  bump(c_.can_rx_frames);
+  const io::DecodedInput d = io::decode_input(f, codec_);
+  switch (d.verdict) {
+    case io::InputVerdict::kOtherId: bump(c_.can_rx_other_ids); return;
+    case io::InputVerdict::kBadLength:
+    case io::InputVerdict::kBadCrc:
+    case io::InputVerdict::kBadContent: bump(c_.can_rx_bad_frames); return;
+    case io::InputVerdict::kTimeSync: {
+      if (!sync_gate_.accept(d.sync.counter)) return bump(c_.can_rx_stale_counter);
+      bump(c_.time_syncs);
+      const std::uint64_t fc_us = unwrap_.unwrap(d.sync.fc_time_us_mod);
+      fc_minus_daemon_ns_ = static_cast<std::int64_t>(fc_us) * 1000 - now.ns();
+      synced_ = true;
+      last_sync_ = now;
+      // The offset first, then the flag (release): the output thread never uses a stale offset
+      // with a fresh flag.
+      sync_slot_.fc_minus_daemon_ns.store(fc_minus_daemon_ns_, std::memory_order_relaxed);
+      sync_slot_.synced.store(true, std::memory_order_release);
+      return;
+    }
+    case io::InputVerdict::kCommand: break;
+  }
+  if (!command_gate_.accept(d.command.counter)) return bump(c_.can_rx_stale_counter);
+  bump(c_.commands_accepted);
+  ControlCommand cmd;
+  switch (d.command.code) {
+    case io::CommandCode::kResetCalibration: cmd.kind = ControlCommand::kResetCalibration; break;
+    case io::CommandCode::kLambdaXY:
+      lambda_xy_pending_ = true;
+      lambda_xy_counter_ = d.command.counter;
+      lambda_x_ = d.command.arg[0];
+      lambda_y_ = d.command.arg[1];
+      return;
+    case io::CommandCode::kLambdaZApply:
+      if (!lambda_xy_pending_ || d.command.counter != static_cast<std::uint8_t>(lambda_xy_counter_ + 1)) {
+        bump(c_.command_sequence_errors);  // a Z half without its X/Y half just before it
+        lambda_xy_pending_ = false;
+        return;
+      }
+      lambda_xy_pending_ = false;
+      cmd.kind = ControlCommand::kSetLambda;
+      cmd.rotvec_rad[0] = lambda_x_ * io::kLambdaLsbArcsec * kRadPerArcsec;
+      cmd.rotvec_rad[1] = lambda_y_ * io::kLambdaLsbArcsec * kRadPerArcsec;
+      cmd.rotvec_rad[2] = d.command.arg[0] * io::kLambdaLsbArcsec * kRadPerArcsec;
+      break;
+  }
+  if (!ring_.try_push(cmd)) bump(c_.control_ring_drops);  // policy: drop the newest command, count it
+}
+
+std::string CanInputs::status(bool json, Timestamp now) const {
+  char b[200];
+  if (json)
+    std::snprintf(b, sizeof b, "{\"synced\": %s, \"fc_minus_daemon_s\": %.6f, \"age_s\": %.1f}", synced_ ? "true" : "false",
+                  static_cast<double>(fc_minus_daemon_ns_) * 1e-9, synced_ ? (now - last_sync_).to_seconds() : -1.0);
+  else if (synced_)
+    std::snprintf(b, sizeof b, "  time sync  flight computer - daemon %.6f s, last %.1f s ago\n",
+                  static_cast<double>(fc_minus_daemon_ns_) * 1e-9, (now - last_sync_).to_seconds());
+  else
+    std::snprintf(b, sizeof b, "  time sync  none received\n");
+  return b;
+}
+
+}  // namespace orientd

@@ -1,0 +1,50 @@
+// Time synchronisation and commands from the flight computer (io/command_codec.hpp), received on
+// the housekeeping thread: never on a real-time thread, so a flood at bus rate costs the real-time
+// threads nothing. Accepted commands reach the output thread through ControlRing and are applied
+// there between cycles (the estimator has one owner). Every frame is counted by verdict.
+#pragma once
+
+#include <string>
+
+#include "config/orientd_config.hpp"
+#include "daemon/rings.hpp"
+#include "daemon/runtime_counters.hpp"
+#include "io/command_codec.hpp"
+#include "io/socketcan.hpp"
+
+namespace orientd {
+
+class CanInputs {
+ public:
+  CanInputs(const OrientdConfig& cfg, RuntimeCounters& counters, ControlRing& ring, TimeSyncSlot& sync);
+  std::string open();  // "" or one line why
+  int fd() const { return rx_.fd(); }
+  // Reads everything waiting (bounded per call) and handles it.
+  void drain(Timestamp now);
+  // "time sync: ..." for the status, text or a JSON object.
+  std::string status(bool json, Timestamp now) const;
+
+ private:
+  void on_frame(const io::CanFrame& f, Timestamp now);
+  bool own_output_id(std::uint32_t id) const;
+
+  const OrientdConfig& cfg_;
+  RuntimeCounters& c_;
+  ControlRing& ring_;
+  TimeSyncSlot& sync_slot_;
+  io::CanReceiver rx_;
+  io::InputCodecConfig codec_;
+  io::CounterGate command_gate_, sync_gate_;
+  io::FcTimeUnwrapper unwrap_;
+  std::uint32_t kernel_drops_seen_ = 0;
+  // The X/Y half of a set-Λ pair, waiting for its Z half with the next counter.
+  bool lambda_xy_pending_ = false;
+  std::uint8_t lambda_xy_counter_ = 0;
+  std::int16_t lambda_x_ = 0, lambda_y_ = 0;
+  // Time sync: the flight computer's clock minus the daemon's at the last sync.
+  bool synced_ = false;
+  std::int64_t fc_minus_daemon_ns_ = 0;
+  Timestamp last_sync_;
+};
+
+}  // namespace orientd
