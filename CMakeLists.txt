@@ -65,7 +65,11 @@ if(ORIENTD_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 
+# The sanitizer presets turn the benchmarks off: they run nothing there and cost build time in CI.
+option(ORIENTD_BENCH "Build the benchmarks and reproduction programs (bench/)" ON)
 if(BUILD_TESTING)
   add_subdirectory(tests)
-  add_subdirectory(bench)
+  if(ORIENTD_BENCH)
+    add_subdirectory(bench)
+  endif()
 endif()
