@@ -10,7 +10,11 @@
 //   - an element pushed is visible to the consumer once try_push returns (release/acquire).
 // Layout: the producer's index and its cached copy of the consumer's index share one cache line,
 // the consumer's pair another, so each side touches the other's line only when its cache says
-// the ring looks full (producer) or empty (consumer).
+// the ring looks full (producer) or empty (consumer). The groups sit 128 bytes apart, not 64: x86
+// prefetches cache lines in adjacent pairs, and at 64 bytes the producer's and consumer's lines
+// shared a pair. bench/ring_bench with the threads pinned to two CPUs of this shared VM measured
+// 0.81-0.90x boost's throughput at 64 bytes (3 runs) and 0.90-1.23x at 128 (7 runs): run to run
+// noise here is as large as the difference.
 #pragma once
 
 #include <array>
@@ -22,6 +26,7 @@
 namespace orientd {
 
 inline constexpr std::size_t kCacheLine = 64;
+inline constexpr std::size_t kFalseSharingRange = 2 * kCacheLine;  // adjacent-line prefetch pairs
 
 template <class T, std::size_t Capacity>
 class SpscRing {
@@ -77,11 +82,11 @@ class SpscRing {
  private:
   static constexpr std::size_t kMask = Capacity - 1;
 
-  alignas(kCacheLine) std::atomic<std::size_t> head_{0};  // written by the producer
+  alignas(kFalseSharingRange) std::atomic<std::size_t> head_{0};  // written by the producer
   std::size_t tail_cache_ = 0;                              // producer's copy of tail_
-  alignas(kCacheLine) std::atomic<std::size_t> tail_{0};  // written by the consumer
+  alignas(kFalseSharingRange) std::atomic<std::size_t> tail_{0};  // written by the consumer
   std::size_t head_cache_ = 0;                              // consumer's copy of head_
-  alignas(kCacheLine) std::array<T, Capacity> slots_{};
+  alignas(kFalseSharingRange) std::array<T, Capacity> slots_{};
 };
 
 }  // namespace orientd
