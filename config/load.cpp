@@ -241,12 +241,38 @@ void check_consistency(const std::string& name, ConfigResult& r) {
   if (any_sim && (run.duration.ns() == 0 || run.duration > Duration::from_s(7200)))
     err("run.duration_s", "the built-in simulator (io.gyro or io.trackers = \"sim\") pre-computes its run: give 1..7200 s");
   {
+    // CAN identifiers: every range the daemon sends or listens on, pairwise disjoint on one bus.
     const auto& c = r.config.can;
-    const int out_end = c.output_base_id + (c.fd ? 1 : 6);
-    auto in_output = [&](int id) { return id >= c.output_base_id && id < out_end; };
-    if (c.command_id == c.time_sync_id) err("can.time_sync_id", "must differ from can.command_id");
-    if (in_output(c.command_id)) err("can.command_id", "collides with the output set's IDs (can.output_base_id ..)");
-    if (in_output(c.time_sync_id)) err("can.time_sync_id", "collides with the output set's IDs (can.output_base_id ..)");
+    const auto& tl = r.config.tracker_link;
+    struct Range {
+      const char* key;
+      int first, count;
+      bool on_fc_bus, used;
+    };
+    const bool can_out = r.config.io.output == OutputSinkKind::kCan;
+    const bool can_trk = r.config.io.trackers == TrackerSourceKind::kCan;
+    const bool shared_bus = tl.can_interface == c.interface;
+    const Range ranges[] = {
+        {"can.output_base_id", c.output_base_id, c.output_frames(), true, true},
+        {"can.housekeeping_base_id", c.housekeeping_base_id, c.housekeeping_frames(), true, c.housekeeping},
+        {"can.command_id", c.command_id, 1, true, c.inputs},
+        {"can.time_sync_id", c.time_sync_id, 1, true, c.inputs},
+        {"tracker_link.can_id1", tl.can_id1, 4, shared_bus || !can_out, can_trk},
+        {"tracker_link.can_id2", tl.can_id2, 4, shared_bus || !can_out, can_trk},
+    };
+    for (std::size_t i = 0; i < std::size(ranges); ++i)
+      for (std::size_t k = i + 1; k < std::size(ranges); ++k) {
+        const Range &x = ranges[i], &y = ranges[k];
+        if (!x.used || !y.used || x.on_fc_bus != y.on_fc_bus) continue;
+        if (x.first < y.first + y.count && y.first < x.first + x.count)
+          err(y.key, std::string("its IDs collide with ") + x.key + "'s (each set needs its own identifiers)");
+      }
+    if (tl.time == TrackerTimeSource::kFcTime) {
+      if (r.config.io.trackers == TrackerSourceKind::kSim)
+        err("tracker_link.time", "\"fc_time\" is for real tracker links (io.trackers = \"serial\" or \"can\")");
+      if (!can_out || !c.inputs)
+        err("tracker_link.time", "\"fc_time\" needs the flight computer's time sync: io.output = \"can\" and can.inputs = true");
+    }
   }
   if (!io::supported_baud(r.config.tracker_link.baud))
     err("tracker_link.baud", "not a termios speed: use 9600, 19200, 38400, 57600, 115200, 230400, 460800, 500000, 576000, "

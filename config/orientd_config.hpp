@@ -57,7 +57,7 @@ struct ThreadsConfig {
 // Where samples come from and frames go (hardware sources join in issue 4).
 enum class TriggerKind : int { kTimer = 0, kGpio = 1 };
 enum class GyroSourceKind : int { kSim = 0, kAds8688 = 1 };
-enum class TrackerSourceKind : int { kSim = 0, kSerial = 1 };
+enum class TrackerSourceKind : int { kSim = 0, kSerial = 1, kCan = 2 };
 enum class OutputSinkKind : int { kStdout = 0, kNone = 1, kCan = 2 };
 
 struct IoConfig {
@@ -82,12 +82,23 @@ struct AdcConfig {
   AdcRange range = AdcRange::kUnipolar5V12;      // 0..5.12 V: analog rate sensors around 2.5 V
 };
 
-// io.trackers = "serial": each tracker on its own serial line (docs/tracker-protocol.md).
+// Where a tracker result's exposure time on the daemon's timeline comes from.
+enum class TrackerTimeSource : int {
+  kArrival = 0,  // arrival time - tracker_link.delivery_delay_s
+  kFcTime = 1,   // the result's time field, on the flight computer's clock (ns), through the time sync
+};
+
+// io.trackers = "serial": each tracker on its own serial line; "can": both on a CAN bus, four
+// frames per result from a base ID each (docs/tracker-protocol.md).
 struct TrackerLinkConfig {
   std::string device1 = "/dev/ttyS1";          // tracker 1's line
   std::string device2 = "/dev/ttyS2";          // tracker 2's line
   int baud = 460800;
-  Duration delivery_delay = Duration::from_s(1); // exposure time = arrival time - this
+  std::string can_interface = "can0";
+  int can_id1 = 0x1A0;                         // tracker 1: can_id1 .. can_id1 + 3
+  int can_id2 = 0x1A4;                         // tracker 2: can_id2 .. can_id2 + 3
+  TrackerTimeSource time = TrackerTimeSource::kArrival;
+  Duration delivery_delay = Duration::from_s(1); // time = "arrival": exposure time = arrival time - this
 };
 
 struct CanConfig {
@@ -97,6 +108,12 @@ struct CanConfig {
   bool inputs = true;                 // io.output = "can": also receive time sync and commands
   int command_id = 0x190;
   int time_sync_id = 0x191;
+  bool housekeeping = true;           // io.output = "can": also the 1 Hz housekeeping set
+  int housekeeping_base_id = 0x1B0;   // base .. base+8 (classic) or base (FD)
+
+  // Identifiers each set occupies from its base.
+  int output_frames() const { return fd ? 1 : 6; }
+  int housekeeping_frames() const { return fd ? 1 : 9; }
 };
 
 enum class SimMotion : int { kHold = 0, kOrbital, kConstant, kAccel, kSlew, kSlew2 };

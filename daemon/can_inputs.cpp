@@ -17,9 +17,10 @@ CanInputs::CanInputs(const OrientdConfig& cfg, RuntimeCounters& counters, Contro
 
 std::string CanInputs::open() { return rx_.open(cfg_.can.interface); }
 
-bool CanInputs::own_output_id(std::uint32_t id) const {
-  const auto base = static_cast<std::uint32_t>(cfg_.can.output_base_id);
-  return id >= base && id < base + (cfg_.can.fd ? 1u : 6u);
+bool CanInputs::own_id(std::uint32_t id) const {
+  auto in = [id](int base, int count) { return id >= static_cast<std::uint32_t>(base) && id < static_cast<std::uint32_t>(base + count); };
+  return in(cfg_.can.output_base_id, cfg_.can.output_frames()) ||
+         (cfg_.can.housekeeping && in(cfg_.can.housekeeping_base_id, cfg_.can.housekeeping_frames()));
 }
 
 void CanInputs::drain(Timestamp now) {
@@ -46,7 +47,7 @@ void CanInputs::drain(Timestamp now) {
 }
 
 void CanInputs::on_frame(const io::CanFrame& f, Timestamp now) {
-  if (!f.extended && own_output_id(f.id)) return;  // our own output sets, looped back by the kernel
+  if (!f.extended && own_id(f.id)) return;  // our own output and housekeeping sets, looped back by the kernel
   bump(c_.can_rx_frames);
   const io::DecodedInput d = io::decode_input(f, codec_);
   switch (d.verdict) {
@@ -58,12 +59,10 @@ void CanInputs::on_frame(const io::CanFrame& f, Timestamp now) {
       if (!sync_gate_.accept(d.sync.counter)) return bump(c_.can_rx_stale_counter);
       bump(c_.time_syncs);
       const std::uint64_t fc_us = unwrap_.unwrap(d.sync.fc_time_us_mod);
-      fc_minus_daemon_ns_ = static_cast<std::int64_t>(fc_us) * 1000 - now.ns();
-      synced_ = true;
       last_sync_ = now;
       // The offset first, then the flag (release): the output thread never uses a stale offset
       // with a fresh flag.
-      sync_slot_.fc_minus_daemon_ns.store(fc_minus_daemon_ns_, std::memory_order_relaxed);
+      sync_slot_.fc_minus_daemon_ns.store(static_cast<std::int64_t>(fc_us) * 1000 - now.ns(), std::memory_order_relaxed);
       sync_slot_.synced.store(true, std::memory_order_release);
       return;
     }
@@ -74,6 +73,10 @@ void CanInputs::on_frame(const io::CanFrame& f, Timestamp now) {
   ControlCommand cmd;
   switch (d.command.code) {
     case io::CommandCode::kResetCalibration: cmd.kind = ControlCommand::kResetCalibration; break;
+    case io::CommandCode::kSelectMode:
+      cmd.kind = ControlCommand::kSelectMode;
+      cmd.mode = d.command.mode;
+      break;
     case io::CommandCode::kLambdaXY:
       lambda_xy_pending_ = true;
       lambda_xy_counter_ = d.command.counter;
@@ -97,13 +100,16 @@ void CanInputs::on_frame(const io::CanFrame& f, Timestamp now) {
 }
 
 std::string CanInputs::status(bool json, Timestamp now) const {
+  // This thread is the slot's only writer: its two fields are read here without a race.
+  const bool synced = sync_slot_.synced.load(std::memory_order_acquire);
+  const double offset_s = static_cast<double>(sync_slot_.fc_minus_daemon_ns.load(std::memory_order_relaxed)) * 1e-9;
   char b[200];
   if (json)
-    std::snprintf(b, sizeof b, "{\"synced\": %s, \"fc_minus_daemon_s\": %.6f, \"age_s\": %.1f}", synced_ ? "true" : "false",
-                  static_cast<double>(fc_minus_daemon_ns_) * 1e-9, synced_ ? (now - last_sync_).to_seconds() : -1.0);
-  else if (synced_)
+    std::snprintf(b, sizeof b, "{\"synced\": %s, \"fc_minus_daemon_s\": %.6f, \"age_s\": %.1f}", synced ? "true" : "false", offset_s,
+                  synced ? (now - last_sync_).to_seconds() : -1.0);
+  else if (synced)
     std::snprintf(b, sizeof b, "  time sync  flight computer - daemon %.6f s, last %.1f s ago\n",
-                  static_cast<double>(fc_minus_daemon_ns_) * 1e-9, (now - last_sync_).to_seconds());
+                  offset_s, (now - last_sync_).to_seconds());
   else
     std::snprintf(b, sizeof b, "  time sync  none received\n");
   return b;

@@ -26,7 +26,7 @@ class CanInputs {
 
  private:
   void on_frame(const io::CanFrame& f, Timestamp now);
-  bool own_output_id(std::uint32_t id) const;
+  bool own_id(std::uint32_t id) const;
 
   const OrientdConfig& cfg_;
   RuntimeCounters& c_;
@@ -41,10 +41,7 @@ class CanInputs {
   bool lambda_xy_pending_ = false;
   std::uint8_t lambda_xy_counter_ = 0;
   std::int16_t lambda_x_ = 0, lambda_y_ = 0;
-  // Time sync: the flight computer's clock minus the daemon's at the last sync.
-  bool synced_ = false;
-  std::int64_t fc_minus_daemon_ns_ = 0;
-  Timestamp last_sync_;
+  Timestamp last_sync_;  // the offset itself lives in sync_slot_ (this thread writes it)
 };
 
 }  // namespace orientd

@@ -1,5 +1,6 @@
 #include "daemon/housekeeping.hpp"
 
+#include "daemon/can_housekeeping.hpp"
 #include "daemon/can_inputs.hpp"
 
 #include <cmath>
@@ -140,6 +141,26 @@ const char* Housekeeping::unhealthy_reason(Timestamp now) const {
   return nullptr;
 }
 
+HousekeepingInputs Housekeeping::housekeeping_inputs(Timestamp now) const {
+  HousekeepingInputs in;
+  in.counters = counters_.load();
+  in.snapshot = snapshot_.load();
+  in.now = now;
+  in.uptime = now - t0_;
+  const char* why = unhealthy_reason(now);
+  if (!why) in.health |= io::kHealthOk;
+  else if (acq_.fault.load(std::memory_order_relaxed) && std::string_view(why) == "trigger lost") in.health |= io::kHealthTriggerLost;
+  else in.health |= io::kHealthThreadSilent;
+  if (sync_ && sync_->synced.load(std::memory_order_acquire)) in.health |= io::kHealthTimeSynced;
+  if (last_persist_failed_) in.health |= io::kHealthPersistFailing;
+  if (trackers_)
+    for (int i = 0; i < 2; ++i) {
+      in.tracker_last_arrival_ns[i] = trackers_->last_arrival_ns[i].load(std::memory_order_relaxed);
+      in.tracker_last_valid[i] = trackers_->last_valid[i].load(std::memory_order_relaxed);
+    }
+  return in;
+}
+
 std::string Housekeeping::status_line(Timestamp now, bool final_line) const {
   const RuntimeCounterValues c = counters_.load();
   const LatencySummary send = hist_.send_minus_tj.summary();
@@ -207,6 +228,16 @@ std::string Housekeeping::render_status(bool json, Timestamp now) const {
                   ok ? "true" : "false", ok ? "" : unhealthy_reason(now), (now - t0_).to_seconds(), static_cast<unsigned long long>(snap.cycles), src, o.window,
                   static_cast<double>(o.epoch_age_ns) * 1e-9, o.flags, t1 ? "true" : "false", t2 ? "true" : "false");
     s += b;
+    std::snprintf(b, sizeof b, " \"tracker_mode\": \"%s\", \"trackers\": [", to_string(static_cast<io::TrackerMode>(snap.tracker_mode)));
+    s += b;
+    const HousekeepingInputs hin = housekeeping_inputs(now);
+    for (int i = 0; i < 2; ++i) {
+      const std::int64_t at = hin.tracker_last_arrival_ns[i];
+      std::snprintf(b, sizeof b, "%s{\"heard\": %s, \"age_s\": %.1f, \"valid\": %s}", i ? ", " : "", at ? "true" : "false",
+                    at ? (now - Timestamp::from_ns(at)).to_seconds() : -1.0, hin.tracker_last_valid[i] ? "true" : "false");
+      s += b;
+    }
+    s += "],\n";
     s += " \"calibration\": {";
     for (int i = 0; i < 3; ++i) {
       std::snprintf(b, sizeof b, "%s\"sensor%d\": {\"scale_per_rad_s\": %.9g, \"offset\": %.9g, \"offset_updates\": %u, \"scale_updates\": %u}",
@@ -240,6 +271,7 @@ std::string Housekeeping::render_status(bool json, Timestamp now) const {
                 ok ? "healthy" : "UNHEALTHY: ", ok ? "" : unhealthy_reason(now), (now - t0_).to_seconds(),
                 static_cast<unsigned long long>(snap.cycles), src, o.window, static_cast<double>(o.epoch_age_ns) * 1e-9, t1 ? "1 " : "", t2 ? "2" : (t1 ? "" : "none"));
   s += b;
+  s += tracker_links_text(now, snap.tracker_mode);
   for (int i = 0; i < 3; ++i) {
     std::snprintf(b, sizeof b, "  sensor %d   k %.6f unit/(deg/s), b %.4f unit (%u offset, %u scale updates)\n", i + 1,
                   cal.params.scale_per_rad_s[i] * kRadPerDeg, cal.params.offset[i], cal.offset_updates[i], cal.scale_updates[i]);
@@ -263,6 +295,21 @@ std::string Housekeeping::render_status(bool json, Timestamp now) const {
   return s;
 }
 
+std::string Housekeeping::tracker_links_text(Timestamp now, std::uint8_t mode) const {
+  std::string s = std::string("  trackers   mode ") + to_string(static_cast<io::TrackerMode>(mode));
+  const HousekeepingInputs in = housekeeping_inputs(now);
+  char b[96];
+  for (int i = 0; i < 2; ++i) {
+    const std::int64_t at = in.tracker_last_arrival_ns[i];
+    if (at == 0) std::snprintf(b, sizeof b, "; %d: nothing heard", i + 1);
+    else
+      std::snprintf(b, sizeof b, "; %d: last result %.1f s ago (%s)", i + 1, (now - Timestamp::from_ns(at)).to_seconds(),
+                    in.tracker_last_valid[i] ? "valid" : "flagged invalid");
+    s += b;
+  }
+  return s + "\n";
+}
+
 void Housekeeping::persist_now() {
   const EstimatorSnapshot snap = snapshot_.load();
   if (snap.cycles == 0) return;  // nothing computed yet: keep the file as it is
@@ -270,7 +317,8 @@ void Housekeeping::persist_now() {
   st.calibration = snap.calibration;
   st.lambda = quat_wxyz(snap.lambda[0], snap.lambda[1], snap.lambda[2], snap.lambda[3]);
   std::string err;
-  if (save_state_atomic(opt_.config.persist.path, st, ground_, err)) {
+  last_persist_failed_ = !save_state_atomic(opt_.config.persist.path, st, ground_, err);
+  if (!last_persist_failed_) {
     ++persist_saves_;
   } else if (persist_failures_++ < 5) {
     std::fprintf(stderr, "orientd: warning: calibration not saved: %s\n", err.c_str());

@@ -15,6 +15,7 @@
 namespace orientd {
 
 class CanInputs;
+struct HousekeepingInputs;
 
 class Housekeeping {
  public:
@@ -32,6 +33,10 @@ class Housekeeping {
   void set_world(const SimWorld* world, Timestamp t0);
   // The CAN inputs' time-sync state joins the status answer (nullptr: no CAN inputs).
   void set_can_inputs(const CanInputs* inputs) { inputs_ = inputs; }
+  // What the tracker thread last heard (status, housekeeping frames) and the time-sync slot.
+  void set_links(const TrackerLinkState* trackers, const TimeSyncSlot* sync) { trackers_ = trackers, sync_ = sync; }
+  // Everything the 1 Hz CAN housekeeping set reports, at `now`.
+  HousekeepingInputs housekeeping_inputs(Timestamp now) const;
   void drain();
   void maybe_status(Timestamp now);
   // The answer to `orientd status` (human text, or JSON).
@@ -56,6 +61,7 @@ class Housekeeping {
   void on_output(const OutputWire& w);
   void persist_now();
   std::string status_line(Timestamp now, bool final_line) const;
+  std::string tracker_links_text(Timestamp now, std::uint8_t mode) const;
 
   const RuntimeOptions& opt_;
   const RuntimeCounters& counters_;
@@ -83,6 +89,9 @@ class Housekeeping {
   bool write_error_ = false;
   std::uint64_t unhealthy_checks_ = 0;
   const CanInputs* inputs_ = nullptr;
+  const TrackerLinkState* trackers_ = nullptr;
+  const TimeSyncSlot* sync_ = nullptr;
+  bool last_persist_failed_ = false;
   int late_reports_ = 0;
   std::uint32_t ground_ = 0;
   Timestamp next_persist_;

@@ -64,8 +64,11 @@ int main(int argc, char** argv) {
   std::string cmd_kind;
   int cmd_counter = 0, cmd_id = -1;
   std::vector<double> cmd_values;
-  cmdc->add_option("kind", cmd_kind, "reset-calibration | lambda X Y Z (arcsec) | time-sync US")->required()
-      ->check(CLI::IsMember({"reset-calibration", "lambda", "time-sync"}));
+  cmdc->add_option("kind", cmd_kind,
+                   "reset-calibration | lambda X Y Z (arcsec) | mode M (0 both trackers, 1 tracker 1 only, 2 tracker 2 "
+                   "only, 3 gyro only) | time-sync US")
+      ->required()
+      ->check(CLI::IsMember({"reset-calibration", "lambda", "mode", "time-sync"}));
   cmdc->add_option("values", cmd_values, "arguments of the kind");
   cmdc->add_option("--counter", cmd_counter, "frame counter (lambda uses it and the next)")->check(CLI::Range(0, 255));
   cmdc->add_option("--id", cmd_id, "CAN ID (default: can.command_id / can.time_sync_id defaults)")->check(CLI::Range(0, 0x7FF));
@@ -103,10 +106,16 @@ int main(int argc, char** argv) {
     io::InputCodecConfig cc;
     if (cmd_id >= 0) cc.command_id = cc.time_sync_id = static_cast<std::uint32_t>(cmd_id);
     const auto counter = static_cast<std::uint8_t>(cmd_counter);
-    const std::size_t want = cmd_kind == "lambda" ? 3 : cmd_kind == "time-sync" ? 1 : 0;
+    const std::size_t want = cmd_kind == "lambda" ? 3 : (cmd_kind == "time-sync" || cmd_kind == "mode") ? 1 : 0;
     if (cmd_values.size() != want) return std::fprintf(stderr, "orientd can-command: %s takes %zu value(s)\n", cmd_kind.c_str(), want), 2;
     if (cmd_kind == "reset-calibration") {
       std::printf("%s\n", io::to_can_text(io::encode_command({counter, io::CommandCode::kResetCalibration, {}}, cc)).c_str());
+    } else if (cmd_kind == "mode") {
+      if (!(cmd_values[0] >= 0 && cmd_values[0] < io::kTrackerModeCount && cmd_values[0] == std::floor(cmd_values[0])))
+        return std::fprintf(stderr, "orientd can-command: mode is 0, 1, 2 or 3\n"), 2;
+      io::Command c{counter, io::CommandCode::kSelectMode, {}};
+      c.mode = static_cast<io::TrackerMode>(static_cast<int>(cmd_values[0]));
+      std::printf("%s\n", io::to_can_text(io::encode_command(c, cc)).c_str());
     } else if (cmd_kind == "time-sync") {
       if (!(cmd_values[0] >= 0)) return std::fprintf(stderr, "orientd can-command: time must be ≥ 0 µs\n"), 2;
       std::printf("%s\n", io::to_can_text(io::encode_time_sync({counter, static_cast<std::uint64_t>(cmd_values[0])}, cc)).c_str());

@@ -4,6 +4,7 @@
 
 #include "daemon/wire.hpp"
 #include "io/can_frame.hpp"
+#include "io/command_codec.hpp"
 #include "pipeline/seqlock.hpp"
 #include "pipeline/spsc_ring.hpp"
 
@@ -19,9 +20,10 @@ using SnapshotSlot = Seqlock<EstimatorSnapshot>;        // output → housekeepi
 
 // A command from the flight computer, accepted by housekeeping, applied by the output thread.
 struct ControlCommand {
-  enum Kind : std::uint8_t { kResetCalibration, kSetLambda };
+  enum Kind : std::uint8_t { kResetCalibration, kSetLambda, kSelectMode };
   Kind kind = kResetCalibration;
   double rotvec_rad[3] = {0, 0, 0};  // kSetLambda: Λ = Λ_ground ⊗ exp(rotvec), tracker-1 frame
+  io::TrackerMode mode = io::TrackerMode::kBoth;  // kSelectMode
 };
 using ControlRing = SpscRing<ControlCommand, 16>;       // housekeeping → output
 

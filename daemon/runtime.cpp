@@ -17,7 +17,9 @@
 #include <thread>
 
 #include "daemon/adc_gyro_source.hpp"
+#include "daemon/can_housekeeping.hpp"
 #include "daemon/can_inputs.hpp"
+#include "daemon/can_trackers.hpp"
 #include "daemon/clock.hpp"
 #include "daemon/gpio_trigger.hpp"
 #include "daemon/serial_trackers.hpp"
@@ -155,7 +157,10 @@ struct Runtime::Impl {
   std::unique_ptr<RecordGyroRing> record_gyro = std::make_unique<RecordGyroRing>();
   std::unique_ptr<RecordTrackerRing> record_trackers = std::make_unique<RecordTrackerRing>();
   std::unique_ptr<ControlRing> control_ring = std::make_unique<ControlRing>();
-  TimeSyncSlot time_sync;                 // housekeeping → output: the flight computer's clock
+  TimeSyncSlot time_sync;                 // housekeeping → output, trackers: the flight computer's clock
+  TrackerLinkState tracker_link_state;    // trackers → housekeeping
+  io::TrackerMode tracker_mode = io::TrackerMode::kBoth;  // output thread (command 0x04)
+  std::unique_ptr<TrackerIntake> tracker_intake;          // serial and CAN tracker links
   CalibrationState ground_calibration{};  // what "reset calibration" goes back to
   Quat ground_lambda = quat_identity();
   bool recording = false;
@@ -264,6 +269,9 @@ struct Runtime::Impl {
       TrackerSample s;
       while (tracker_src->take(woke, s)) {
         bump(counters.tracker_samples);
+        const auto k = static_cast<std::size_t>(s.tracker == 2 ? 1 : 0);
+        tracker_link_state.last_valid[k].store(s.valid, std::memory_order_relaxed);
+        tracker_link_state.last_arrival_ns[k].store(s.t_arrival.ns(), std::memory_order_relaxed);
         if (!tracker_ring->try_push(TrackerEntry{to_wire(s), monotonic_now()}))
           bump(counters.tracker_ring_drops);  // policy: drop the newest result, count it
       }
@@ -293,6 +301,10 @@ struct Runtime::Impl {
         const TrackerWire w = t->sample;
         tracker_ring->pop();
         if (w.t_arrival_ns <= prev_cutoff.ns()) bump(counters.late_inputs);
+        if (!io::mode_uses(tracker_mode, w.tracker)) {
+          bump(counters.tracker_mode_dropped);  // left out by the selected mode; not recorded either,
+          continue;                            // so a replay of the recording still matches
+        }
         est->on_tracker(from_wire(w));
         if (recording && !record_trackers->try_push(w)) bump(counters.record_drops);
       }
@@ -307,6 +319,7 @@ struct Runtime::Impl {
     s.lambda[0] = l.w(), s.lambda[1] = l.x(), s.lambda[2] = l.y(), s.lambda[3] = l.z();
     s.last = last;
     s.cycles = cycles;
+    s.tracker_mode = static_cast<std::uint8_t>(tracker_mode);
     snapshot.store(s);
   }
 
@@ -314,9 +327,14 @@ struct Runtime::Impl {
   void apply_commands() {
     ControlCommand c;
     while (control_ring->try_pop(c)) {
-      bool ok = false;
-      if (c.kind == ControlCommand::kResetCalibration) ok = est->import_calibration(ground_calibration);
-      else ok = est->set_lambda(ground_lambda * exp_rotvec(Vec3(c.rotvec_rad[0], c.rotvec_rad[1], c.rotvec_rad[2])));
+      bool ok = true;
+      switch (c.kind) {
+        case ControlCommand::kResetCalibration: ok = est->import_calibration(ground_calibration); break;
+        case ControlCommand::kSetLambda:
+          ok = est->set_lambda(ground_lambda * exp_rotvec(Vec3(c.rotvec_rad[0], c.rotvec_rad[1], c.rotvec_rad[2])));
+          break;
+        case ControlCommand::kSelectMode: tracker_mode = c.mode; break;
+      }
       bump(ok ? counters.commands_applied : counters.commands_refused);
     }
   }
@@ -426,6 +444,12 @@ RunResult Runtime::run() {
   if (m.cfg.io.trigger == TriggerKind::kGpio)
     if (const std::string e = m.gpio_line.open(m.cfg.gpio.chip, m.cfg.gpio.line, "orientd"); !e.empty())
       return close(sig_fd), fail("io.trigger = \"gpio\": " + e);
+  m.tracker_intake = std::make_unique<TrackerIntake>(m.cfg.tracker_link, m.time_sync, m.counters);
+  if (m.cfg.io.trackers == TrackerSourceKind::kCan) {
+    auto src = std::make_unique<CanTrackerSource>(m.cfg.tracker_link, *m.tracker_intake, m.counters);
+    if (const std::string e = src->open(); !e.empty()) return close(sig_fd), fail("io.trackers = \"can\": " + e);
+    m.tracker_src = std::move(src);
+  }
   if (m.cfg.io.trackers == TrackerSourceKind::kSerial)
     for (int i = 0; i < 2; ++i)
       if (const std::string e = m.tracker_ports[i].open(i == 0 ? m.cfg.tracker_link.device1 : m.cfg.tracker_link.device2,
@@ -543,14 +567,15 @@ RunResult Runtime::run() {
   else m.gyro_src = std::make_unique<SimGyroSource>(*m.world, gpio);
   if (m.cfg.io.trackers == TrackerSourceKind::kSerial) {
     io::SerialPort* ports[2] = {&m.tracker_ports[0], &m.tracker_ports[1]};
-    m.tracker_src = std::make_unique<SerialTrackerSource>(ports, m.cfg.tracker_link.delivery_delay, m.counters);
-  } else {
+    m.tracker_src = std::make_unique<SerialTrackerSource>(ports, *m.tracker_intake, m.counters);
+  } else if (m.cfg.io.trackers == TrackerSourceKind::kSim) {
     m.tracker_src = std::make_unique<SimTrackerSource>(*m.world);
   }
   if (m.cfg.io.output == OutputSinkKind::kStdout) m.sink = std::make_unique<FrameRingSink>(*m.frame_ring, m.counters.frame_ring_drops);
   else if (m.cfg.io.output == OutputSinkKind::kCan) m.sink = std::make_unique<CanSink>(m.can_socket, m.counters);
   else m.sink = std::make_unique<NullSink>();
   hk.set_world(m.world.get(), t_first);
+  hk.set_links(&m.tracker_link_state, &m.time_sync);
   m.go.store(true, std::memory_order_release);
   m.go.notify_all();
 
@@ -559,6 +584,15 @@ RunResult Runtime::run() {
   if (inputs) {
     if (const std::string e = can_inputs.open(); !e.empty()) std::fprintf(stderr, "orientd: warning: no CAN inputs: %s\n", e.c_str());
     else hk.set_can_inputs(&can_inputs);
+  }
+  CanHousekeeping can_hk(m.cfg.can, m.counters, m.ground_calibration, m.ground_lambda);
+  bool hk_frames = m.cfg.io.output == OutputSinkKind::kCan && m.cfg.can.housekeeping;
+  if (hk_frames) {
+    if (const std::string e = can_hk.open(); !e.empty()) {
+      std::fprintf(stderr, "orientd: warning: no CAN housekeeping set: %s\n", e.c_str());
+      hk_frames = false;
+    }
+    can_hk.start(t_first + Duration::from_ms(50));  // between output sets (t_j + 50 ms)
   }
   StatusServer status_server;
   if (m.cfg.status.enabled)
@@ -594,6 +628,7 @@ RunResult Runtime::run() {
     if (t > t_first + m.cfg.run.heartbeat_timeout) hk.check_health(t);
     hk.maybe_status(t);
     hk.maybe_persist(t);
+    if (hk_frames && can_hk.due(t)) can_hk.send(hk.housekeeping_inputs(t));
   }
   m.request_stop();
   join_all();

@@ -28,6 +28,10 @@ namespace orientd {
   X(tracker_sequence_gaps) /* a tracker's sequence number skipped (results lost) */           \
   X(tracker_link_overflow) /* more results in one read than the source holds: dropped */      \
   X(tracker_link_errors) /* a tracker line failed (read error, hang-up); left out */          \
+  X(tracker_can_frames)  /* frames read on the tracker CAN link (io.trackers = "can") */      \
+  X(tracker_incomplete_sets) /* CAN: a result's four frames did not all arrive */             \
+  X(tracker_can_overflow) /* CAN: frames the kernel dropped on the tracker socket's queue */  \
+  X(tracker_time_unsynced) /* tracker_link.time = "fc_time" before any time sync: dropped */  \
   /* output thread */                                                                         \
   X(output_cycles)       /* output sets sent */                                               \
   X(deadline_misses)     /* sent later than run.send_deadline_s after t_j */                  \
@@ -42,6 +46,7 @@ namespace orientd {
   X(record_drops)        /* recording rings full: the recording is incomplete */          \
   X(commands_applied)    /* flight-computer commands applied to the estimator */              \
   X(commands_refused)    /* ... refused by the estimator (invalid Λ, calibration) */          \
+  X(tracker_mode_dropped) /* tracker results left out by the selected mode (command 0x04) */  \
   /* housekeeping thread: CAN inputs (daemon/can_inputs) */                                   \
   X(can_rx_frames)       /* frames received (own output sets excluded) */                     \
   X(can_rx_other_ids)    /* frames on IDs that are neither commands nor time sync */          \
@@ -54,7 +59,9 @@ namespace orientd {
   X(can_error_frames)    /* CAN error frames (controller, protocol, bus errors) */            \
   X(can_bus_off)         /* error frames reporting bus-off */                                 \
   X(can_rx_overflow)     /* frames the kernel dropped on a full receive queue (SO_RXQ_OVFL) */ \
-  X(can_rx_errors)       /* receive socket errors */
+  X(can_rx_errors)       /* receive socket errors */                                         \
+  X(hk_sets_sent)        /* 1 Hz housekeeping sets sent on CAN */                             \
+  X(hk_send_failures)    /* housekeeping frames refused by the socket (queue full, error) */
 
 struct RuntimeCounterValues {
 #define ORIENTD_RC_FIELD(name) std::uint64_t name = 0;
@@ -84,7 +91,6 @@ inline void raise_to(std::atomic<std::int64_t>& m, std::int64_t v) noexcept {
   if (v > m.load(std::memory_order_relaxed)) m.store(v, std::memory_order_relaxed);
 }
 
-// Liveness of one real-time thread.
 // The flight computer's clock minus the daemon's (CLOCK_MONOTONIC), from time sync. Written by
 // housekeeping (daemon/can_inputs), read by the output thread for the CAN time tag.
 struct TimeSyncSlot {
@@ -92,6 +98,14 @@ struct TimeSyncSlot {
   std::atomic<std::int64_t> fc_minus_daemon_ns{0};
 };
 
+// What the tracker thread last heard from each tracker (written there, read by housekeeping for
+// the status and the housekeeping frames).
+struct TrackerLinkState {
+  std::atomic<std::int64_t> last_arrival_ns[2] = {0, 0};  // 0: never
+  std::atomic<bool> last_valid[2] = {false, false};       // the tracker's own flag on that result
+};
+
+// Liveness of one real-time thread.
 struct ThreadHealth {
   std::atomic<std::int64_t> heartbeat_ns{0};   // monotonic time of the last loop pass
   std::atomic<std::int64_t> worst_cycle_ns{0}; // longest loop body (wake-up to sleep)

@@ -4,8 +4,8 @@
 
 namespace orientd {
 
-SerialTrackerSource::SerialTrackerSource(io::SerialPort* ports[2], Duration delivery_delay, RuntimeCounters& counters)
-    : delay_(delivery_delay), c_(counters) {
+SerialTrackerSource::SerialTrackerSource(io::SerialPort* ports[2], TrackerIntake& intake, RuntimeCounters& counters)
+    : intake_(intake), c_(counters) {
   for (int i = 0; i < 2; ++i) {
     links_[static_cast<std::size_t>(i)].port = ports[i];
     links_[static_cast<std::size_t>(i)].alive = ports[i] && ports[i]->fd() >= 0;
@@ -36,25 +36,8 @@ void SerialTrackerSource::read_link(Link& l, int tracker, Timestamp now) {
     if (n == 0) break;
     bump(c_.tracker_bytes, static_cast<std::uint64_t>(n));
     io::TrackerMessage m;
-    for (long i = 0; i < n; ++i) {
-      if (!l.parser.push(buf[i], m)) continue;
-      if (m.tracker_id != tracker) {
-        bump(c_.tracker_id_mismatch);  // a frame from the other tracker on this line: wiring or config
-        continue;
-      }
-      if (l.last_sequence >= 0 && m.sequence != static_cast<std::uint8_t>(l.last_sequence + 1)) bump(c_.tracker_sequence_gaps);
-      l.last_sequence = m.sequence;
-      if (pending_size_ == pending_.size()) {
-        bump(c_.tracker_link_overflow);
-        continue;
-      }
-      TrackerSample& s = pending_[(pending_head_ + pending_size_++) % pending_.size()];
-      s.tracker = tracker;
-      s.t_arrival = now;
-      s.t_exposure = now - delay_;
-      s.q_inertial_from_st = Quat(m.q[0], m.q[1], m.q[2], m.q[3]);
-      s.valid = (m.status & io::kTrackerStatusValid) != 0;
-    }
+    for (long i = 0; i < n; ++i)
+      if (l.parser.push(buf[i], m)) intake_.accept(tracker, m, 64, now);
   }
   // Publish what the parser threw away since the last read (single writer: this thread).
   const auto& pc = l.parser.counters();
@@ -65,14 +48,10 @@ void SerialTrackerSource::read_link(Link& l, int tracker, Timestamp now) {
 }
 
 bool SerialTrackerSource::take(Timestamp now, TrackerSample& out) {
-  if (pending_size_ == 0)
+  if (intake_.empty())
     for (int i = 0; i < 2; ++i)
       if (links_[static_cast<std::size_t>(i)].alive) read_link(links_[static_cast<std::size_t>(i)], i + 1, now);
-  if (pending_size_ == 0) return false;
-  out = pending_[pending_head_];
-  pending_head_ = (pending_head_ + 1) % pending_.size();
-  --pending_size_;
-  return true;
+  return intake_.take(out);
 }
 
 }  // namespace orientd

@@ -9,6 +9,7 @@
 
 #include "daemon/runtime_counters.hpp"
 #include "daemon/sources.hpp"
+#include "daemon/tracker_intake.hpp"
 #include "io/serial_port.hpp"
 #include "io/tracker_protocol.hpp"
 
@@ -16,9 +17,9 @@ namespace orientd {
 
 class SerialTrackerSource final : public TrackerSource {
  public:
-  // `ports[i]` carries tracker i + 1 (a port not opened is skipped). The exposure time is the
-  // arrival time minus `delivery_delay` (trackers.delivery_delay_s).
-  SerialTrackerSource(io::SerialPort* ports[2], Duration delivery_delay, RuntimeCounters& counters);
+  // `ports[i]` carries tracker i + 1 (a port not opened is skipped); `intake` places and
+  // queues the results.
+  SerialTrackerSource(io::SerialPort* ports[2], TrackerIntake& intake, RuntimeCounters& counters);
   int fds(int* out, int max) const override;
   Timestamp next_due() const override;
   bool take(Timestamp now, TrackerSample& out) override;
@@ -29,17 +30,12 @@ class SerialTrackerSource final : public TrackerSource {
     io::TrackerStreamParser parser;
     io::TrackerStreamParser::Counters published{};  // parser counters already added to the runtime counters
     bool alive = false;
-    int last_sequence = -1;
   };
   void read_link(Link& l, int tracker, Timestamp now);
 
   std::array<Link, 2> links_;
-  Duration delay_;
+  TrackerIntake& intake_;
   RuntimeCounters& c_;
-  // Results parsed but not yet taken (a burst of frames in one read). Fixed size: overflow is
-  // counted (tracker_link_overflow), never grown.
-  std::array<TrackerSample, 8> pending_{};
-  std::size_t pending_head_ = 0, pending_size_ = 0;
 };
 
 }  // namespace orientd

@@ -90,6 +90,7 @@ struct EstimatorSnapshot {
   double lambda[4] = {1, 0, 0, 0};
   OutputWire last{};
   std::uint64_t cycles = 0;
+  std::uint8_t tracker_mode = 0;  // io::TrackerMode in effect (command 0x04)
 };
 
 static_assert(std::is_trivially_copyable_v<GyroEntry>);

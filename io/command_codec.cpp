@@ -41,10 +41,12 @@ DecodedInput decode_input(const CanFrame& f, const InputCodecConfig& cfg) noexce
   const std::uint8_t code = f.data[1];
   const bool arg_zero = f.data[2] == 0 && f.data[3] == 0 && f.data[4] == 0 && f.data[5] == 0;
   const bool hi_zero = f.data[4] == 0 && f.data[5] == 0;
-  if ((code == 0x01 && arg_zero) || code == 0x02 || (code == 0x03 && hi_zero)) {
+  const bool mode_ok = f.data[2] < kTrackerModeCount && f.data[3] == 0 && hi_zero;
+  if ((code == 0x01 && arg_zero) || code == 0x02 || (code == 0x03 && hi_zero) || (code == 0x04 && mode_ok)) {
     d.verdict = InputVerdict::kCommand;
     d.command.code = static_cast<CommandCode>(code);
-    d.command.arg = {i16_at(f, 2), i16_at(f, 4)};
+    if (code == 0x02 || code == 0x03) d.command.arg = {i16_at(f, 2), i16_at(f, 4)};
+    if (code == 0x04) d.command.mode = static_cast<TrackerMode>(f.data[2]);
     return d;
   }
   d.verdict = InputVerdict::kBadContent;
@@ -57,9 +59,13 @@ CanFrame encode_command(const Command& c, const InputCodecConfig& cfg) noexcept 
   f.len = 8;
   f.data[0] = c.counter;
   f.data[1] = static_cast<std::uint8_t>(c.code);
-  put_i16(f, 2, c.arg[0]);
-  put_i16(f, 4, c.code == CommandCode::kLambdaZApply ? std::int16_t{0} : c.arg[1]);
-  if (c.code == CommandCode::kResetCalibration) put_i16(f, 2, 0), put_i16(f, 4, 0);
+  // Only what the command carries; every other argument byte stays zero (checked on receipt).
+  switch (c.code) {
+    case CommandCode::kResetCalibration: break;
+    case CommandCode::kLambdaXY: put_i16(f, 2, c.arg[0]), put_i16(f, 4, c.arg[1]); break;
+    case CommandCode::kLambdaZApply: put_i16(f, 2, c.arg[0]); break;
+    case CommandCode::kSelectMode: f.data[2] = static_cast<std::uint8_t>(c.mode); break;
+  }
   seal(f);
   return f;
 }
@@ -72,6 +78,16 @@ CanFrame encode_time_sync(const TimeSync& s, const InputCodecConfig& cfg) noexce
   for (int i = 0; i < 5; ++i) f.data[1 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>((s.fc_time_us_mod % kMod40) >> (8 * i));
   seal(f);
   return f;
+}
+
+const char* to_string(TrackerMode m) {
+  switch (m) {
+    case TrackerMode::kBoth: return "both";
+    case TrackerMode::kTracker1Only: return "tracker1";
+    case TrackerMode::kTracker2Only: return "tracker2";
+    case TrackerMode::kGyroOnly: return "gyro";
+  }
+  return "?";
 }
 
 std::uint64_t FcTimeUnwrapper::unwrap(std::uint64_t mod40) noexcept {

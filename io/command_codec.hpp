@@ -7,6 +7,7 @@
 //       0x03 set Λ correction, Z; apply  bytes 2..3: i16, 0.1″; bytes 4..5 zero. Applies the
 //                                        rotation vector (X, Y, Z) to the ground Λ, only when the
 //                                        0x02 frame came with the counter just before
+//       0x04 select mode                 byte 2: TrackerMode 0..3; bytes 3..5 zero
 //   can.time_sync_id (default 0x191): byte 0 counter, bytes 1..5 the flight computer's time
 //     when it queued the frame, u40 µs (wraps every 12.7 days; unwrapped by the receiver),
 //     bytes 6..7 CRC over bytes 0..5.
@@ -26,13 +27,26 @@ struct InputCodecConfig {
   std::uint32_t time_sync_id = 0x191;
 };
 
-enum class CommandCode : std::uint8_t { kResetCalibration = 0x01, kLambdaXY = 0x02, kLambdaZApply = 0x03 };
+enum class CommandCode : std::uint8_t { kResetCalibration = 0x01, kLambdaXY = 0x02, kLambdaZApply = 0x03, kSelectMode = 0x04 };
+
+// Which star trackers the estimator uses (command 0x04; reported in the housekeeping set). A
+// tracker left out (blinded by the Sun or Earth, or misbehaving) has its results dropped before
+// the estimator, counted; kGyroOnly propagates on the rate sensors alone.
+enum class TrackerMode : std::uint8_t { kBoth = 0, kTracker1Only = 1, kTracker2Only = 2, kGyroOnly = 3 };
+inline constexpr std::uint8_t kTrackerModeCount = 4;
+const char* to_string(TrackerMode m);
+// Whether `mode` lets results of tracker 1|2 through.
+constexpr bool mode_uses(TrackerMode mode, int tracker) {
+  return mode == TrackerMode::kBoth || (mode == TrackerMode::kTracker1Only && tracker == 1) ||
+         (mode == TrackerMode::kTracker2Only && tracker == 2);
+}
 inline constexpr double kLambdaLsbArcsec = 0.1;
 
 struct Command {
   std::uint8_t counter = 0;
   CommandCode code = CommandCode::kResetCalibration;
   std::array<std::int16_t, 2> arg{};  // Λ correction counts (0.1″) for 0x02 (X, Y) and 0x03 (Z, -)
+  TrackerMode mode = TrackerMode::kBoth;  // 0x04
 };
 
 struct TimeSync {
@@ -46,7 +60,7 @@ enum class InputVerdict : std::uint8_t {
   kOtherId,     // not one of the two IDs (or an extended / FD frame)
   kBadLength,   // DLC other than 8
   kBadCrc,
-  kBadContent,  // unknown command, reserved bytes set
+  kBadContent,  // unknown command or mode, reserved bytes set
 };
 
 struct DecodedInput {

@@ -92,14 +92,24 @@ CanReceiver::~CanReceiver() {
   if (fd_ >= 0) close(fd_);
 }
 
-std::string CanReceiver::open(const std::string& ifname) {
+std::string CanReceiver::open(const std::string& ifname, std::span<const std::uint32_t> only_ids) {
   std::string err;
+  constexpr std::size_t kMaxIds = 16;
+  if (only_ids.size() > kMaxIds) return "at most 16 receive IDs";
   fd_ = open_bound(ifname, err, [&](int s) -> std::string {
-    const can_err_mask_t errors = CAN_ERR_MASK;  // every error class: bus-off, controller, protocol, ...
     const int on = 1;
-    if (setsockopt(s, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &errors, sizeof errors) != 0 ||
-        setsockopt(s, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on) != 0)
-      return "cannot configure the receive socket on " + ifname + " (" + std::strerror(errno) + ")";
+    int rc = setsockopt(s, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on);
+    if (only_ids.empty()) {
+      const can_err_mask_t errors = CAN_ERR_MASK;  // every error class: bus-off, controller, protocol, ...
+      rc |= setsockopt(s, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &errors, sizeof errors);
+    } else {
+      // Exact standard IDs: the mask covers the ID, the extended flag and the remote flag.
+      can_filter filters[kMaxIds];
+      for (std::size_t i = 0; i < only_ids.size(); ++i)
+        filters[i] = {only_ids[i] & CAN_SFF_MASK, CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG};
+      rc |= setsockopt(s, SOL_CAN_RAW, CAN_RAW_FILTER, filters, static_cast<socklen_t>(sizeof(can_filter) * only_ids.size()));
+    }
+    if (rc != 0) return "cannot configure the receive socket on " + ifname + " (" + std::strerror(errno) + ")";
     return {};
   });
   return err;

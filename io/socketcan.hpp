@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 
 #include "io/can_frame.hpp"
@@ -33,9 +34,11 @@ class CanSocket {
   int last_errno_ = 0;
 };
 
-// Receiving (time sync and commands): every ID, plus error frames (bus-off, controller and
-// protocol errors), with the kernel's count of frames dropped on a full receive queue
-// (SO_RXQ_OVFL). Non-blocking; read it when fd() is readable.
+// Receiving, with the kernel's count of frames dropped on a full receive queue (SO_RXQ_OVFL).
+// Without an ID list (time sync and commands): every ID, plus error frames (bus-off, controller
+// and protocol errors). With one (the tracker link): only those standard IDs, filtered in the
+// kernel, so a flood on other IDs never wakes the reader. Non-blocking; read it when fd() is
+// readable.
 class CanReceiver {
  public:
   CanReceiver() = default;
@@ -43,7 +46,7 @@ class CanReceiver {
   CanReceiver(const CanReceiver&) = delete;
   CanReceiver& operator=(const CanReceiver&) = delete;
 
-  std::string open(const std::string& ifname);
+  std::string open(const std::string& ifname, std::span<const std::uint32_t> only_ids = {});
   int fd() const { return fd_; }
 
   enum class Read { kFrame, kErrorFrame, kNone, kError };

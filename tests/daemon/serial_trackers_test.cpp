@@ -71,11 +71,14 @@ class SerialTrackers : public ::testing::Test {
   Pty t1, t2;
   io::SerialPort p1, p2;
   RuntimeCounters c;
+  TrackerLinkConfig link{};  // time = "arrival", delivery_delay_s = 1
+  TimeSyncSlot sync;
+  TrackerIntake intake{link, sync, c};
 };
 
 TEST_F(SerialTrackers, FramesFromBothLinesWithExposureFromArrival) {
   io::SerialPort* ports[2] = {&p1, &p2};
-  SerialTrackerSource src(ports, Duration::from_ms(1000), c);
+  SerialTrackerSource src(ports, intake, c);
   const auto f1 = frame(1, 10), f2 = frame(2, 20, false);
   t1.write_bytes(std::vector<std::uint8_t>(f1.begin(), f1.begin() + 11));  // split across writes
   t2.write_bytes(f2);
@@ -95,7 +98,7 @@ TEST_F(SerialTrackers, FramesFromBothLinesWithExposureFromArrival) {
 
 TEST_F(SerialTrackers, HostileBytesAreCountedAndTheLinkRecovers) {
   io::SerialPort* ports[2] = {&p1, &p2};
-  SerialTrackerSource src(ports, Duration::from_ms(1000), c);
+  SerialTrackerSource src(ports, intake, c);
   std::vector<std::uint8_t> s = {0x00, 0xA5, 0x13, 0x37};           // noise
   auto bad = frame(1, 1);
   bad[15] ^= 0xFF;                                                      // CRC fails
@@ -116,7 +119,7 @@ TEST_F(SerialTrackers, HostileBytesAreCountedAndTheLinkRecovers) {
 
 TEST_F(SerialTrackers, AHangUpIsOneCountedErrorAndTheOtherLineCarriesOn) {
   io::SerialPort* ports[2] = {&p1, &p2};
-  SerialTrackerSource src(ports, Duration::from_ms(1000), c);
+  SerialTrackerSource src(ports, intake, c);
   t1.close_master();  // the far end goes away: reads on the slave now fail with EIO
   int fds[TrackerSource::kMaxFds];
   ASSERT_EQ(src.fds(fds, TrackerSource::kMaxFds), 2);
