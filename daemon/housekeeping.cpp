@@ -260,6 +260,8 @@ std::string Housekeeping::render_status(bool json, Timestamp now) const {
     ORIENTD_ESTIMATOR_COUNTERS(ORIENTD_STATUS_JSON_E)
 #undef ORIENTD_STATUS_JSON_E
     s += "}";
+    if (world_)  // simulator time 0 on the monotonic clock, and the run it was generated for
+      s += ",\n \"sim_epoch_ns\": " + std::to_string(world_->t0.ns()) + ", \"sim_run_ns\": " + std::to_string(opt_.config.run.duration.ns());
     if (inputs_) s += ",\n \"time_sync\": " + inputs_->status(true, now);
     s += ",\n \"latency\": {" + lat("send_minus_tj", send) + ", " + lat("trigger_wake", wake) + ", " +
          lat("output_wake", out_wake) + "}}\n";

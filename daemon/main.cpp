@@ -8,6 +8,7 @@
 
 #include "config/orientd_config.hpp"
 #include "daemon/can_decode_command.hpp"
+#include "daemon/feed_command.hpp"
 #include "daemon/latency_command.hpp"
 #include "daemon/replay_command.hpp"
 #include "daemon/run_command.hpp"
@@ -51,13 +52,26 @@ int main(int argc, char** argv) {
   st->add_flag("--json", status_json, "JSON instead of text");
 
   auto* dec = app.add_subcommand("can-decode", "decode output sets from a candump -L capture");
-  std::string dec_file;
-  int dec_base = 0x180;
-  bool dec_fd = false, dec_print = false;
-  dec->add_option("file", dec_file, "candump -L log")->required();
-  dec->add_option("--base-id", dec_base, "CAN ID of the first output frame")->capture_default_str();
-  dec->add_flag("--fd", dec_fd, "CAN FD output sets");
-  dec->add_flag("--print", dec_print, "print every decoded set");
+  CanDecodeOptions dopt;
+  dec->add_option("file", dopt.path, "candump -L log")->required();
+  dec->add_option("--base-id", dopt.base_id, "CAN ID of the first output frame")->capture_default_str();
+  dec->add_flag("--fd", dopt.fd, "CAN FD sets");
+  dec->add_flag("--print", dopt.print_sets, "print every decoded set");
+  dec->add_option("--housekeeping-id", dopt.housekeeping_base_id, "also decode housekeeping sets from this base ID")
+      ->check(CLI::Range(0, 0x7FF));
+  dec->add_option("--truth", dopt.truth_path, "compare each output set with this truth.csv (a recording's, daemon clock)");
+  dec->add_option("--fc-offset", dopt.fc_offset_s, "s: the flight computer's clock minus the daemon's (time tags after a sync)");
+  dec->add_option("--skip", dopt.skip_s, "s: leave the first seconds of sets out of the comparison");
+  dec->add_option("--until", dopt.until_s, "s: and every set after this many seconds");
+
+  auto* feed = app.add_subcommand("feed-trackers",
+                                  "test tool: the flight computer's time sync and both trackers on CAN, from a running daemon's simulated world");
+  FeedOptions fopt;
+  feed->add_option("--config", fopt.config_path, "the daemon's config (same simulator)")->required();
+  feed->add_option("--socket", fopt.status_socket, "the daemon's status socket")->required();
+  feed->add_option("--interface", fopt.interface, "CAN interface")->capture_default_str();
+  feed->add_option("--fc-offset", fopt.fc_offset_s, "s: the flight computer's clock minus CLOCK_MONOTONIC")->capture_default_str();
+  feed->add_option("--duration", fopt.duration_s, "s to feed (default: until the simulated results run out)");
 
   // The flight computer's side, for tests and integration: frames in can-utils text for cansend.
   auto* cmdc = app.add_subcommand("can-command", "print a command or time-sync frame for cansend (the flight computer's side)");
@@ -131,7 +145,8 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
-  if (*dec) return run_can_decode_command(dec_file, dec_base, dec_fd, dec_print);
+  if (*dec) return run_can_decode_command(dopt);
+  if (*feed) return run_feed_trackers_command(fopt);
   if (*st) {
     if (status_socket.empty()) {
       if (status_config.empty() && access("/etc/orientd/orientd.toml", R_OK) == 0) status_config = "/etc/orientd/orientd.toml";

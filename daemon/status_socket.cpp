@@ -74,32 +74,36 @@ void StatusServer::serve_one(const std::function<std::string(bool json)>& render
   close(c);
 }
 
-int run_status_command(const std::string& path, bool json) {
+bool query_status(const std::string& path, bool json, std::string& answer, std::string& why) {
+  answer.clear();
   sockaddr_un a;
-  if (!make_address(path, a)) return std::fprintf(stderr, "orientd status: bad socket path %s\n", path.c_str()), 1;
+  if (!make_address(path, a)) return why = "bad socket path " + path, false;
   const int fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  if (fd < 0) return std::fprintf(stderr, "orientd status: %s\n", std::strerror(errno)), 1;
+  if (fd < 0) return why = std::strerror(errno), false;
   set_timeouts(fd, 2000);
   if (connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-    std::fprintf(stderr, "orientd status: cannot reach the daemon at %s: %s (is it running? see status.socket)\n",
-                 path.c_str(), std::strerror(errno));
+    why = "cannot reach the daemon at " + path + ": " + std::strerror(errno) + " (is it running? see status.socket)";
     close(fd);
-    return 1;
+    return false;
   }
   const char* req = json ? "json\n" : "text\n";
   if (send(fd, req, std::strlen(req), MSG_NOSIGNAL) < 0) {
+    why = std::strerror(errno);
     close(fd);
-    return std::fprintf(stderr, "orientd status: %s\n", std::strerror(errno)), 1;
+    return false;
   }
   char buf[4096];
   ssize_t n;
-  std::size_t total = 0;
-  while ((n = recv(fd, buf, sizeof buf, 0)) > 0) {
-    std::fwrite(buf, 1, static_cast<std::size_t>(n), stdout);
-    total += static_cast<std::size_t>(n);
-  }
+  while ((n = recv(fd, buf, sizeof buf, 0)) > 0) answer.append(buf, static_cast<std::size_t>(n));
   close(fd);
-  if (total == 0) return std::fprintf(stderr, "orientd status: no answer from %s\n", path.c_str()), 1;
+  if (answer.empty()) return why = "no answer from " + path, false;
+  return true;
+}
+
+int run_status_command(const std::string& path, bool json) {
+  std::string answer, why;
+  if (!query_status(path, json, answer, why)) return std::fprintf(stderr, "orientd status: %s\n", why.c_str()), 1;
+  std::fwrite(answer.data(), 1, answer.size(), stdout);
   return 0;
 }
 

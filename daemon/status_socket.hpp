@@ -29,7 +29,9 @@ class StatusServer {
   std::uint64_t served_ = 0;
 };
 
-// Client: asks the daemon at `path`; returns 0 and prints the answer, or 1 with a reason.
+// Client: asks the daemon at `path`; true with its answer, or false with why.
+bool query_status(const std::string& path, bool json, std::string& answer, std::string& why);
+// `orientd status`: returns 0 and prints the answer, or 1 with a reason.
 int run_status_command(const std::string& path, bool json);
 
 }  // namespace orientd

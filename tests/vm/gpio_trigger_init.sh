@@ -1,7 +1,8 @@
 #!/bin/busybox sh
 # Guest /init for tests/vm/gpio_trigger_test.sh: a gpio-sim chip whose line 0 is the data-ready
-# trigger, orientd woken by its edges (io.trigger = "gpio") and sending on vcan0, a 700 Hz
-# stimulus below the GPIO IRQ thread, a 1.5 s pause in it (trigger lost), then edges again.
+# trigger, orientd woken by its edges (io.trigger = "gpio") and sending on vcan0, the trackers and
+# time sync fed on vcan0, a 700 Hz stimulus below the GPIO IRQ thread, a 1.5 s pause in it
+# (trigger lost), then edges again; hostile tracker frames and a select-mode command on the way.
 /bin/busybox --install -s /bin
 mount -t proc none /proc
 mount -t sysfs none /sys
@@ -21,10 +22,14 @@ echo "VM: kernel $(uname -r); gpio-sim chip /dev/$chip ($dev), line 0 $(cat $g/b
 sed -i "s|^chip = .*|chip = \"/dev/$chip\"|" /etc/orientd/vm.toml
 candump -L vcan0 > /tmp/capture.log &
 dump=$!
-/usr/bin/orientd run --config /etc/orientd/vm.toml --duration 14 --no-frames --quiet > /tmp/run.log 2> /tmp/run.err &
+/usr/bin/orientd run --config /etc/orientd/vm.toml --duration 46 --no-frames --quiet --record /tmp/rec > /tmp/run.log 2> /tmp/run.err &
 daemon=$!
 for i in $(seq 100); do /usr/bin/orientd status --socket /tmp/orientd.sock > /dev/null 2>&1 && break; sleep 0.1; done
 echo "VM: daemon up; status before any edge: $(/usr/bin/orientd status --socket /tmp/orientd.sock | head -1)"
+# The flight computer 1000 s ahead of CLOCK_MONOTONIC; both trackers from the daemon's own simulated world.
+/usr/bin/orientd feed-trackers --config /etc/orientd/vm.toml --socket /tmp/orientd.sock --interface vcan0 \
+  --fc-offset 1000 > /tmp/feed.log 2>&1 &
+feed=$!
 # The line's IRQ thread is named after the consumer ("irq/N-orientd").
 for t in /proc/[0-9]*; do
   case "$(cat $t/comm 2>/dev/null)" in irq/*orientd*) echo "VM: GPIO IRQ thread $(cat $t/comm): $(chrt -p ${t#/proc/} | tr '\n' ' ')";; esac
@@ -33,18 +38,31 @@ done
 chrt -f 10 /usr/bin/gpio_stimulus $pull 700 5 | sed 's/^/VM: phase 1: /'
 sleep 1.5
 echo "VM: paused: $(/usr/bin/orientd status --socket /tmp/orientd.sock | head -1)"
-chrt -f 10 /usr/bin/gpio_stimulus $pull 700 3 > /tmp/phase2.log &
+chrt -f 10 /usr/bin/gpio_stimulus $pull 700 36 > /tmp/phase2.log &
 stim=$!
 sleep 1.5
 echo "VM: edges back: $(/usr/bin/orientd status --socket /tmp/orientd.sock | head -1)"
+# Hostile tracker frames: a whole set with a bad CRC and a short frame (tracker 1), a short frame
+# and half a set (tracker 2).
+cansend vcan0 1A0#EE00000000000000; cansend vcan0 1A1#EE00000000000000; cansend vcan0 1A2#EE00000000000000
+cansend vcan0 1A3#EE01140100000000; cansend vcan0 1A1#00
+cansend vcan0 1A5#0102; cansend vcan0 1A4#7700000000000000; cansend vcan0 1A5#7700000000000000
+echo "VM: hostile tracker frames sent"
+# Select mode 1 (tracker 1 only) for 4 s, then both again.
+cansend vcan0 $(/usr/bin/orientd can-command mode 1 --counter 1)
+sleep 4
+echo "VM: mode 1: $(/usr/bin/orientd status --socket /tmp/orientd.sock | grep 'trackers   mode')"
+cansend vcan0 $(/usr/bin/orientd can-command mode 0 --counter 2)
 wait $stim
 sed 's/^/VM: phase 2: /' /tmp/phase2.log
 wait $daemon
 echo "VM: orientd exit $?"
+wait $feed
 sleep 0.5
 kill $dump
-grep -E "^# orientd final|gyro_edges|trigger_gaps|missed_edges|trigger_timeouts|trigger_errors|gyro_read_failures|gyro_ring_drops|output_cycles|missed_ticks|can_queue_full|can_write_errors" /tmp/run.log | sed 's/^/VM: /'
+grep -E "^# orientd final|gyro_edges|trigger_gaps|missed_edges|trigger_timeouts|trigger_errors|gyro_read_failures|gyro_ring_drops|output_cycles|missed_ticks|can_queue_full|can_write_errors|tracker_|time_syncs|hk_|commands_" /tmp/run.log | sed 's/^/VM: /'
 sed 's/^/VM: stderr: /' /tmp/run.err | head -5
-/usr/bin/orientd can-decode /tmp/capture.log | sed 's/^/VM: /'
+sed 's/^/VM: feed: /' /tmp/feed.log
+/usr/bin/orientd can-decode /tmp/capture.log --housekeeping-id 0x1B0 --truth /tmp/rec/truth.csv --fc-offset 1000 --skip 30 --until 42 --print | sed 's/^/VM: /'
 echo "VM-TEST-END"
 poweroff -f

@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
-# The GPIO trigger on Debian's real kernel under QEMU: gpio-sim (built for that kernel by
+# The whole hardware path on Debian's real kernel under QEMU. gpio-sim (built for that kernel by
 # scripts/vm/build-gpio-sim) provides a real GPIO character device; a stimulus toggles its line at
 # 700 Hz; orientd (io.trigger = "gpio", libgpiod 1.6) takes each rising edge's kernel timestamp as
-# the sample time and sends its output sets on vcan0. Passes when every stimulus edge became a
-# sample (none lost, none read twice), the pause in the stimulus showed as "trigger lost" in
-# status and cleared when edges returned, and the output kept 10 Hz with every set valid.
-# Emulated timing jitter is milliseconds: this checks function and counts, not latency.
+# the sample time. Both star trackers and the flight computer's time sync arrive on vcan0 from
+# `orientd feed-trackers` (io.trackers = "can", tracker_link.time = "fc_time"); output and
+# housekeeping sets go out on vcan0. Passes when every stimulus edge became a sample (none lost,
+# none read twice), the pause in the stimulus showed as "trigger lost" in status and cleared when
+# edges returned, the output kept 10 Hz with every set valid, the housekeeping set came at 1 Hz,
+# every tracker result was used, hostile tracker frames and a select-mode command were counted,
+# and the decoded output agrees with the simulated truth.
+# Emulated timing jitter is milliseconds: this checks function, counts and values, not latency.
 #   tests/vm/gpio_trigger_test.sh ORIENTD WORKDIR SOURCEDIR
 set -euo pipefail
 orientd=$1; work=$2; src=$3
@@ -15,10 +19,14 @@ kver=$(apt-cache depends linux-image-amd64 | awk '/Depends: linux-image-[0-9]/ {
 ko=$("$src/scripts/vm/build-gpio-sim" "$kver" "$src/build/vm/gpio-sim-$kver" | tail -1)
 cc -O2 -Wall -Wextra -Werror -o "$work/gpio_stimulus" "$src/tests/vm/gpio_stimulus.c"
 cfg=$work/vm.toml
+# Orbital pointing: a constant rate, so the simulated gyro samples (handed out one per real edge)
+# stay consistent with the trackers' truth across the stimulus's pause and its emulated jitter.
 sed -e 's/^output = "stdout".*/output = "can"/' -e 's/^trigger = "timer".*/trigger = "gpio"/' -e 's/^cpu = 1/cpu = 0/' \
+  -e 's/^trackers = "sim".*/trackers = "can"/' -e 's/^motion = .*/motion = "orbital"/' \
   -e 's|^socket = .*|socket = "/tmp/orientd.sock"|' "$src/config/default.toml" > "$cfg"
 printf '\n[can]\ninterface = "vcan0"\n\n[gpio]\nchip = "/dev/gpiochip0"\nline = 0\ntimeout_s = 0.2\n' >> "$cfg"
-grep -q '^trigger = "gpio"' "$cfg" || fail "could not set io.trigger"
+printf '\n[tracker_link]\ncan_interface = "vcan0"\ntime = "fc_time"\n' >> "$cfg"
+grep -q '^trigger = "gpio"' "$cfg" && grep -q '^trackers = "can"' "$cfg" || fail "could not set io.trigger / io.trackers"
 "$orientd" check-config "$cfg" > /dev/null
 EXTRA_MODS=fs/configfs/configfs.ko "$src/scripts/vm/boot-initramfs" "$work" "$src/tests/vm/gpio_trigger_init.sh" \
   "$orientd:/usr/bin/orientd" "$cfg:/etc/orientd/vm.toml" "$work/gpio_stimulus:/usr/bin/gpio_stimulus" "$ko:/mods/gpio-sim.ko" \
@@ -41,5 +49,33 @@ grep -q "^VM: edges back: orientd: healthy" <<< "$c" || fail "status did not rec
 line=$(grep -m1 "^VM: can-decode:" <<< "$c")
 valid=$(sed -E 's/.* ([0-9]+) output sets valid.*/\1/' <<< "$line")
 grep -q " 0 invalid or incomplete, .* 0 counter gaps" <<< "$line" || fail "damaged or lost output sets: $line"
-[ "$valid" = "$cycles" ] && [ "$valid" -ge 135 ] || fail "$cycles sets sent, $valid valid on vcan0 (want ≥ 135 in 14 s)"
-echo "gpio_trigger_test: $edges of $made edges at 700 Hz taken, trigger loss reported and cleared, $valid valid output sets on vcan0"
+[ "$valid" = "$cycles" ] && [ "$valid" -ge 450 ] || fail "$cycles sets sent, $valid valid on vcan0 (want ≥ 450 in 46 s)"
+# The 1 Hz housekeeping set: every one valid, in sequence.
+hk=$(grep -m1 "^VM: can-decode: .* housekeeping sets valid" <<< "$c") || fail "no housekeeping summary"
+hk_valid=$(sed -E 's/.*can-decode: ([0-9]+) housekeeping sets valid.*/\1/' <<< "$hk")
+grep -q " 0 invalid or incomplete, .* 0 counter gaps" <<< "$hk" || fail "damaged or lost housekeeping sets: $hk"
+[ "$hk_valid" -ge 44 ] || fail "$hk_valid housekeeping sets (want ≥ 44 in 46 s)"
+# Trackers over CAN: every result fed reached the estimator, except those the select-mode
+# command left out; the hostile frames were counted.
+fed=$(sed -nE 's/^VM: feed: feed-trackers: ([0-9]+) results sent.*/\1/p' <<< "$c")
+samples=$(counter tracker_samples); bad=$(counter tracker_bad_frames); incomplete=$(counter tracker_incomplete_sets)
+unsynced=$(counter tracker_time_unsynced); mode_dropped=$(counter tracker_mode_dropped); syncs=$(counter time_syncs)
+echo "trackers: $fed results fed, $samples read, $bad bad frames, $incomplete incomplete sets, $unsynced unsynced, $mode_dropped left out by mode; $syncs time syncs"
+[ -n "$fed" ] && [ "$fed" -ge 60 ] || fail "the feed sent ${fed:-no} results"
+[ $((samples + 2)) -ge "$fed" ] || fail "$fed tracker results fed but only $samples read"
+[ "$bad" -ge 3 ] && [ "$incomplete" -ge 1 ] || fail "the hostile tracker frames were not all counted"
+[ "$mode_dropped" -ge 3 ] || fail "select mode (tracker 1 only) left out $mode_dropped results of tracker 2"
+grep -q "^VM: mode 1: .*mode tracker1" <<< "$c" || fail "status did not show the selected mode"
+# Values: the decoded output sets against the simulated truth, from 30 s (the trackers start about
+# 5 s in, once the feed has built its world under emulation, and the in-flight calibration of the
+# rate sensors' offset and scale takes some 25 s more) to 42 s (the stimulus ends soon after).
+tl=$(grep -m1 "^VM: can-decode: truth:" <<< "$c") || fail "no truth comparison"
+read -r ax ay az rate np px py pz < <(sed -E 's/.*attitude RMS ([0-9.]+) ([0-9.]+) ([0-9.]+) arcsec.*rate RMS ([0-9.]+) .*; ([0-9]+) predicted sets: attitude RMS ([0-9.]+) ([0-9.]+) ([0-9.]+) .*/\1 \2 \3 \4 \5 \6 \7 \8/' <<< "$tl")
+echo "against truth: attitude RMS $ax $ay $az arcsec, rate RMS $rate arcsec/s; $np predicted sets: $px $py $pz arcsec"
+# Under emulation the output still leaves the predictor for gyro propagation now and then in this
+# window (emulated edge jitter, calibration converging), with tens of arcseconds: the whole window
+# is held to 40", the predicted sets to 5". A wrong time mapping or frame layout gives hundreds.
+awk -v x="$ax" -v y="$ay" -v z="$az" -v r="$rate" -v n="$np" -v a="$px" -v b="$py" -v c="$pz" \
+  'BEGIN { exit !(x <= 40 && y <= 40 && z <= 40 && r <= 40 && n >= 60 && a <= 5 && b <= 5 && c <= 5) }' ||
+  fail "output too far from the truth: $tl"
+echo "gpio_trigger_test: $edges of $made edges at 700 Hz taken, trigger loss reported and cleared, $valid valid output sets and $hk_valid housekeeping sets on vcan0, $samples tracker results over CAN, attitude RMS $ax/$ay/$az arcsec against truth"

@@ -1,0 +1,106 @@
+#include "daemon/feed_command.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <thread>
+
+#include "config/orientd_config.hpp"
+#include "daemon/clock.hpp"
+#include "daemon/sim_sources.hpp"
+#include "daemon/status_socket.hpp"
+#include "io/command_codec.hpp"
+#include "io/socketcan.hpp"
+#include "io/tracker_can.hpp"
+
+namespace orientd {
+namespace {
+
+std::int64_t json_int(const std::string& answer, const std::string& key, bool& found) {
+  const std::string k = "\"" + key + "\": ";
+  const auto at = answer.find(k);
+  found = at != std::string::npos;
+  return found ? std::strtoll(answer.c_str() + at + k.size(), nullptr, 10) : 0;
+}
+
+// Waits up to 30 s for the daemon's status to name its simulator's epoch and run length (the
+// world depends on both: the same seed with another run length draws differently).
+bool sim_epoch(const std::string& socket, Timestamp& t0, Duration& run) {
+  for (int i = 0; i < 300; ++i) {
+    std::string answer, why;
+    if (query_status(socket, true, answer, why)) {
+      bool a = false, b = false;
+      t0 = Timestamp::from_ns(json_int(answer, "sim_epoch_ns", a));
+      run = Duration::from_ns(json_int(answer, "sim_run_ns", b));
+      return a && b;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return false;
+}
+
+}  // namespace
+
+int run_feed_trackers_command(const FeedOptions& o) {
+  const ConfigResult r = load_config_file(o.config_path);
+  if (!r.ok()) return std::fprintf(stderr, "orientd feed-trackers: %s\n", r.errors.front().format().c_str()), 1;
+  OrientdConfig cfg = r.config;
+  if (cfg.io.gyro != GyroSourceKind::kSim)
+    return std::fprintf(stderr, "orientd feed-trackers: the daemon's gyro must be simulated (io.gyro = \"sim\")\n"), 1;
+  Timestamp t0;
+  if (!sim_epoch(o.status_socket, t0, cfg.run.duration))
+    return std::fprintf(stderr, "orientd feed-trackers: no simulator epoch from %s\n", o.status_socket.c_str()), 1;
+  std::unique_ptr<SimWorld> world = make_sim_world(cfg, cfg.run.duration);
+  shift_sim_world(*world, t0);
+  io::CanSocket sock;
+  if (const std::string e = sock.open(o.interface, false); !e.empty()) return std::fprintf(stderr, "orientd feed-trackers: %s\n", e.c_str()), 1;
+
+  const io::InputCodecConfig inputs{static_cast<std::uint32_t>(cfg.can.command_id), static_cast<std::uint32_t>(cfg.can.time_sync_id)};
+  const std::uint32_t base[2] = {static_cast<std::uint32_t>(cfg.tracker_link.can_id1), static_cast<std::uint32_t>(cfg.tracker_link.can_id2)};
+  const std::int64_t offset_ns = std::llround(o.fc_offset_s * 1e9);
+  const Timestamp start = monotonic_now();
+  // Until the daemon's simulated run ends (its last output), or --duration.
+  Timestamp end = t0 + cfg.run.duration;
+  if (o.duration_s > 0 && start + Duration::from_seconds(o.duration_s) < end) end = start + Duration::from_seconds(o.duration_s);
+  std::uint64_t results = 0, skipped = 0, syncs = 0, failures = 0;
+  std::uint8_t sync_counter = 0, seq[2] = {0, 0};
+  Timestamp next_sync = start;
+  auto send = [&](const io::CanFrame& f) {
+    if (sock.write(f) != io::CanSocket::Write::kOk) ++failures;
+  };
+  auto sync_until = [&](Timestamp t) {
+    while (next_sync <= t && next_sync < end) {
+      sleep_until(next_sync);
+      const std::int64_t fc_us = (monotonic_now().ns() + offset_ns) / 1000;
+      send(io::encode_time_sync({sync_counter++, static_cast<std::uint64_t>(fc_us)}, inputs));
+      ++syncs;
+      next_sync += Duration::from_s(1);
+    }
+  };
+  for (const TrackerSample& s : world->data.trackers) {
+    if (s.t_arrival >= end) break;
+    if (s.t_arrival < start) {  // arrived before the feed began: those are lost, as on a real bus
+      ++skipped;
+      continue;
+    }
+    sync_until(s.t_arrival);
+    sleep_until(s.t_arrival);
+    io::TrackerMessage m;
+    const int k = s.tracker == 2 ? 1 : 0;
+    m.tracker_id = static_cast<std::uint8_t>(s.tracker);
+    m.sequence = seq[k]++;
+    m.status = s.valid ? io::kTrackerStatusValid : 0;
+    m.stars = 20;
+    m.t_exposure_tracker_ns = static_cast<std::uint64_t>(s.t_exposure.ns() + offset_ns);
+    const Quat& q = s.q_inertial_from_st;
+    m.q = {q.w(), q.x(), q.y(), q.z()};
+    for (const io::CanFrame& f : io::encode_tracker_can(m, base[k])) send(f);
+    ++results;
+  }
+  sync_until(end);
+  std::printf("feed-trackers: %llu results sent, %llu before the start skipped, %llu time syncs, %llu frames refused\n",
+              static_cast<unsigned long long>(results), static_cast<unsigned long long>(skipped),
+              static_cast<unsigned long long>(syncs), static_cast<unsigned long long>(failures));
+  return failures == 0 && results > 0 ? 0 : 1;
+}
+
+}  // namespace orientd
