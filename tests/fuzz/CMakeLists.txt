@@ -1,5 +1,5 @@
 # libFuzzer targets (clang only; configured by scripts/fuzz with -DORIENTD_FUZZ=ON).
-foreach(t config_fuzz state_fuzz can_fuzz tracker_fuzz command_fuzz)
+foreach(t config_fuzz state_fuzz can_fuzz tracker_fuzz command_fuzz tracker_can_fuzz)
   add_executable(${t} ${t}.cpp)
   target_link_options(${t} PRIVATE -fsanitize=fuzzer)
 endforeach()
@@ -8,3 +8,4 @@ target_link_libraries(state_fuzz PRIVATE orientd_daemon)
 target_link_libraries(can_fuzz PRIVATE orientd_io)
 target_link_libraries(tracker_fuzz PRIVATE orientd_io)
 target_link_libraries(command_fuzz PRIVATE orientd_io)
+target_link_libraries(tracker_can_fuzz PRIVATE orientd_io)
