@@ -1,7 +1,8 @@
-// docs/orientd.dbc against the codec: frames in can-utils text (a committed capture and fresh
+// docs/orientd.dbc against the codecs: frames in can-utils text (a committed capture and fresh
 // encodings) decoded signal by signal with the DBC's own start bits, lengths, signs and factors,
-// and compared with the values that went in. Every frame of the set and every signal of the DBC
-// is exercised, so the DBC cannot drift from the codec.
+// and compared with the values that went in: the output set, the housekeeping set, commands and
+// time sync, and both trackers' frames. Every frame and every signal of the DBC is exercised, so
+// the DBC cannot drift from the codecs.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -10,7 +11,9 @@
 
 #include "io/can_frame.hpp"
 #include "io/command_codec.hpp"
+#include "io/housekeeping_codec.hpp"
 #include "io/output_codec.hpp"
+#include "io/tracker_can.hpp"
 
 using namespace orientd;
 using namespace orientd::io;
@@ -22,6 +25,7 @@ struct Signal {
   unsigned start = 0, length = 0;
   bool is_signed = false;
   double factor = 1, offset = 0;
+  int mux = -1;  // "mN": present only when the message's multiplexor ("M") is N
 };
 struct Message {
   std::string name;
@@ -31,7 +35,7 @@ struct Message {
 // The two DBC line forms the file uses, parsed by hand (GCC 12 with the sanitizers warns inside
 // std::regex, and -Werror makes that an error):
 //   BO_ <id> <name>: <dlc> <sender>
-//    SG_ <name> : <start>|<length>@1<+|-> (<factor>,<offset>) ...
+//    SG_ <name> [M|m<N>] : <start>|<length>@1<+|-> (<factor>,<offset>) ...
 std::map<std::uint32_t, Message> load_dbc(const std::string& path) {
   std::ifstream in(path);
   std::map<std::uint32_t, Message> msgs;
@@ -50,7 +54,14 @@ std::map<std::uint32_t, Message> load_dbc(const std::string& path) {
     } else if (tag == "SG_" && line.rfind(" SG_ ", 0) == 0) {
       Signal sig;
       std::string colon, layout, scale;
-      ls >> sig.name >> colon >> layout >> scale;
+      ls >> sig.name >> colon;
+      if (colon == "M") {
+        ls >> colon;
+      } else if (colon.size() > 1 && colon[0] == 'm') {
+        sig.mux = std::atoi(colon.c_str() + 1);
+        ls >> colon;
+      }
+      ls >> layout >> scale;
       char bar = 0, at = 0, sign = 0, lp = 0, comma = 0, rp = 0;
       int order = 0;
       std::istringstream lay(layout), sc(scale);
@@ -129,10 +140,117 @@ void check_set(const std::map<std::uint32_t, Message>& dbc, const std::vector<Ca
 
 TEST(Dbc, DescribesEveryFrameOfTheOutputSetAndTheInputs) {
   const auto dbc = load_dbc(std::string(ORIENTD_SOURCE_DIR) + "/docs/orientd.dbc");
-  ASSERT_EQ(dbc.size(), 8u);
+  ASSERT_EQ(dbc.size(), 25u);
   for (std::uint32_t id = 0x180; id < 0x186; ++id) EXPECT_TRUE(dbc.count(id)) << std::hex << id;
   EXPECT_TRUE(dbc.count(0x190));
   EXPECT_TRUE(dbc.count(0x191));
+  for (std::uint32_t id = 0x1B0; id < 0x1B9; ++id) EXPECT_TRUE(dbc.count(id)) << std::hex << id;  // housekeeping
+  for (std::uint32_t id = 0x1A0; id < 0x1A8; ++id) EXPECT_TRUE(dbc.count(id)) << std::hex << id;  // trackers
+}
+
+// Every signal of `frames` by "MESSAGE.Signal" (multiplexed signals only under their value).
+std::map<std::string, double> decode_all(const std::map<std::uint32_t, Message>& dbc, const std::vector<CanFrame>& frames) {
+  std::map<std::string, double> v;
+  for (const CanFrame& f : frames) {
+    const auto it = dbc.find(f.id);
+    if (it == dbc.end()) {
+      ADD_FAILURE() << "frame " << std::hex << f.id << " not in the DBC";
+      continue;
+    }
+    for (const Signal& s : it->second.signals) v[it->second.name + "." + s.name] = decode_signal(f, s);
+  }
+  return v;
+}
+
+TEST(Dbc, DecodesTheHousekeepingSet) {
+  const auto dbc = load_dbc(std::string(ORIENTD_SOURCE_DIR) + "/docs/orientd.dbc");
+  HousekeepingValues h;
+  h.health = kHealthOk | kHealthTimeSynced;
+  h.mode = 1;
+  h.uptime_s = 86400 * 40 + 7;
+  h.last_source = 1;
+  h.tracker_state = {TrackerState::kValid, TrackerState::kFlaggedInvalid};
+  h.tracker_age_ds = {3, 17};
+  h.window = 42;
+  h.lambda_updates = 1000;
+  h.missed_edges = 1, h.deadline_misses = 2, h.ring_drops = 3, h.trigger_timeouts = 4;
+  h.tracker_frames_rejected = 5, h.tracker_results_rejected = 6, h.can_rx_rejected = 7, h.can_tx_failures = 8;
+  h.sensor[0] = {-12.34, 1500, 20, 7};
+  h.sensor[1] = {0.5, -250, 63, 0};
+  h.sensor[2] = {3.21, 99, 1, 2};
+  h.lambda_rotvec_arcsec = {-1.5, 2.5, 30.1};
+  const HousekeepingFrames fr = encode_housekeeping(h, 77, 0x1B0, false);
+  std::vector<CanFrame> frames;
+  for (std::size_t i = 0; i < fr.count; ++i) {
+    CanFrame f;
+    ASSERT_TRUE(parse_can_text(to_can_text(fr.frames[i]), f));
+    frames.push_back(f);
+  }
+  auto v = decode_all(dbc, frames);
+  EXPECT_EQ(v["ORIENTD_HK_STATUS.Counter"], 77);
+  EXPECT_EQ(v["ORIENTD_HK_STATUS.Health"], 9);
+  EXPECT_EQ(v["ORIENTD_HK_STATUS.Mode"], 1);
+  EXPECT_EQ(v["ORIENTD_HK_STATUS.Uptime"], 86400.0 * 40 + 7);
+  EXPECT_EQ(v["ORIENTD_HK_STATUS.LastSource"], 1);
+  EXPECT_EQ(v["ORIENTD_HK_TRACKERS.Tracker1State"], 1);
+  EXPECT_NEAR(v["ORIENTD_HK_TRACKERS.Tracker1Age"], 0.3, 1e-9);
+  EXPECT_EQ(v["ORIENTD_HK_TRACKERS.Tracker2State"], 2);
+  EXPECT_NEAR(v["ORIENTD_HK_TRACKERS.Tracker2Age"], 1.7, 1e-9);
+  EXPECT_EQ(v["ORIENTD_HK_TRACKERS.Window"], 42);
+  EXPECT_EQ(v["ORIENTD_HK_TRACKERS.LambdaUpdates"], 1000);
+  EXPECT_EQ(v["ORIENTD_HK_COUNTERS1.MissedEdges"], 1);
+  EXPECT_EQ(v["ORIENTD_HK_COUNTERS1.DeadlineMisses"], 2);
+  EXPECT_EQ(v["ORIENTD_HK_COUNTERS1.RingDrops"], 3);
+  EXPECT_EQ(v["ORIENTD_HK_COUNTERS1.TriggerTimeouts"], 4);
+  EXPECT_EQ(v["ORIENTD_HK_COUNTERS2.TrackerFramesRejected"], 5);
+  EXPECT_EQ(v["ORIENTD_HK_COUNTERS2.TrackerResultsRejected"], 6);
+  EXPECT_EQ(v["ORIENTD_HK_COUNTERS2.CanRxRejected"], 7);
+  EXPECT_EQ(v["ORIENTD_HK_COUNTERS2.CanTxFailures"], 8);
+  for (int k = 0; k < 3; ++k) {
+    const std::string m = "ORIENTD_HK_SENSOR" + std::to_string(k + 1) + ".";
+    const auto& c = h.sensor[static_cast<std::size_t>(k)];
+    EXPECT_NEAR(v[m + "OffsetCorrection"], c.offset_arcsec_s, 0.005 + 1e-9) << m;
+    EXPECT_NEAR(v[m + "ScaleCorrection"], c.scale_ppm, 0.5) << m;
+    EXPECT_EQ(v[m + "OffsetUpdates"], c.offset_updates) << m;
+    EXPECT_EQ(v[m + "ScaleUpdates"], c.scale_updates) << m;
+  }
+  EXPECT_NEAR(v["ORIENTD_HK_LAMBDA.LambdaX"], -1.5, 1e-9);
+  EXPECT_NEAR(v["ORIENTD_HK_LAMBDA.LambdaY"], 2.5, 1e-9);
+  EXPECT_NEAR(v["ORIENTD_HK_LAMBDA.LambdaZ"], 30.1, 1e-9);
+  EXPECT_EQ(v["ORIENTD_HK_CRC.Crc"], static_cast<double>(frames[8].data[1] | (frames[8].data[2] << 8)));
+  std::size_t n = 0;
+  for (const auto& [id, m] : dbc)
+    if (id >= 0x1B0 && id < 0x1B9) n += m.signals.size();
+  EXPECT_EQ(n, v.size());  // every housekeeping signal of the DBC was decoded above
+  EXPECT_EQ(n, 43u);
+}
+
+TEST(Dbc, DecodesTrackerFrames) {
+  const auto dbc = load_dbc(std::string(ORIENTD_SOURCE_DIR) + "/docs/orientd.dbc");
+  for (int t = 1; t <= 2; ++t) {
+    TrackerMessage m;
+    m.tracker_id = static_cast<std::uint8_t>(t);
+    m.sequence = 200;
+    m.status = kTrackerStatusValid;
+    m.stars = 31;
+    m.t_exposure_tracker_ns = 1234567890123456789ull & ((std::uint64_t{1} << 56) - 1);
+    const Quat q = exp_rotvec(Vec3(0.3, -1.1, 0.4));
+    m.q = {q.w(), q.x(), q.y(), q.z()};
+    const auto fr = encode_tracker_can(m, t == 1 ? 0x1A0 : 0x1A4);
+    auto v = decode_all(dbc, {fr.begin(), fr.end()});
+    const std::string p = "TRK" + std::to_string(t) + "_";
+    EXPECT_EQ(v[p + "EXPOSURE.Counter"], 200);
+    EXPECT_EQ(v[p + "EXPOSURE.ExposureTime"], static_cast<double>(m.t_exposure_tracker_ns));
+    EXPECT_NEAR(v[p + "Q01.Q0"], q.w(), kTrackerCanQuatLsb);
+    EXPECT_NEAR(v[p + "Q01.Q1"], q.x(), kTrackerCanQuatLsb);
+    EXPECT_NEAR(v[p + "Q23.Q2"], q.y(), kTrackerCanQuatLsb);
+    EXPECT_NEAR(v[p + "Q23.Q3"], q.z(), kTrackerCanQuatLsb);
+    EXPECT_EQ(v[p + "STATUS.Status"], 1);
+    EXPECT_EQ(v[p + "STATUS.Stars"], 31);
+    EXPECT_EQ(v[p + "STATUS.TrackerId"], t);
+    EXPECT_EQ(v[p + "STATUS.Crc"], static_cast<double>(fr[3].data[6] | (fr[3].data[7] << 8)));
+    EXPECT_EQ(v.size(), 13u);  // every signal of the four frames
+  }
 }
 
 // The flight computer's frames: what the codec encodes, the DBC decodes to the same values.
@@ -147,8 +265,22 @@ TEST(Dbc, DecodesCommandsAndTimeSync) {
   auto c = values(encode_command({17, CommandCode::kLambdaXY, {-1234, 567}}, cfg));
   EXPECT_EQ(c["Counter"], 17);
   EXPECT_EQ(c["Command"], 2);
-  EXPECT_NEAR(c["Arg1"], -123.4, 1e-9);
-  EXPECT_NEAR(c["Arg2"], 56.7, 1e-9);
+  EXPECT_NEAR(c["LambdaX"], -123.4, 1e-9);
+  EXPECT_NEAR(c["LambdaY"], 56.7, 1e-9);
+  auto z = values(encode_command({18, CommandCode::kLambdaZApply, {-42, 0}}, cfg));
+  EXPECT_EQ(z["Command"], 3);
+  EXPECT_NEAR(z["LambdaZ"], -4.2, 1e-9);
+  Command mode{19, CommandCode::kSelectMode, {}};
+  mode.mode = TrackerMode::kTracker2Only;
+  auto md = values(encode_command(mode, cfg));
+  EXPECT_EQ(md["Command"], 4);
+  EXPECT_EQ(md["Mode"], 2);
+  // The multiplexed signals: each under the command value that carries it.
+  for (const auto& sig : dbc.at(0x190).signals)
+    if (sig.name == "LambdaX" || sig.name == "LambdaY") EXPECT_EQ(sig.mux, 2);
+    else if (sig.name == "LambdaZ") EXPECT_EQ(sig.mux, 3);
+    else if (sig.name == "Mode") EXPECT_EQ(sig.mux, 4);
+    else EXPECT_EQ(sig.mux, -1) << sig.name;
   auto t = values(encode_time_sync({3, 1099511627775ull}, cfg));
   EXPECT_EQ(t["Counter"], 3);
   EXPECT_EQ(t["FcTime"], 1099511627775.0);
