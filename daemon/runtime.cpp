@@ -602,6 +602,7 @@ RunResult Runtime::run() {
   // Housekeeping: the calling thread, until the run ends or a signal arrives.
   pollfd pfds[3] = {{sig_fd, POLLIN, 0}, {status_server.fd(), POLLIN, 0}, {inputs ? can_inputs.fd() : -1, POLLIN, 0}};
   pollfd& pfd = pfds[0];
+  std::size_t next_scripted = 0;
   while (true) {
     poll(pfds, 3, 20);  // a negative fd is skipped
     if (pfds[2].revents & POLLIN) can_inputs.drain(monotonic_now());
@@ -624,6 +625,8 @@ RunResult Runtime::run() {
       break;
     }
     const Timestamp t = monotonic_now();
+    for (; next_scripted < m.opt.scripted_commands.size() && t >= t_first + m.opt.scripted_commands[next_scripted].first; ++next_scripted)
+      if (!m.control_ring->try_push(m.opt.scripted_commands[next_scripted].second)) bump(m.counters.control_ring_drops);
     // Health once the first cycles had time to run (heartbeats start with the loops).
     if (t > t_first + m.cfg.run.heartbeat_timeout) hk.check_health(t);
     hk.maybe_status(t);

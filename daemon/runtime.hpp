@@ -19,9 +19,12 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "config/orientd_config.hpp"
 #include "daemon/histogram.hpp"
+#include "daemon/rings.hpp"
 #include "daemon/runtime_counters.hpp"
 #include "daemon/wire.hpp"
 
@@ -37,6 +40,9 @@ struct RuntimeOptions {
   bool print_status = true;       // a status line every run.status_interval_s
   // Test hook: each real-time thread calls it once, right before its loop (after set-up).
   std::function<void()> on_rt_loop_start;
+  // Test hook: commands handed to the output thread at these times after the first output, as
+  // accepted flight-computer commands are (through the command ring).
+  std::vector<std::pair<Duration, ControlCommand>> scripted_commands;
 };
 
 // Latency histograms (µs), each written by one real-time thread.

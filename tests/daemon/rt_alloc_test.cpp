@@ -78,6 +78,17 @@ TEST(RtAllocations, NoneInRealTimeThreadsOver60SecondsOfOperation) {
   o.print_status = false;
   o.config.status.enabled = false;  // no shared socket path between parallel tests
   o.record_dir = ::testing::TempDir() + "/rt_alloc_record";  // recording on: its rings are in the path too
+  // Every kind of flight-computer command is applied on the output thread during the run.
+  ControlCommand reset, lambda, only1, gyro, both;
+  reset.kind = ControlCommand::kResetCalibration;
+  lambda.kind = ControlCommand::kSetLambda;
+  lambda.rotvec_rad[0] = 2e-5, lambda.rotvec_rad[2] = -1e-5;
+  only1.kind = gyro.kind = both.kind = ControlCommand::kSelectMode;
+  only1.mode = io::TrackerMode::kTracker1Only;
+  gyro.mode = io::TrackerMode::kGyroOnly;
+  both.mode = io::TrackerMode::kBoth;
+  o.scripted_commands = {{Duration::from_s(25), reset}, {Duration::from_s(30), lambda}, {Duration::from_s(35), only1},
+                         {Duration::from_s(40), gyro}, {Duration::from_s(45), both}};
   std::atomic<int> marked{0};
   o.on_rt_loop_start = [&] {
     t_in_rt_loop = true;
@@ -90,5 +101,8 @@ TEST(RtAllocations, NoneInRealTimeThreadsOver60SecondsOfOperation) {
   EXPECT_EQ(marked.load(), 3);  // acquisition, trackers, output
   EXPECT_GE(r.counters.gyro_edges, 62u * 700u - 10u);
   EXPECT_GE(r.counters.output_cycles, 620u);
+  EXPECT_EQ(r.counters.commands_applied, 5u);  // reset, Λ, three modes: each applied
+  EXPECT_EQ(r.counters.commands_refused, 0u);
+  EXPECT_GE(r.counters.tracker_mode_dropped, 8u);  // tracker 2 for 5 s, both for 5 s
   EXPECT_EQ(g_rt_allocations.load(), 0u) << "heap allocations inside real-time loops";
 }
