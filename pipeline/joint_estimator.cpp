@@ -260,7 +260,12 @@ EstimatorOutput JointEstimator::output_at(Timestamp t) {
   EstimatorOutput out;
   out.t = t;
   out.sequence = sequence_++;
-  const RateEstimate rate = rates_.evaluate(t);
+  // Samples stopped (a lost trigger, a dead ADC): the filters' lines are not extrapolated beyond
+  // the newest sample by more than the moving-average stage; the rate is held at its value there
+  // and the output is flagged degraded. Extrapolating a 1 s line fit over a long gap amplifies
+  // its noise without bound.
+  const bool gyro_stale = last_gyro_t_ && t - *last_gyro_t_ > cfg_.gyro.filter.ma_window;
+  const RateEstimate rate = rates_.evaluate(gyro_stale ? *last_gyro_t_ : t);
   Quat q_ref = quat_identity();
   const auto pred = predictor_.predict(t);
   const auto gyro = gyro_attitude(t);
@@ -296,7 +301,7 @@ EstimatorOutput JointEstimator::output_at(Timestamp t) {
   if (rate.changing_axes) out.flags |= kFlagRateChanging;
   const std::uint64_t gyro_faults =
       counters_.gyro_rejected_time + counters_.gyro_rejected_value + counters_.gyro_gaps;
-  if (gyro_faults != gyro_faults_at_last_output_ || rate.samples == 0) out.flags |= kFlagGyroDegraded;
+  if (gyro_faults != gyro_faults_at_last_output_ || rate.samples == 0 || gyro_stale) out.flags |= kFlagGyroDegraded;
   gyro_faults_at_last_output_ = gyro_faults;
 
   ++counters_.outputs;

@@ -114,3 +114,35 @@ TEST(EstimatorInput, OutlierThePairCannotSeeIsCaughtByTheGyroVote) {
   EXPECT_EQ(est->counters().pairs_rejected, 0u);  // the pair gate could not see it
   EXPECT_LT(worst_arcsec, 10.0);
 }
+
+TEST(EstimatorInput, SamplesThatStopHoldTheRateAndFlagTheOutput) {
+  // A lost trigger: the rate sensors' samples stop at 100 s while outputs are still asked for.
+  // The rate must stay near its last value (no extrapolated line fit) and the output must say
+  // its gyro is degraded; before the stop it must not.
+  sim::ScenarioSpec spec;
+  spec.duration_s = 104;
+  spec.motion = "orbital";
+  auto d = sim::generate(spec);
+  const Timestamp stop = Timestamp::from_ns(100'000'000'000);
+  std::vector<GyroSample> g;
+  std::vector<TrackerSample> tr;
+  for (const auto& s : d.gyro)
+    if (s.t < stop) g.push_back(s);
+  for (const auto& s : d.trackers)
+    if (s.t_arrival < stop) tr.push_back(s);
+  auto est = make_estimator(d.config);
+  std::size_t flagged_before = 0;
+  replay(*est, g, tr, Duration::from_ms(100), [&](const EstimatorOutput& o) {
+    if (o.t > Timestamp::from_ns(90'000'000'000)) flagged_before += (o.flags & kFlagGyroDegraded) != 0;
+  });
+  EXPECT_EQ(flagged_before, 0u);
+  const Vec3 truth_rate = d.truth.back().omega_body_rad_s;  // orbital: a constant rate
+  double worst_rate_after = 0;
+  for (int k = 2; k <= 30; ++k) {  // 0.2 .. 3 s after the last sample
+    const EstimatorOutput o = est->output_at(stop + Duration::from_ms(100) * k);
+    EXPECT_NE(o.flags & kFlagGyroDegraded, 0u) << k;
+    EXPECT_TRUE(finite(o)) << k;
+    worst_rate_after = std::max(worst_rate_after, (o.omega_body_rad_s - truth_rate).norm() * kArcsecPerRad);
+  }
+  EXPECT_LT(worst_rate_after, 60.0);  // the held rate: the filter's noise, not an extrapolation
+}
