@@ -3,6 +3,7 @@
 #include "daemon/can_housekeeping.hpp"
 #include "daemon/can_inputs.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -205,7 +206,11 @@ std::string Housekeeping::render_status(bool json, Timestamp now) const {
   const RuntimeCounterValues c = counters_.load();
   const auto& cal = snap.calibration;
   const OutputWire& o = snap.last;
-  const bool ok = healthy(now);
+  // Before the first output cycle the threads have no heartbeat yet: "starting", not "silent".
+  const bool starting = snap.cycles == 0 && now < t0_ + opt_.config.run.heartbeat_timeout;
+  const char* why = starting ? "starting" : unhealthy_reason(now);
+  const bool ok = why == nullptr;
+  const double up_s = std::max(0.0, (now - t0_).to_seconds());
   const LatencySummary send = hist_.send_minus_tj.summary(), wake = hist_.trigger_wake.summary(),
                        out_wake = hist_.output_wake.summary();
   std::string s;
@@ -225,7 +230,7 @@ std::string Housekeeping::render_status(bool json, Timestamp now) const {
     std::snprintf(b, sizeof b,
                   "{\"healthy\": %s, \"unhealthy_reason\": \"%s\", \"uptime_s\": %.1f, \"cycles\": %llu, \"source\": \"%s\", \"window\": %d, "
                   "\"epoch_age_s\": %.1f, \"flags\": %u, \"tracker1_in_epoch\": %s, \"tracker2_in_epoch\": %s,\n",
-                  ok ? "true" : "false", ok ? "" : unhealthy_reason(now), (now - t0_).to_seconds(), static_cast<unsigned long long>(snap.cycles), src, o.window,
+                  ok ? "true" : "false", ok ? "" : why, up_s, static_cast<unsigned long long>(snap.cycles), src, o.window,
                   static_cast<double>(o.epoch_age_ns) * 1e-9, o.flags, t1 ? "true" : "false", t2 ? "true" : "false");
     s += b;
     std::snprintf(b, sizeof b, " \"tracker_mode\": \"%s\", \"trackers\": [", to_string(static_cast<io::TrackerMode>(snap.tracker_mode)));
@@ -270,7 +275,7 @@ std::string Housekeeping::render_status(bool json, Timestamp now) const {
   std::snprintf(b, sizeof b,
                 "orientd: %s%s, up %.1f s, %llu output cycles\n  output     source %s, window M=%d, newest tracker epoch %.1f s old, "
                 "trackers in it: %s%s\n",
-                ok ? "healthy" : "UNHEALTHY: ", ok ? "" : unhealthy_reason(now), (now - t0_).to_seconds(),
+                ok ? "healthy" : starting ? "" : "UNHEALTHY: ", ok ? "" : why, up_s,
                 static_cast<unsigned long long>(snap.cycles), src, o.window, static_cast<double>(o.epoch_age_ns) * 1e-9, t1 ? "1 " : "", t2 ? "2" : (t1 ? "" : "none"));
   s += b;
   s += tracker_links_text(now, snap.tracker_mode);

@@ -8,13 +8,16 @@
 //   - try_push on a full ring returns false and leaves the ring unchanged: the caller applies the
 //     edge's overflow policy (drop-newest-and-count for samples) where it is wired;
 //   - an element pushed is visible to the consumer once try_push returns (release/acquire).
-// Layout: the producer's index and its cached copy of the consumer's index share one cache line,
-// the consumer's pair another, so each side touches the other's line only when its cache says
-// the ring looks full (producer) or empty (consumer). The groups sit 128 bytes apart, not 64: x86
-// prefetches cache lines in adjacent pairs, and at 64 bytes the producer's and consumer's lines
-// shared a pair. bench/ring_bench with the threads pinned to two CPUs of this shared VM measured
-// 0.81-0.90x boost's throughput at 64 bytes (3 runs) and 0.90-1.23x at 128 (7 runs): run to run
-// noise here is as large as the difference.
+// Layout (bench/ring_bench measures it against boost::lockfree::spsc_queue, docs/benchmarks.md):
+// each shared index starts its own 128-byte group (x86 prefetches cache lines in adjacent
+// pairs). The line after it holds that side's private state: its own index (so it never reads
+// back the atomic it writes) and its cached copy of the other side's index (so it reads the other
+// side's line only when the ring looks full, for the producer, or empty, for the consumer). With
+// the private state on the shared index's own line instead, each side's private reads and writes
+// contended with the other side spinning on that index: round trips fell to 0.85-0.92x boost's;
+// with it in a group of its own, throughput fell to 0.96-1.04x. This layout measured 0.94-1.36x
+// boost's throughput (median 1.25x of 5 runs) and 1.20-1.36x its round-trip rate on this shared
+// 2-vCPU VM, where run-to-run noise is about 30 %.
 #pragma once
 
 #include <array>
@@ -42,19 +45,20 @@ class SpscRing {
 
   // Producer. False when full (nothing written).
   [[nodiscard]] bool try_push(const T& v) noexcept {
-    const std::size_t h = head_.load(std::memory_order_relaxed);
+    const std::size_t h = head_local_;
     if (h - tail_cache_ == Capacity) {
       tail_cache_ = tail_.load(std::memory_order_acquire);
       if (h - tail_cache_ == Capacity) return false;
     }
     slots_[h & kMask] = v;
+    head_local_ = h + 1;
     head_.store(h + 1, std::memory_order_release);
     return true;
   }
 
   // Consumer. The oldest element, or nullptr when empty; valid until pop().
   [[nodiscard]] const T* front() noexcept {
-    const std::size_t t = tail_.load(std::memory_order_relaxed);
+    const std::size_t t = tail_local_;
     if (t == head_cache_) {
       head_cache_ = head_.load(std::memory_order_acquire);
       if (t == head_cache_) return nullptr;
@@ -63,7 +67,11 @@ class SpscRing {
   }
 
   // Consumer. Removes the element front() returned; only after a non-null front().
-  void pop() noexcept { tail_.store(tail_.load(std::memory_order_relaxed) + 1, std::memory_order_release); }
+  void pop() noexcept {
+    const std::size_t t = tail_local_ + 1;
+    tail_local_ = t;
+    tail_.store(t, std::memory_order_release);
+  }
 
   // Consumer. False when empty.
   [[nodiscard]] bool try_pop(T& out) noexcept {
@@ -83,9 +91,11 @@ class SpscRing {
   static constexpr std::size_t kMask = Capacity - 1;
 
   alignas(kFalseSharingRange) std::atomic<std::size_t> head_{0};  // written by the producer
-  std::size_t tail_cache_ = 0;                              // producer's copy of tail_
+  alignas(kCacheLine) std::size_t head_local_ = 0;               // producer: its own index
+  std::size_t tail_cache_ = 0;                                   // producer: its copy of tail_
   alignas(kFalseSharingRange) std::atomic<std::size_t> tail_{0};  // written by the consumer
-  std::size_t head_cache_ = 0;                              // consumer's copy of head_
+  alignas(kCacheLine) std::size_t tail_local_ = 0;               // consumer: its own index
+  std::size_t head_cache_ = 0;                                   // consumer: its copy of head_
   alignas(kFalseSharingRange) std::array<T, Capacity> slots_{};
 };
 
