@@ -10,6 +10,7 @@
 
 #include "io/can_frame.hpp"
 #include "io/csv.hpp"
+#include "io/dbc.hpp"
 #include "io/housekeeping_codec.hpp"
 #include "io/output_codec.hpp"
 
@@ -99,6 +100,36 @@ struct TruthComparison {
   }
 };
 
+// The DBC's reading of a set against the codec's: each named signal within `tol` of its value.
+struct DbcCrossCheck {
+  io::Dbc dbc;
+  std::uint64_t sets = 0, mismatches = 0;
+  std::string first_mismatch;
+
+  void check(const std::vector<io::CanFrame>& frames, int counter, const std::vector<std::pair<std::string, double>>& want, double tol_default,
+             const std::map<std::string, double>& tol) {
+    std::map<std::string, double> got;
+    for (const auto& f : frames) {
+      std::map<std::string, double> v;
+      io::decode_frame(dbc, f, v);
+      for (const auto& [k, x] : v) {
+        if (k.size() > 8 && k.compare(k.size() - 8, 8, ".Counter") == 0 && x != counter) note(k, x, counter);
+        got[k] = x;
+      }
+    }
+    ++sets;
+    for (const auto& [k, x] : want) {
+      const auto it = got.find(k);
+      const auto t = tol.find(k);
+      if (it == got.end()) note(k + " (missing)", 0, x);
+      else if (std::fabs(it->second - x) > (t == tol.end() ? tol_default : t->second)) note(k, it->second, x);
+    }
+  }
+  void note(const std::string& k, double got, double want) {
+    if (mismatches++ == 0) first_mismatch = k + ": DBC " + std::to_string(got) + ", codec " + std::to_string(want);
+  }
+};
+
 }  // namespace
 
 int run_can_decode_command(const CanDecodeOptions& o) {
@@ -112,6 +143,11 @@ int run_can_decode_command(const CanDecodeOptions& o) {
     cmp.truth = std::move(t.value);
   }
   const Duration fc_offset = Duration::from_seconds(o.fc_offset_s);
+  DbcCrossCheck dbc;
+  if (!o.dbc_path.empty()) {
+    std::string why;
+    if (!io::load_dbc(o.dbc_path, dbc.dbc, why)) return std::fprintf(stderr, "orientd can-decode: %s\n", why.c_str()), 1;
+  }
   double first_t = -1;
   SetCollector out;
   out.base = cfg.base_id;
@@ -120,6 +156,19 @@ int run_can_decode_command(const CanDecodeOptions& o) {
     const auto d = io::decode_output(frames, cfg);
     if (!d) return false;
     counter = d->counter;
+    if (!dbc.dbc.empty() && !o.fd) {
+      const EstimatorOutput& x = d->output;
+      const Vec3 w = x.omega_body_rad_s / kRadPerArcsec;
+      dbc.check(frames, counter,
+                {{"ORIENTD_TIME.TimeTag", static_cast<double>(x.t.ns() / 1000)},
+                 {"ORIENTD_Q01.Q0", x.q_inertial_from_body.w()}, {"ORIENTD_Q01.Q1", x.q_inertial_from_body.x()},
+                 {"ORIENTD_Q23.Q2", x.q_inertial_from_body.y()}, {"ORIENTD_Q23.Q3", x.q_inertial_from_body.z()},
+                 {"ORIENTD_RATE_XY.OmegaX", w.x()}, {"ORIENTD_RATE_XY.OmegaY", w.y()}, {"ORIENTD_RATE_Z_STATUS.OmegaZ", w.z()},
+                 {"ORIENTD_RATE_Z_STATUS.Source", static_cast<double>(x.source)},
+                 {"ORIENTD_RATE_Z_STATUS.Window", x.window}, {"ORIENTD_RATE_Z_STATUS.Flags", static_cast<double>(x.flags & 0xFF)},
+                 {"ORIENTD_RATE_Z_STATUS.EpochAge", x.epoch_age.to_seconds()}},
+                1e-6, {{"ORIENTD_RATE_XY.OmegaX", 1e-3}, {"ORIENTD_RATE_XY.OmegaY", 1e-3}, {"ORIENTD_RATE_Z_STATUS.OmegaZ", 1e-3}});
+    }
     EstimatorOutput on_daemon_clock = d->output;
     if (d->output.flags & kFlagFcTime) on_daemon_clock.t = d->output.t - fc_offset;
     if (first_t < 0) first_t = t;
@@ -144,6 +193,31 @@ int run_can_decode_command(const CanDecodeOptions& o) {
       if (!d) return false;
       counter = d->counter;
       last_hk = d->values;
+      if (!dbc.dbc.empty() && !o.fd) {
+        const io::HousekeepingValues& h = d->values;
+        std::vector<std::pair<std::string, double>> want = {
+            {"ORIENTD_HK_STATUS.Health", h.health}, {"ORIENTD_HK_STATUS.Mode", h.mode},
+            {"ORIENTD_HK_STATUS.Uptime", h.uptime_s}, {"ORIENTD_HK_STATUS.LastSource", h.last_source},
+            {"ORIENTD_HK_TRACKERS.Tracker1State", static_cast<double>(h.tracker_state[0])},
+            {"ORIENTD_HK_TRACKERS.Tracker1Age", h.tracker_age_ds[0] * 0.1},
+            {"ORIENTD_HK_TRACKERS.Tracker2State", static_cast<double>(h.tracker_state[1])},
+            {"ORIENTD_HK_TRACKERS.Tracker2Age", h.tracker_age_ds[1] * 0.1}, {"ORIENTD_HK_TRACKERS.Window", h.window},
+            {"ORIENTD_HK_TRACKERS.LambdaUpdates", h.lambda_updates}, {"ORIENTD_HK_COUNTERS1.MissedEdges", h.missed_edges},
+            {"ORIENTD_HK_COUNTERS1.DeadlineMisses", h.deadline_misses}, {"ORIENTD_HK_COUNTERS1.RingDrops", h.ring_drops},
+            {"ORIENTD_HK_COUNTERS1.TriggerTimeouts", h.trigger_timeouts},
+            {"ORIENTD_HK_COUNTERS2.TrackerFramesRejected", h.tracker_frames_rejected},
+            {"ORIENTD_HK_COUNTERS2.TrackerResultsRejected", h.tracker_results_rejected},
+            {"ORIENTD_HK_COUNTERS2.CanRxRejected", h.can_rx_rejected}, {"ORIENTD_HK_COUNTERS2.CanTxFailures", h.can_tx_failures},
+            {"ORIENTD_HK_LAMBDA.LambdaX", h.lambda_rotvec_arcsec[0]}, {"ORIENTD_HK_LAMBDA.LambdaY", h.lambda_rotvec_arcsec[1]},
+            {"ORIENTD_HK_LAMBDA.LambdaZ", h.lambda_rotvec_arcsec[2]}};
+        for (int k = 0; k < 3; ++k) {
+          const std::string m = "ORIENTD_HK_SENSOR" + std::to_string(k + 1) + ".";
+          const auto& c = h.sensor[static_cast<std::size_t>(k)];
+          want.insert(want.end(), {{m + "OffsetCorrection", c.offset_arcsec_s}, {m + "ScaleCorrection", c.scale_ppm},
+                                   {m + "OffsetUpdates", c.offset_updates}, {m + "ScaleUpdates", c.scale_updates}});
+        }
+        dbc.check(frames, counter, want, 1e-6, {});
+      }
       return true;
     };
   }
@@ -183,6 +257,12 @@ int run_can_decode_command(const CanDecodeOptions& o) {
                 last_hk.mode, static_cast<unsigned>(last_hk.tracker_state[0]), static_cast<unsigned>(last_hk.tracker_state[1]),
                 last_hk.uptime_s);
     ok = ok && hk.valid > 0 && hk.invalid == 0;
+  }
+  if (!dbc.dbc.empty()) {
+    std::printf("can-decode: dbc: %llu sets decoded again with %s, %llu signal mismatches%s%s\n",
+                static_cast<unsigned long long>(dbc.sets), o.dbc_path.c_str(), static_cast<unsigned long long>(dbc.mismatches),
+                dbc.mismatches ? "; first: " : "", dbc.first_mismatch.c_str());
+    ok = ok && dbc.mismatches == 0 && (o.fd || dbc.sets > 0);
   }
   if (!cmp.truth.empty()) {
     const double n = static_cast<double>(cmp.n > 0 ? cmp.n : 1);

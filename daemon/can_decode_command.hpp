@@ -21,6 +21,7 @@ struct CanDecodeOptions {
   double fc_offset_s = 0;         // time tags flagged "flight computer's clock" minus this = daemon clock
   double skip_s = 0;              // leave the first seconds of sets out of the comparison
   double until_s = 1e30;          // ... and every set after this many seconds
+  std::string dbc_path;           // also decode every valid set with this DBC and compare
 };
 
 int run_can_decode_command(const CanDecodeOptions& o);

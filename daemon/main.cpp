@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
   dec->add_option("--fc-offset", dopt.fc_offset_s, "s: the flight computer's clock minus the daemon's (time tags after a sync)");
   dec->add_option("--skip", dopt.skip_s, "s: leave the first seconds of sets out of the comparison");
   dec->add_option("--until", dopt.until_s, "s: and every set after this many seconds");
+  dec->add_option("--dbc", dopt.dbc_path, "decode every valid set again with this DBC (docs/orientd.dbc) and compare");
 
   auto* feed = app.add_subcommand("feed-trackers",
                                   "test tool: the flight computer's time sync and both trackers on CAN, from a running daemon's simulated world");

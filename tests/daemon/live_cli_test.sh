@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The live daemon end to end through its command line, on the built-in simulated sensors:
 #   1. `orientd run` prints six can-utils frame lines per 10 Hz cycle and its status; `orientd
-#      can-decode` checks them and tells a capture cut mid-set from a lost frame;
+#      can-decode` checks them, tells a capture cut mid-set from a lost frame, and decodes every
+#      set again with docs/orientd.dbc (a DBC with a wrong factor is caught);
 #   2. a recording replays (`orientd replay`) to the live output.csv byte for byte;
 #   3. SIGTERM during full operation: exit 0 within 1 s, with a final status line;
 #   4. `orientd status` (text and JSON) over the status socket; SIGHUP applies what may change
@@ -42,7 +43,13 @@ grep -q " $((cycles - 2)) output sets valid, 0 invalid or incomplete, 2 cut" <<<
 sed '9d' "$work/capture.log" > "$work/lost.log"
 if d=$("$orientd" can-decode "$work/lost.log"); then fail "can-decode accepted a set with a lost frame: $d"; fi
 grep -q " 1 invalid or incomplete" <<< "$d" || fail "can-decode of a lost frame: $d"
-echo "can-decode: $cycles sets valid; cut edges and a lost frame told apart"
+# The DBC's reading of every set agrees with the codec's; a DBC with a wrong factor does not.
+d=$("$orientd" can-decode "$work/capture.log" --dbc "$src/docs/orientd.dbc") || fail "can-decode --dbc: $d"
+grep -q "dbc: $cycles sets decoded again .* 0 signal mismatches" <<< "$d" || fail "can-decode --dbc: $d"
+sed 's/SG_ OmegaX : 8|28@1- (0.005,0)/SG_ OmegaX : 8|28@1- (0.006,0)/' "$src/docs/orientd.dbc" > "$work/wrong.dbc"
+if d=$("$orientd" can-decode "$work/capture.log" --dbc "$work/wrong.dbc"); then fail "a wrong DBC passed: $d"; fi
+grep -q "first: ORIENTD_RATE_XY.OmegaX" <<< "$d" || fail "the wrong DBC factor was not named: $d"
+echo "can-decode: $cycles sets valid; cut edges and a lost frame told apart; the DBC decodes every set alike"
 
 echo "--- 2. record, then replay byte for byte"
 # A 20 ms input guard: on a loaded stock kernel (parallel tests, sanitizers) a FIFO thread's

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "io/can_frame.hpp"
+#include "io/dbc.hpp"
 #include "io/command_codec.hpp"
 #include "io/housekeeping_codec.hpp"
 #include "io/output_codec.hpp"
@@ -20,73 +21,14 @@ using namespace orientd::io;
 
 namespace {
 
-struct Signal {
-  std::string name;
-  unsigned start = 0, length = 0;
-  bool is_signed = false;
-  double factor = 1, offset = 0;
-  int mux = -1;  // "mN": present only when the message's multiplexor ("M") is N
-};
-struct Message {
-  std::string name;
-  std::vector<Signal> signals;
-};
+using Signal = DbcSignal;
+using Message = DbcMessage;
 
-// The two DBC line forms the file uses, parsed by hand (GCC 12 with the sanitizers warns inside
-// std::regex, and -Werror makes that an error):
-//   BO_ <id> <name>: <dlc> <sender>
-//    SG_ <name> [M|m<N>] : <start>|<length>@1<+|-> (<factor>,<offset>) ...
-std::map<std::uint32_t, Message> load_dbc(const std::string& path) {
-  std::ifstream in(path);
-  std::map<std::uint32_t, Message> msgs;
-  std::string line;
-  std::uint32_t current = 0;
-  while (std::getline(in, line)) {
-    std::istringstream ls(line);
-    std::string tag;
-    ls >> tag;
-    if (tag == "BO_" && line.rfind("BO_ ", 0) == 0) {
-      std::string name;
-      ls >> current >> name;
-      if (!ls || name.empty() || name.back() != ':') continue;
-      name.pop_back();
-      msgs[current].name = name;
-    } else if (tag == "SG_" && line.rfind(" SG_ ", 0) == 0) {
-      Signal sig;
-      std::string colon, layout, scale;
-      ls >> sig.name >> colon;
-      if (colon == "M") {
-        ls >> colon;
-      } else if (colon.size() > 1 && colon[0] == 'm') {
-        sig.mux = std::atoi(colon.c_str() + 1);
-        ls >> colon;
-      }
-      ls >> layout >> scale;
-      char bar = 0, at = 0, sign = 0, lp = 0, comma = 0, rp = 0;
-      int order = 0;
-      std::istringstream lay(layout), sc(scale);
-      lay >> sig.start >> bar >> sig.length >> at >> order >> sign;
-      sc >> lp >> sig.factor >> comma >> sig.offset >> rp;
-      if (colon != ":" || bar != '|' || at != '@' || order != 1 || (sign != '+' && sign != '-') || lp != '(' || comma != ',' ||
-          rp != ')')
-        ADD_FAILURE() << "unparsed DBC signal line: " << line;
-      sig.is_signed = sign == '-';
-      msgs[current].signals.push_back(sig);
-    }
-  }
-  return msgs;
-}
-
-// Intel byte order: bit k of the frame is bit (k % 8) of byte k / 8.
-double decode_signal(const CanFrame& f, const Signal& s) {
-  std::uint64_t raw = 0;
-  for (unsigned i = 0; i < s.length; ++i) {
-    const unsigned bit = s.start + i;
-    if ((f.data[bit / 8] >> (bit % 8)) & 1u) raw |= std::uint64_t{1} << i;
-  }
-  if (s.is_signed && s.length < 64 && ((raw >> (s.length - 1)) & 1u)) raw |= ~std::uint64_t{0} << s.length;
-  const double v = s.is_signed ? static_cast<double>(static_cast<std::int64_t>(raw)) : static_cast<double>(raw);
-  return v * s.factor + s.offset;
+Dbc load_dbc(const std::string& path) {
+  Dbc d;
+  std::string why;
+  if (!io::load_dbc(path, d, why)) ADD_FAILURE() << why;
+  return d;
 }
 
 EstimatorOutput make_output(int k) {
@@ -149,15 +91,11 @@ TEST(Dbc, DescribesEveryFrameOfTheOutputSetAndTheInputs) {
 }
 
 // Every signal of `frames` by "MESSAGE.Signal" (multiplexed signals only under their value).
-std::map<std::string, double> decode_all(const std::map<std::uint32_t, Message>& dbc, const std::vector<CanFrame>& frames) {
+std::map<std::string, double> decode_all(const Dbc& dbc, const std::vector<CanFrame>& frames) {
   std::map<std::string, double> v;
   for (const CanFrame& f : frames) {
-    const auto it = dbc.find(f.id);
-    if (it == dbc.end()) {
-      ADD_FAILURE() << "frame " << std::hex << f.id << " not in the DBC";
-      continue;
-    }
-    for (const Signal& s : it->second.signals) v[it->second.name + "." + s.name] = decode_signal(f, s);
+    if (!dbc.count(f.id)) ADD_FAILURE() << "frame " << std::hex << f.id << " not in the DBC";
+    decode_frame(dbc, f, v);
   }
   return v;
 }

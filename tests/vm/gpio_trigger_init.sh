@@ -63,6 +63,6 @@ kill $dump
 grep -E "^# orientd final|gyro_edges|trigger_gaps|missed_edges|trigger_timeouts|trigger_errors|gyro_read_failures|gyro_ring_drops|output_cycles|missed_ticks|can_queue_full|can_write_errors|tracker_|time_syncs|hk_|commands_" /tmp/run.log | sed 's/^/VM: /'
 sed 's/^/VM: stderr: /' /tmp/run.err | head -5
 sed 's/^/VM: feed: /' /tmp/feed.log
-/usr/bin/orientd can-decode /tmp/capture.log --housekeeping-id 0x1B0 --truth /tmp/rec/truth.csv --fc-offset 1000 --skip 30 --until 42 --print | sed 's/^/VM: /'
+/usr/bin/orientd can-decode /tmp/capture.log --housekeeping-id 0x1B0 --truth /tmp/rec/truth.csv --fc-offset 1000 --skip 30 --until 42 --dbc /etc/orientd/orientd.dbc --print | sed 's/^/VM: /'
 echo "VM-TEST-END"
 poweroff -f

@@ -29,7 +29,7 @@ printf '\n[tracker_link]\ncan_interface = "vcan0"\ntime = "fc_time"\n' >> "$cfg"
 grep -q '^trigger = "gpio"' "$cfg" && grep -q '^trackers = "can"' "$cfg" || fail "could not set io.trigger / io.trackers"
 "$orientd" check-config "$cfg" > /dev/null
 EXTRA_MODS=fs/configfs/configfs.ko "$src/scripts/vm/boot-initramfs" "$work" "$src/tests/vm/gpio_trigger_init.sh" \
-  "$orientd:/usr/bin/orientd" "$cfg:/etc/orientd/vm.toml" "$work/gpio_stimulus:/usr/bin/gpio_stimulus" "$ko:/mods/gpio-sim.ko" \
+  "$orientd:/usr/bin/orientd" "$cfg:/etc/orientd/vm.toml" "$src/docs/orientd.dbc:/etc/orientd/orientd.dbc" "$work/gpio_stimulus:/usr/bin/gpio_stimulus" "$ko:/mods/gpio-sim.ko" \
   "/usr/bin/chrt:/usr/bin/chrt" > "$work/console.log" 2>&1 || true
 c=$(tr -d '\r' < "$work/console.log" | grep -ao 'VM.*' || true)
 echo "$c"
@@ -50,6 +50,11 @@ line=$(grep -m1 "^VM: can-decode:" <<< "$c")
 valid=$(sed -E 's/.* ([0-9]+) output sets valid.*/\1/' <<< "$line")
 grep -q " 0 invalid or incomplete, .* 0 counter gaps" <<< "$line" || fail "damaged or lost output sets: $line"
 [ "$valid" = "$cycles" ] && [ "$valid" -ge 450 ] || fail "$cycles sets sent, $valid valid on vcan0 (want ≥ 450 in 46 s)"
+# Every valid set decoded a second time with docs/orientd.dbc: the same values signal by signal.
+dl=$(grep -m1 "^VM: can-decode: dbc:" <<< "$c") || fail "no DBC decode"
+grep -q " 0 signal mismatches" <<< "$dl" || fail "the DBC disagrees with the codec: $dl"
+dbc_sets=$(sed -E 's/.*dbc: ([0-9]+) sets decoded.*/\1/' <<< "$dl")
+[ "$dbc_sets" -ge 490 ] || fail "only $dbc_sets sets decoded with the DBC"
 # The 1 Hz housekeeping set: every one valid, in sequence.
 hk=$(grep -m1 "^VM: can-decode: .* housekeeping sets valid" <<< "$c") || fail "no housekeeping summary"
 hk_valid=$(sed -E 's/.*can-decode: ([0-9]+) housekeeping sets valid.*/\1/' <<< "$hk")
