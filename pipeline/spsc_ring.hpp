@@ -15,9 +15,9 @@
 // side's line only when the ring looks full, for the producer, or empty, for the consumer). With
 // the private state on the shared index's own line instead, each side's private reads and writes
 // contended with the other side spinning on that index: round trips fell to 0.85-0.92x boost's;
-// with it in a group of its own, throughput fell to 0.96-1.04x. This layout measured 0.94-1.36x
-// boost's throughput (median 1.25x of 5 runs) and 1.20-1.36x its round-trip rate on this shared
-// 2-vCPU VM, where run-to-run noise is about 30 %.
+// with it in a group of its own, throughput fell to 0.96-1.04x. This layout, over four sessions
+// of interleaved runs (scripts/bench-ring) on this shared 2-vCPU VM: throughput medians 0.95-1.25x
+// boost's (single runs 0.73-1.45x: parity within the noise), round trips 1.09-1.52x.
 #pragma once
 
 #include <array>
