@@ -68,7 +68,10 @@ unsynced=$(counter tracker_time_unsynced); mode_dropped=$(counter tracker_mode_d
 echo "trackers: $fed results fed, $samples read, $bad bad frames, $incomplete incomplete sets, $unsynced unsynced, $mode_dropped left out by mode; $syncs time syncs"
 [ -n "$fed" ] && [ "$fed" -ge 60 ] || fail "the feed sent ${fed:-no} results"
 [ $((samples + 2)) -ge "$fed" ] || fail "$fed tracker results fed but only $samples read"
-[ "$bad" -ge 3 ] && [ "$incomplete" -ge 1 ] || fail "the hostile tracker frames were not all counted"
+# The two short frames are always bad frames. The bad-CRC set counts as a bad frame, or, when a
+# real result lands between the cansend calls (each a process start under emulation), as cut
+# sets; half a set is always one cut set.
+[ "$bad" -ge 2 ] && [ $((bad + incomplete)) -ge 4 ] || fail "the hostile tracker frames were not all counted"
 [ "$mode_dropped" -ge 3 ] || fail "select mode (tracker 1 only) left out $mode_dropped results of tracker 2"
 grep -q "^VM: mode 1: .*mode tracker1" <<< "$c" || fail "status did not show the selected mode"
 # Values: the decoded output sets against the simulated truth, from 30 s (the trackers start about
