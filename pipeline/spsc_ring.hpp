@@ -15,9 +15,15 @@
 // side's line only when the ring looks full, for the producer, or empty, for the consumer). With
 // the private state on the shared index's own line instead, each side's private reads and writes
 // contended with the other side spinning on that index: round trips fell to 0.85-0.92x boost's;
-// with it in a group of its own, throughput fell to 0.96-1.04x. This layout, over four sessions
-// of interleaved runs (scripts/bench-ring) on this shared 2-vCPU VM: throughput medians 0.95-1.25x
-// boost's (single runs 0.73-1.45x: parity within the noise), round trips 1.09-1.52x.
+// with it in a group of its own, throughput fell to 0.96-1.04x.
+// Spin hint: a try_push that finds the ring full and a front() that finds it empty, after
+// re-reading the other side's index, execute one CPU spin-wait hint (x86 pause) before they
+// return. A caller spinning on a full or empty ring otherwise re-reads the other side's index line
+// as fast as the core can, and each re-read takes that line back from the side about to write it:
+// the two sides then trade the line once per element. Without the hint, this layout measured at
+// parity with boost in throughput (session medians 0.86-1.21x) and 1.12-1.39x in round trips; with
+// it, 1.23x and 1.44x (scripts/bench-ring 5; docs/results.md has the latest run). A caller that
+// drains the ring, as the daemon's threads do, pays one hint per drain, about 40 ns.
 #pragma once
 
 #include <array>
@@ -48,7 +54,7 @@ class SpscRing {
     const std::size_t h = head_local_;
     if (h - tail_cache_ == Capacity) {
       tail_cache_ = tail_.load(std::memory_order_acquire);
-      if (h - tail_cache_ == Capacity) return false;
+      if (h - tail_cache_ == Capacity) return spin_hint(), false;
     }
     slots_[h & kMask] = v;
     head_local_ = h + 1;
@@ -61,7 +67,7 @@ class SpscRing {
     const std::size_t t = tail_local_;
     if (t == head_cache_) {
       head_cache_ = head_.load(std::memory_order_acquire);
-      if (t == head_cache_) return nullptr;
+      if (t == head_cache_) return spin_hint(), nullptr;
     }
     return &slots_[t & kMask];
   }
@@ -89,6 +95,14 @@ class SpscRing {
 
  private:
   static constexpr std::size_t kMask = Capacity - 1;
+
+  static void spin_hint() noexcept {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#elif defined(__aarch64__)
+    asm volatile("yield");
+#endif
+  }
 
   alignas(kFalseSharingRange) std::atomic<std::size_t> head_{0};  // written by the producer
   alignas(kCacheLine) std::size_t head_local_ = 0;               // producer: its own index
