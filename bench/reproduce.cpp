@@ -146,22 +146,31 @@ int main(int argc, char** argv) {
   md << "## Table 2: scale-factor error after calibration during uniform acceleration\n\n"
         "Scenario `accel`: 120 s at rest (offsets calibrate), then uniform acceleration about (1,1,1)/√3 until each "
         "sensor's rate reaches the range's top, over 120 s. Ground scale factors off by 1 % (1σ) from the truth. "
-        "3 seeds × 3 sensors; error = |k_calibrated / k_true − 1| at the end.\n\n"
-        "| range, °/s | paper, % | ours: mean, % | ours: max, % | offset error after 20 estimates (RMS, ″/s) |\n|---|---|---|---|---|\n";
-  const double paper2[3] = {0.58, 0.30, 0.18};
-  int ri = 0;
-  for (double top : {1.0, 2.0, 4.0}) {
-    double sum = 0, mx = 0, off2 = 0;
-    int n = 0, no = 0;
+        "3 seeds × 3 sensors; error = |k_calibrated / k_true − 1| at the end. The shipped calibration uses the "
+        "moving mean of 20 instantaneous estimates (`calibration.average_count`), each over one 1 s tracker "
+        "interval. The last column runs the same scenario with one estimate in use and no gate or step bound "
+        "(`average_count = 1`, `scale_outlier_rel = scale_max_step_rel = 1`): its error is that of the last "
+        "single estimate.\n\n"
+        "| range, °/s | paper, % | ours: mean, % | ours: max, % | offset error after 20 estimates (RMS, ″/s) | "
+        "one estimate, not averaged: mean, % |\n|---|---|---|---|---|---|\n";
+  struct Table2Row {
+    double mean_pct = 0, max_pct = 0, offset_rms_arcsec_s = 0;
+    int offset_sensors = 0;
+  };
+  auto table2_row = [](double top_deg_s, const CalibrationConfig& calibration) {
+    Table2Row row;
+    double off2 = 0;
+    int n = 0;
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
       sim::ScenarioSpec s;
       s.motion = "accel";
       s.slew_start_s = 120;
       s.duration_s = 240;
       s.seed = seed;
-      s.max_rate_deg_s = top * std::sqrt(3.0);
+      s.max_rate_deg_s = top_deg_s * std::sqrt(3.0);
       s.scale_error_rel = 0.01;
       s.bias_walk_arcsec_s_per_sqrt_s = 0.0;
+      s.base_config.calibration = calibration;
       CalibrationState at_accel_start{};
       bool captured = false;
       const Timestamp accel_start = Timestamp{} + Duration::from_seconds(s.slew_start_s);
@@ -173,23 +182,48 @@ int main(int argc, char** argv) {
       });
       for (int i = 0; i < 3; ++i) {
         const double e = std::fabs(r.calibration_end.params.scale_per_rad_s[i] / r.data.true_scale_per_rad_s[i] - 1.0) * 100.0;
-        sum += e;
-        mx = std::max(mx, e);
+        row.mean_pct += e;
+        row.max_pct = std::max(row.max_pct, e);
         ++n;
         if (at_accel_start.offset_updates[i] >= 20) {
           const double eo = (at_accel_start.params.offset[i] - r.data.true_offset_end[i]) /
                             r.data.true_scale_per_rad_s[i] * kArcsecPerRad;
           off2 += eo * eo;
-          ++no;
+          ++row.offset_sensors;
         }
       }
     }
-    md << "| 0–" << top << " | " << f2(paper2[ri++]) << " | " << f2(sum / n) << " | " << f2(mx) << " | "
-       << (no ? f2(std::sqrt(off2 / no)) : std::string("n/a")) << " (" << no << " sensors) |\n";
+    row.mean_pct /= n;
+    row.offset_rms_arcsec_s = row.offset_sensors ? std::sqrt(off2 / row.offset_sensors) : 0.0;
+    return row;
+  };
+  CalibrationConfig single_estimate{};
+  single_estimate.average_count = 1;
+  single_estimate.scale_outlier_rel = 1.0;
+  single_estimate.scale_max_step_rel = 1.0;
+  const double paper2[3] = {0.58, 0.30, 0.18};
+  std::ostringstream equivalent;
+  int ri = 0;
+  for (double top : {1.0, 2.0, 4.0}) {
+    const Table2Row shipped = table2_row(top, CalibrationConfig{});
+    const Table2Row single = table2_row(top, single_estimate);
+    md << "| 0–" << top << " | " << f2(paper2[ri]) << " | " << f2(shipped.mean_pct) << " | " << f2(shipped.max_pct)
+       << " | "
+       << (shipped.offset_sensors ? f2(shipped.offset_rms_arcsec_s) : std::string("n/a")) << " ("
+       << shipped.offset_sensors << " sensors) | " << f2(single.mean_pct) << " |\n";
+    // The same errors as a rate error at the top of the range: k error × top.
+    const double per_pct = top * 3600.0 / 100.0;
+    equivalent << (ri ? ", " : "") << "0–" << top << " °/s: paper " << f2(paper2[ri] * per_pct) << ", ours "
+               << f2(shipped.mean_pct * per_pct) << ", one estimate " << f2(single.mean_pct * per_pct);
+    ++ri;
   }
-  md << "\nOur errors are well below the paper's. Scale estimates are taken only where the sensor's rate exceeds "
-        "0.2 °/s (`calibration.scale_min_rate_deg_s`); the paper does not say how it gated them, and how much of the "
-        "difference that explains was not measured.\n\n";
+  md << "\nThe same errors as a rate error at the top of each range (k error × top, ″/s): " << equivalent.str()
+     << ". In those terms the error is about constant across the ranges, in the paper and here: it falls as "
+        "1/range in both. One estimate here is off by about 12 ″/s, the error of a 1 s mean of the rate-sensor "
+        "signal (Table 1: 11.61 ″/s at 1000 ms), which is what it is made from. The paper's 21–26 ″/s is the "
+        "size of one 1 s rate from its LSQ or two-stage filters (28.62 and 18.15 ″/s), so its figures read like "
+        "the error of one estimate, not of an average; the paper does not say. The shipped calibration, the "
+        "mean of 20 estimates, is below the paper's figures in every range.\n\n";
 
   // Joint filter
   md << "## Joint filter (per-axis RMS; outputs after the first 60 s; 3 seeds)\n\n"
