@@ -11,7 +11,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "bench/table1_reference.hpp"
+#include "sim/paper_tables.hpp"
 #include "pipeline/rate_filters.hpp"
 #include "sim/gyro_noise.hpp"
 
@@ -61,7 +61,7 @@ double variance(const std::vector<double>& c, const std::vector<double>& g) {
 int main() {
   std::vector<std::vector<double>> corr;
   std::vector<double> target;
-  for (const auto& row : bench::kTable1) {
+  for (const auto& row : sim::kTable1) {
     const double t[3] = {row.mean_arcsec_s, row.lsq_arcsec_s, row.ma_lsq_arcsec_s};
     for (int f = 0; f < 3; ++f) {
       corr.push_back(weight_autocorr(filter_weights(row.window_ms, f)));
@@ -122,8 +122,8 @@ int main() {
               best.gm_sigma_rad_s * kArcsecPerRad, best.gm_tau_s, 100.0 * best_err);
   const auto g = sim::gyro_noise_autocovariance(best, static_cast<int>(max_len));
   std::printf("%8s %22s %22s %22s\n", "T_ms", "mean paper/model", "lsq paper/model", "ma+lsq paper/model");
-  for (std::size_t r = 0; r < bench::kTable1.size(); ++r) {
-    std::printf("%8d", bench::kTable1[r].window_ms);
+  for (std::size_t r = 0; r < sim::kTable1.size(); ++r) {
+    std::printf("%8d", sim::kTable1[r].window_ms);
     for (int f = 0; f < 3; ++f) {
       const std::size_t i = r * 3 + f;
       std::printf("   %8.2f / %8.2f", target[i] * kArcsecPerRad, std::sqrt(variance(corr[i], g)) * kArcsecPerRad);

@@ -10,10 +10,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "bench/table1_reference.hpp"
 #include "pipeline/rate_filters.hpp"
 #include "sim/fusion_study.hpp"
 #include "sim/gyro_noise.hpp"
+#include "sim/paper_tables.hpp"
 #include "sim/run.hpp"
 
 using namespace orientd;
@@ -24,48 +24,6 @@ std::string f2(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.2f", v);
   return b;
-}
-
-// --- Table 1 ---------------------------------------------------------------------------------
-struct Table1Result {
-  double mean[10], lsq[10], ma[10];
-};
-
-Table1Result table1(double seconds) {
-  const auto p = sim::default_gyro_noise();
-  std::array<sim::GyroNoiseChannel, 3> ch = {sim::GyroNoiseChannel(p, 101), sim::GyroNoiseChannel(p, 102),
-                                             sim::GyroNoiseChannel(p, 103)};
-  std::vector<RateFilterBank> banks;
-  for (const auto& row : bench::kTable1) {
-    RateFilterConfig c;
-    c.window = Duration::from_ms(row.window_ms);
-    banks.emplace_back(c, 4096);
-  }
-  double s_mean[10] = {}, s_lsq[10] = {}, s_ma[10] = {};
-  long n_eval = 0;
-  const long n = static_cast<long>(seconds * 700);
-  for (long k = 0; k < n; ++k) {
-    const Timestamp t = Timestamp::from_ns(std::llround(static_cast<double>(k) * 1e9 / 700.0));
-    const RateSample s{t, Vec3(ch[0].next(), ch[1].next(), ch[2].next())};
-    for (auto& b : banks) b.push(s);
-    if (k > 3 * 700 && k % 350 == 0) {  // every 0.5 s, after the longest window has filled
-      ++n_eval;
-      for (std::size_t i = 0; i < banks.size(); ++i) {
-        const auto e = banks[i].evaluate(t);
-        s_mean[i] += e.mean_rad_s.squaredNorm();
-        s_lsq[i] += e.lsq_rad_s.squaredNorm();
-        s_ma[i] += e.ma_lsq_rad_s.squaredNorm();
-      }
-    }
-  }
-  Table1Result r{};
-  for (int i = 0; i < 10; ++i) {
-    const double d = 3.0 * static_cast<double>(n_eval);
-    r.mean[i] = std::sqrt(s_mean[i] / d) * kArcsecPerRad;
-    r.lsq[i] = std::sqrt(s_lsq[i] / d) * kArcsecPerRad;
-    r.ma[i] = std::sqrt(s_ma[i] / d) * kArcsecPerRad;
-  }
-  return r;
 }
 
 // --- Table 2 and the joint filter ------------------------------------------------------------
@@ -104,15 +62,15 @@ int main(int argc, char** argv) {
         "below was measured by that run on fixed seeds. Paper values are from the paper's tables and text.\n\n";
 
   // Table 1
-  const auto t1 = table1(t1_seconds);
+  const auto t1 = sim::measure_table1(t1_seconds);
   md << "## Table 1: rate RMS at constant rate (″/s), paper / ours (Monte Carlo, " << t1_seconds
      << " s × 3 channels, default noise model)\n\n"
      << "| T, ms | mean | | | LSQ | | | 100 ms MA + LSQ | | |\n|---|---|---|---|---|---|---|---|---|---|\n"
      << "| | paper | ours | Δ | paper | ours | Δ | paper | ours | Δ |\n";
   double worst = 0;
-  for (std::size_t i = 0; i < bench::kTable1.size(); ++i) {
-    const auto& p = bench::kTable1[i];
-    const double o[3] = {t1.mean[i], t1.lsq[i], t1.ma[i]};
+  for (std::size_t i = 0; i < sim::kTable1.size(); ++i) {
+    const auto& p = sim::kTable1[i];
+    const double o[3] = {t1.mean_arcsec_s[i], t1.lsq_arcsec_s[i], t1.ma_lsq_arcsec_s[i]};
     const double q[3] = {p.mean_arcsec_s, p.lsq_arcsec_s, p.ma_lsq_arcsec_s};
     md << "| " << p.window_ms;
     for (int c = 0; c < 3; ++c) {
@@ -122,7 +80,7 @@ int main(int argc, char** argv) {
     }
     md << " |\n";
   }
-  md << "\nLargest deviation: " << f2(worst) << " % (acceptance: ±15 %). The noise model "
+  md << "\nLargest deviation: " << f2(worst) << " % (acceptance: ±15 %, held by `tests/sim/paper_tables_test`). The noise model "
         "(sim/gyro_noise.hpp) is anti-persistent fractional-difference noise (d = 0.63) + white + a 1-s Gauss–Markov "
         "term, fitted by `bench/fit_gyro_noise`.\n\n";
   std::printf("table 1 worst deviation %.2f %%\n", worst);
@@ -153,69 +111,24 @@ int main(int argc, char** argv) {
         "single estimate.\n\n"
         "| range, °/s | paper, % | ours: mean, % | ours: max, % | offset error after 20 estimates (RMS, ″/s) | "
         "one estimate, not averaged: mean, % |\n|---|---|---|---|---|---|\n";
-  struct Table2Row {
-    double mean_pct = 0, max_pct = 0, offset_rms_arcsec_s = 0;
-    int offset_sensors = 0;
-  };
-  auto table2_row = [](double top_deg_s, const CalibrationConfig& calibration) {
-    Table2Row row;
-    double off2 = 0;
-    int n = 0;
-    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-      sim::ScenarioSpec s;
-      s.motion = "accel";
-      s.slew_start_s = 120;
-      s.duration_s = 240;
-      s.seed = seed;
-      s.max_rate_deg_s = top_deg_s * std::sqrt(3.0);
-      s.scale_error_rel = 0.01;
-      s.bias_walk_arcsec_s_per_sqrt_s = 0.0;
-      s.base_config.calibration = calibration;
-      CalibrationState at_accel_start{};
-      bool captured = false;
-      const Timestamp accel_start = Timestamp{} + Duration::from_seconds(s.slew_start_s);
-      const auto r = sim::run_scenario(s, 0, [&](const EstimatorOutput& o, const Estimator& est) {
-        if (!captured && o.t >= accel_start) {
-          at_accel_start = est.calibration();
-          captured = true;
-        }
-      });
-      for (int i = 0; i < 3; ++i) {
-        const double e = std::fabs(r.calibration_end.params.scale_per_rad_s[i] / r.data.true_scale_per_rad_s[i] - 1.0) * 100.0;
-        row.mean_pct += e;
-        row.max_pct = std::max(row.max_pct, e);
-        ++n;
-        if (at_accel_start.offset_updates[i] >= 20) {
-          const double eo = (at_accel_start.params.offset[i] - r.data.true_offset_end[i]) /
-                            r.data.true_scale_per_rad_s[i] * kArcsecPerRad;
-          off2 += eo * eo;
-          ++row.offset_sensors;
-        }
-      }
-    }
-    row.mean_pct /= n;
-    row.offset_rms_arcsec_s = row.offset_sensors ? std::sqrt(off2 / row.offset_sensors) : 0.0;
-    return row;
-  };
   CalibrationConfig single_estimate{};
   single_estimate.average_count = 1;
   single_estimate.scale_outlier_rel = 1.0;
   single_estimate.scale_max_step_rel = 1.0;
-  const double paper2[3] = {0.58, 0.30, 0.18};
   std::ostringstream equivalent;
-  int ri = 0;
-  for (double top : {1.0, 2.0, 4.0}) {
-    const Table2Row shipped = table2_row(top, CalibrationConfig{});
-    const Table2Row single = table2_row(top, single_estimate);
-    md << "| 0–" << top << " | " << f2(paper2[ri]) << " | " << f2(shipped.mean_pct) << " | " << f2(shipped.max_pct)
-       << " | "
-       << (shipped.offset_sensors ? f2(shipped.offset_rms_arcsec_s) : std::string("n/a")) << " ("
-       << shipped.offset_sensors << " sensors) | " << f2(single.mean_pct) << " |\n";
+  for (const auto& paper : sim::kTable2) {
+    const double top = paper.top_deg_s;
+    const auto shipped = sim::measure_table2(top, CalibrationConfig{});
+    const auto single = sim::measure_table2(top, single_estimate);
+    md << "| 0–" << top << " | " << f2(paper.scale_error_pct) << " | " << f2(shipped.scale_error_mean_pct) << " | "
+       << f2(shipped.scale_error_max_pct) << " | "
+       << (shipped.offset_sensors ? f2(shipped.offset_error_rms_arcsec_s) : std::string("n/a")) << " ("
+       << shipped.offset_sensors << " sensors) | " << f2(single.scale_error_mean_pct) << " |\n";
     // The same errors as a rate error at the top of the range: k error × top.
     const double per_pct = top * 3600.0 / 100.0;
-    equivalent << (ri ? ", " : "") << "0–" << top << " °/s: paper " << f2(paper2[ri] * per_pct) << ", ours "
-               << f2(shipped.mean_pct * per_pct) << ", one estimate " << f2(single.mean_pct * per_pct);
-    ++ri;
+    equivalent << (top > 1.0 ? ", " : "") << "0–" << top << " °/s: paper " << f2(paper.scale_error_pct * per_pct)
+               << ", ours " << f2(shipped.scale_error_mean_pct * per_pct) << ", one estimate "
+               << f2(single.scale_error_mean_pct * per_pct);
   }
   md << "\nThe same errors as a rate error at the top of each range (k error × top, ″/s): " << equivalent.str()
      << ". In those terms the error is about constant across the ranges, in the paper and here: it falls as "
@@ -223,7 +136,8 @@ int main(int argc, char** argv) {
         "signal (Table 1: 11.61 ″/s at 1000 ms), which is what it is made from. The paper's 21–26 ″/s is the "
         "size of one 1 s rate from its LSQ or two-stage filters (28.62 and 18.15 ″/s), so its figures read like "
         "the error of one estimate, not of an average; the paper does not say. The shipped calibration, the "
-        "mean of 20 estimates, is below the paper's figures in every range.\n\n";
+        "mean of 20 estimates, is below the paper's figures in every range. `tests/sim/paper_tables_test` holds the mean "
+        "and the worst sensor to at most twice the paper's error, and one estimate to 11.61 ″/s ± 30 %.\n\n";
 
   // Joint filter
   md << "## Joint filter (per-axis RMS; outputs after the first 60 s; 3 seeds)\n\n"
