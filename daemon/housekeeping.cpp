@@ -128,18 +128,19 @@ void Housekeeping::drain() {
     if (rec_trackers_csv_) io::write_trackers_row(rec_trackers_csv_, from_wire(t), true);
 }
 
-const char* Housekeeping::unhealthy_reason(Timestamp now) const {
+Housekeeping::Health Housekeeping::health(Timestamp now) const {
+  using Fault = Health::Fault;
   const std::int64_t limit = opt_.config.run.heartbeat_timeout.ns();
-  const std::pair<const ThreadHealth*, const char*> threads[] = {{&acq_, "acquisition"}, {&trk_, "trackers"}, {&out_, "output"}};
+  const ThreadHealth* threads[] = {&acq_, &trk_, &out_};
   static constexpr const char* kStopped[] = {"acquisition thread stopped", "tracker thread stopped", "output thread stopped"};
   static constexpr const char* kSilent[] = {"acquisition thread silent", "tracker thread silent", "output thread silent"};
   for (int i = 0; i < 3; ++i) {
-    const ThreadHealth& h = *threads[i].first;
-    if (!h.running.load(std::memory_order_relaxed)) return kStopped[i];
-    if (now.ns() - h.heartbeat_ns.load(std::memory_order_relaxed) > limit) return kSilent[i];
+    const ThreadHealth& h = *threads[i];
+    if (!h.running.load(std::memory_order_relaxed)) return {Fault::kThreadStopped, kStopped[i]};
+    if (now.ns() - h.heartbeat_ns.load(std::memory_order_relaxed) > limit) return {Fault::kThreadSilent, kSilent[i]};
   }
-  if (acq_.fault.load(std::memory_order_relaxed)) return "trigger lost";
-  return nullptr;
+  if (acq_.fault.load(std::memory_order_relaxed)) return {Fault::kTriggerLost, "trigger lost"};
+  return {};
 }
 
 HousekeepingInputs Housekeeping::housekeeping_inputs(Timestamp now) const {
@@ -148,10 +149,12 @@ HousekeepingInputs Housekeeping::housekeeping_inputs(Timestamp now) const {
   in.snapshot = snapshot_.load();
   in.now = now;
   in.uptime = now - t0_;
-  const char* why = unhealthy_reason(now);
-  if (!why) in.health |= io::kHealthOk;
-  else if (acq_.fault.load(std::memory_order_relaxed) && std::string_view(why) == "trigger lost") in.health |= io::kHealthTriggerLost;
-  else in.health |= io::kHealthThreadSilent;
+  switch (health(now).fault) {
+    case Health::Fault::kNone: in.health |= io::kHealthOk; break;
+    case Health::Fault::kTriggerLost: in.health |= io::kHealthTriggerLost; break;
+    case Health::Fault::kThreadStopped:
+    case Health::Fault::kThreadSilent: in.health |= io::kHealthThreadSilent; break;
+  }
   if (sync_ && sync_->synced.load(std::memory_order_acquire)) in.health |= io::kHealthTimeSynced;
   if (last_persist_failed_) in.health |= io::kHealthPersistFailing;
   if (trackers_)

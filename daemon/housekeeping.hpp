@@ -44,9 +44,16 @@ class Housekeeping {
   // Saves the calibration at persist.interval_s (persist.enabled); finish() saves once more.
   void maybe_persist(Timestamp now);
   // Every real-time thread runs, its heartbeat is younger than run.heartbeat_timeout_s, and the
-  // trigger delivers edges. unhealthy_reason: nullptr when healthy, else what is wrong.
-  bool healthy(Timestamp now) const { return unhealthy_reason(now) == nullptr; }
-  const char* unhealthy_reason(Timestamp now) const;
+  // trigger delivers edges. The first fault found decides the kind; `reason` names it for status
+  // (nullptr when healthy).
+  struct Health {
+    enum class Fault { kNone, kThreadStopped, kThreadSilent, kTriggerLost };
+    Fault fault = Fault::kNone;
+    const char* reason = nullptr;
+  };
+  Health health(Timestamp now) const;
+  bool healthy(Timestamp now) const { return health(now).fault == Health::Fault::kNone; }
+  const char* unhealthy_reason(Timestamp now) const { return health(now).reason; }
   // Called while the run is in progress: remembers any unhealthy moment.
   void check_health(Timestamp now);
   // Final status line and summary (healthy = never found unhealthy); closes the files.

@@ -115,19 +115,28 @@ TEST(TrackerCan, EveryRejectionIsCounted) {
 }
 
 TEST(TrackerCan, RandomFramesNeverYieldAnInvalidResult) {
-  // Random payloads on the tracker's IDs: whatever comes out passed the CRC and re-encodes to
-  // the same frames.
+  // Mutated frames on the tracker's IDs: whatever comes out passed the CRC, carries id 1|2 and
+  // re-encodes to exactly the frames it was assembled from (the newest frame of each slot).
   TrackerCanAssembler a(0x1A0);
   std::mt19937 rng(11);
   std::uniform_int_distribution<int> byte(0, 255), slot(0, 3);
   const auto seed_set = encode_tracker_can(sample(2, 9), 0x1A0);
+  std::array<CanFrame, kTrackerCanFrames> newest = seed_set;
+  int results = 0;
   for (int i = 0; i < 20000; ++i) {
-    CanFrame f = seed_set[static_cast<std::size_t>(slot(rng))];
-    f.data[static_cast<std::size_t>(byte(rng) % 8)] = static_cast<std::uint8_t>(byte(rng));
+    const auto k = static_cast<std::size_t>(slot(rng));
+    CanFrame f = seed_set[k];
+    if (byte(rng) < 128) f.data[static_cast<std::size_t>(byte(rng) % 8)] = static_cast<std::uint8_t>(byte(rng));
+    newest[k] = f;
     TrackerMessage m;
     if (!a.push(f, m)) continue;
+    ++results;
     EXPECT_TRUE(m.tracker_id == 1 || m.tracker_id == 2);
+    const auto again = encode_tracker_can(m, 0x1A0);
+    for (std::size_t j = 0; j < kTrackerCanFrames; ++j)
+      EXPECT_TRUE(again[j].len == newest[j].len && again[j].data == newest[j].data) << "frame " << j << " at " << i;
   }
+  EXPECT_GT(results, 20) << "sets complete (62 with this seed): the check above must have run";
   EXPECT_EQ(a.counters().frames, 20000u);
 }
 
