@@ -25,7 +25,8 @@ class CanInputs {
   std::string status(bool json, Timestamp now) const;
 
  private:
-  void on_frame(const io::CanFrame& f, Timestamp now);
+  // `rx`: the frame's receive time, its kernel time when `kernel_timed`; `now`: when it is handled.
+  void on_frame(const io::CanFrame& f, Timestamp rx, bool kernel_timed, Timestamp now);
   bool own_id(std::uint32_t id) const;
 
   const OrientdConfig& cfg_;

@@ -1,6 +1,9 @@
 #include "daemon/can_trackers.hpp"
 
+#include <algorithm>
 #include <limits>
+
+#include "daemon/clock.hpp"
 
 namespace orientd {
 
@@ -35,10 +38,12 @@ Timestamp CanTrackerSource::next_due() const {
 void CanTrackerSource::read_frames(Timestamp now) {
   io::CanFrame f;
   std::uint32_t err = 0, drops = kernel_drops_seen_;
+  std::int64_t rx_realtime_ns = 0;
+  const std::int64_t realtime_minus_mono = realtime_minus_monotonic_ns();  // vDSO clock reads: no syscall
   // Bounded: 64 frames are 16 results, far beyond two trackers at 1 Hz; a flood on the tracker
   // IDs is read on the next passes while the thread keeps its heartbeat.
   for (int i = 0; i < 64; ++i) {
-    const auto r = rx_.read(f, err, drops);
+    const auto r = rx_.read(f, err, drops, rx_realtime_ns);
     if (r == io::CanReceiver::Read::kNone) break;
     if (r == io::CanReceiver::Read::kError) {
       bump(c_.tracker_link_errors);
@@ -48,8 +53,10 @@ void CanTrackerSource::read_frames(Timestamp now) {
     if (r != io::CanReceiver::Read::kFrame) continue;
     bump(c_.tracker_can_frames);
     io::TrackerMessage m;
+    // A result arrives with its last frame, at that frame's kernel receive time.
+    const Timestamp rx = kernel_receive_time(rx_realtime_ns, realtime_minus_mono, std::max(now, monotonic_now()), Duration::from_s(1));
     for (int t = 0; t < 2; ++t)
-      if (assemblers_[static_cast<std::size_t>(t)].push(f, m)) intake_.accept(t + 1, m, io::kTrackerCanTimeBits, now);
+      if (assemblers_[static_cast<std::size_t>(t)].push(f, m)) intake_.accept(t + 1, m, io::kTrackerCanTimeBits, rx);
   }
   if (drops != kernel_drops_seen_) {
     bump(c_.tracker_can_overflow, static_cast<std::uint32_t>(drops - kernel_drops_seen_));

@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <ctime>
 
+#include "pipeline/cpu_relax.hpp"
 #include "pipeline/time.hpp"
 
 namespace orientd {
@@ -12,6 +13,24 @@ inline Timestamp monotonic_now() {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return Timestamp::from_ns(static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec);
+}
+
+// Kernel receive timestamps (SO_TIMESTAMPNS) are on CLOCK_REALTIME. `realtime_minus_monotonic`
+// is read once per batch of frames; a frame's time on the daemon's timeline is its kernel time
+// minus that. The receive time is taken as `now` instead when there is no kernel time (0), or
+// when the converted time is after `now` or older than `max_age`: CLOCK_REALTIME was stepped
+// (NTP, settimeofday) between the frame and the conversion.
+inline std::int64_t realtime_minus_monotonic_ns() {
+  timespec rt{}, mono{};
+  clock_gettime(CLOCK_MONOTONIC, &mono);
+  clock_gettime(CLOCK_REALTIME, &rt);
+  return (static_cast<std::int64_t>(rt.tv_sec) - mono.tv_sec) * 1000000000 + (rt.tv_nsec - mono.tv_nsec);
+}
+inline Timestamp kernel_receive_time(std::int64_t rx_realtime_ns, std::int64_t realtime_minus_monotonic, Timestamp now,
+                                     Duration max_age) {
+  if (rx_realtime_ns == 0) return now;
+  const Timestamp t = Timestamp::from_ns(rx_realtime_ns - realtime_minus_monotonic);
+  return t > now || t < now - max_age ? now : t;
 }
 
 inline timespec to_timespec(Timestamp t) {
@@ -36,11 +55,7 @@ inline Timestamp sleep_then_spin_until(Timestamp t, Duration spin) {
   if (spin.ns() > 0) sleep_until(t - spin);
   Timestamp now = monotonic_now();
   while (now < t) {
-#if defined(__x86_64__) || defined(__i386__)
-    __builtin_ia32_pause();
-#elif defined(__aarch64__)
-    asm volatile("yield");
-#endif
+    cpu_relax();
     now = monotonic_now();
   }
   return now;

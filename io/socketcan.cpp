@@ -99,6 +99,7 @@ std::string CanReceiver::open(const std::string& ifname, std::span<const std::ui
   fd_ = open_bound(ifname, err, [&](int s) -> std::string {
     const int on = 1;
     int rc = setsockopt(s, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on);
+    rc |= setsockopt(s, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on);
     if (only_ids.empty()) {
       const can_err_mask_t errors = CAN_ERR_MASK;  // every error class: bus-off, controller, protocol, ...
       rc |= setsockopt(s, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &errors, sizeof errors);
@@ -115,10 +116,11 @@ std::string CanReceiver::open(const std::string& ifname, std::span<const std::ui
   return err;
 }
 
-CanReceiver::Read CanReceiver::read(CanFrame& out, std::uint32_t& error_class, std::uint32_t& kernel_drops) noexcept {
+CanReceiver::Read CanReceiver::read(CanFrame& out, std::uint32_t& error_class, std::uint32_t& kernel_drops,
+                                    std::int64_t& rx_realtime_ns) noexcept {
   can_frame cf{};
   iovec iov{&cf, sizeof cf};
-  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(std::uint32_t))];
+  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(std::uint32_t)) + CMSG_SPACE(sizeof(timespec))];
   msghdr msg{};
   msg.msg_iov = &iov;
   msg.msg_iovlen = 1;
@@ -126,8 +128,16 @@ CanReceiver::Read CanReceiver::read(CanFrame& out, std::uint32_t& error_class, s
   msg.msg_controllen = sizeof control;
   const ssize_t n = recvmsg(fd_, &msg, MSG_DONTWAIT);
   if (n < 0) return errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR ? Read::kNone : Read::kError;
-  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c; c = CMSG_NXTHDR(&msg, c))
-    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL) std::memcpy(&kernel_drops, CMSG_DATA(c), sizeof kernel_drops);
+  rx_realtime_ns = 0;
+  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c; c = CMSG_NXTHDR(&msg, c)) {
+    if (c->cmsg_level != SOL_SOCKET) continue;
+    if (c->cmsg_type == SO_RXQ_OVFL) std::memcpy(&kernel_drops, CMSG_DATA(c), sizeof kernel_drops);
+    if (c->cmsg_type == SO_TIMESTAMPNS) {
+      timespec ts{};
+      std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
+      rx_realtime_ns = static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+    }
+  }
   if (n != static_cast<ssize_t>(sizeof cf)) return Read::kError;  // not a classic frame (FD is not enabled here)
   if (cf.can_id & CAN_ERR_FLAG) {
     error_class = cf.can_id & CAN_ERR_MASK;

@@ -34,7 +34,9 @@ class CanSocket {
   int last_errno_ = 0;
 };
 
-// Receiving, with the kernel's count of frames dropped on a full receive queue (SO_RXQ_OVFL).
+// Receiving, with the kernel's count of frames dropped on a full receive queue (SO_RXQ_OVFL)
+// and the kernel's receive time of each frame (SO_TIMESTAMPNS, CLOCK_REALTIME): the moment the
+// frame reached the socket, not the later moment a thread got round to reading it.
 // Without an ID list (time sync and commands): every ID, plus error frames (bus-off, controller
 // and protocol errors). With one (the tracker link): only those standard IDs, filtered in the
 // kernel, so a flood on other IDs never wakes the reader. Non-blocking; read it when fd() is
@@ -51,8 +53,9 @@ class CanReceiver {
 
   enum class Read { kFrame, kErrorFrame, kNone, kError };
   // kFrame: `out` holds it. kErrorFrame: `error_class` holds the CAN_ERR_* bits of its ID.
-  // `kernel_drops` is the kernel's cumulative drop count, updated with every read.
-  Read read(CanFrame& out, std::uint32_t& error_class, std::uint32_t& kernel_drops) noexcept;
+  // `kernel_drops` is the kernel's cumulative drop count, updated with every read;
+  // `rx_realtime_ns` the frame's kernel receive time on CLOCK_REALTIME, 0 when it has none.
+  Read read(CanFrame& out, std::uint32_t& error_class, std::uint32_t& kernel_drops, std::int64_t& rx_realtime_ns) noexcept;
 
  private:
   int fd_ = -1;

@@ -32,6 +32,8 @@
 #include <new>
 #include <type_traits>
 
+#include "pipeline/cpu_relax.hpp"
+
 namespace orientd {
 
 inline constexpr std::size_t kCacheLine = 64;
@@ -54,7 +56,7 @@ class SpscRing {
     const std::size_t h = head_local_;
     if (h - tail_cache_ == Capacity) {
       tail_cache_ = tail_.load(std::memory_order_acquire);
-      if (h - tail_cache_ == Capacity) return spin_hint(), false;
+      if (h - tail_cache_ == Capacity) return cpu_relax(), false;
     }
     slots_[h & kMask] = v;
     head_local_ = h + 1;
@@ -67,7 +69,7 @@ class SpscRing {
     const std::size_t t = tail_local_;
     if (t == head_cache_) {
       head_cache_ = head_.load(std::memory_order_acquire);
-      if (t == head_cache_) return spin_hint(), nullptr;
+      if (t == head_cache_) return cpu_relax(), nullptr;
     }
     return &slots_[t & kMask];
   }
@@ -95,14 +97,6 @@ class SpscRing {
 
  private:
   static constexpr std::size_t kMask = Capacity - 1;
-
-  static void spin_hint() noexcept {
-#if defined(__x86_64__) || defined(__i386__)
-    __builtin_ia32_pause();
-#elif defined(__aarch64__)
-    asm volatile("yield");
-#endif
-  }
 
   alignas(kFalseSharingRange) std::atomic<std::size_t> head_{0};  // written by the producer
   alignas(kCacheLine) std::size_t head_local_ = 0;               // producer: its own index

@@ -52,6 +52,7 @@ echo "VM: hostile tracker frames sent"
 cansend vcan0 $(/usr/bin/orientd can-command mode 1 --counter 1)
 sleep 4
 echo "VM: mode 1: $(/usr/bin/orientd status --socket /tmp/orientd.sock | grep 'trackers   mode')"
+echo "VM: time sync: $(/usr/bin/orientd status --socket /tmp/orientd.sock | grep 'time sync')"
 cansend vcan0 $(/usr/bin/orientd can-command mode 0 --counter 2)
 wait $stim
 sed 's/^/VM: phase 2: /' /tmp/phase2.log
@@ -60,7 +61,7 @@ echo "VM: orientd exit $?"
 wait $feed
 sleep 0.5
 kill $dump
-grep -E "^# orientd final|gyro_edges|trigger_gaps|missed_edges|trigger_timeouts|trigger_errors|gyro_read_failures|gyro_ring_drops|output_cycles|missed_ticks|can_queue_full|can_write_errors|tracker_|time_syncs|hk_|commands_" /tmp/run.log | sed 's/^/VM: /'
+grep -E "^# orientd final|gyro_edges|trigger_gaps|missed_edges|trigger_timeouts|trigger_errors|gyro_read_failures|gyro_ring_drops|output_cycles|missed_ticks|can_queue_full|can_write_errors|tracker_|time_syncs|time_sync_untimed|hk_|commands_" /tmp/run.log | sed 's/^/VM: /'
 sed 's/^/VM: stderr: /' /tmp/run.err | head -5
 sed 's/^/VM: feed: /' /tmp/feed.log
 /usr/bin/orientd can-decode /tmp/capture.log --housekeeping-id 0x1B0 --truth /tmp/rec/truth.csv --fc-offset 1000 --skip 30 --until 42 --dbc /etc/orientd/orientd.dbc --print | sed 's/^/VM: /'

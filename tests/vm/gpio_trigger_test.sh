@@ -74,6 +74,14 @@ echo "trackers: $fed results fed, $samples read, $bad bad frames, $incomplete in
 [ "$bad" -ge 2 ] && [ $((bad + incomplete)) -ge 4 ] || fail "the hostile tracker frames were not all counted"
 [ "$mode_dropped" -ge 3 ] || fail "select mode (tracker 1 only) left out $mode_dropped results of tracker 2"
 grep -q "^VM: mode 1: .*mode tracker1" <<< "$c" || fail "status did not show the selected mode"
+# Time syncs are placed at their kernel receive time (SO_TIMESTAMPNS), not when housekeeping reads
+# them: none untimed, and the offset the daemon holds is the feed's 1000 s to within the feed's own
+# clock-read-to-write time (10 ms allows for emulation).
+untimed=$(counter time_sync_untimed)
+[ "$untimed" = 0 ] || fail "$untimed time syncs without a kernel receive time"
+off=$(sed -nE 's/^VM: time sync: .*flight computer - daemon ([0-9.-]+) s.*/\1/p' <<< "$c")
+echo "time sync: flight computer - daemon ${off:-?} s (fed 1000 s)"
+awk -v o="${off:-0}" 'BEGIN { d = o - 1000; exit !(d > -0.010 && d < 0.010) }' || fail "time-sync offset ${off:-missing}, fed 1000 s"
 # Values: the decoded output sets against the simulated truth, from 30 s (the trackers start about
 # 5 s in, once the feed has built its world under emulation, and the in-flight calibration of the
 # rate sensors' offset and scale takes some 25 s more) to 42 s (the stimulus ends soon after).
