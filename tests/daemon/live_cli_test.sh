@@ -22,6 +22,22 @@ sed "s|^socket = .*|socket = \"$work/status.sock\"|" "$src/config/default.toml" 
 "$orientd" check-config "$cfg" > /dev/null
 fail() { echo "FAIL: $*" >&2; exit 1; }
 counter() { awk -v k="$1" '$2 == k {print $3}' "$2"; }
+# Waits at most $2 s for daemon $1 to exit and returns its status. A daemon still running then is
+# a hang: each thread's name, state and kernel wait channel (and, with gdb installed, every
+# thread's stack) go to the log before it is killed, so the failure says where it stuck.
+wait_exit() {
+  local pid=$1 limit=$2 i
+  for i in $(seq $((limit * 10))); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+  if kill -0 "$pid" 2>/dev/null; then
+    echo "daemon $pid still running ${limit} s after the signal; its threads:"
+    for t in /proc/"$pid"/task/*; do
+      echo "  $(cat "$t/comm" 2>/dev/null) state $(awk '{print $3}' "$t/stat" 2>/dev/null) wchan $(cat "$t/wchan" 2>/dev/null)"
+    done
+    command -v gdb > /dev/null && timeout 60 gdb -p "$pid" -batch -ex "thread apply all bt" 2>&1 | grep -E "^Thread|^#" | head -80
+    kill -9 "$pid"
+  fi
+  wait "$pid"
+}
 
 echo "--- 1. frames on stdout"
 "$orientd" run --config "$cfg" --duration 5 --quiet > "$work/frames.log"
@@ -80,7 +96,7 @@ grep -q "^# orientd" "$work/term.log" || { kill -9 $pid; fail "daemon never repo
 t0=$(date +%s%N)
 kill -TERM $pid
 rc=0
-wait $pid || rc=$?
+wait_exit $pid 20 || rc=$?
 t1=$(date +%s%N)
 ms=$(((t1 - t0) / 1000000))
 [ $rc = 0 ] || fail "exit code $rc after SIGTERM"
@@ -107,7 +123,7 @@ sleep 1
 grep -q "SIGHUP: persist.interval_s = 5.0 applied" "$work/st.err" || { kill -9 $pid; cat "$work/st.err"; fail "SIGHUP did not apply persist.interval_s"; }
 grep -q "SIGHUP: sim.seed changed but is fixed at start-up: refused" "$work/st.err" || { kill -9 $pid; fail "SIGHUP did not refuse sim.seed"; }
 kill -TERM $pid
-wait $pid || fail "daemon did not exit 0 after SIGHUP and SIGTERM"
+wait_exit $pid 20 || fail "daemon did not exit 0 after SIGHUP and SIGTERM (above: where it stuck if it hung)"
 echo "status: $(head -1 "$work/status.txt"); SIGHUP: $(grep 'reloaded' "$work/st.err")"
 
 echo "--- 5. calibration saved, restored at the next start; a corrupt file is one warning"
