@@ -26,8 +26,27 @@ SetupStep pin_to_cpu(int cpu, const char* thread_name) {
   return {};
 }
 
+// A ThreadSanitizer build runs every thread at SCHED_OTHER, whatever the config says. The TSan
+// runtime takes internal spin locks inside instrumented atomics and thread exit; with SCHED_FIFO
+// threads pinned to a shared CPU, a higher-priority thread spinning on such a lock never lets the
+// lower-priority holder run, and the process livelocks (seen in the TSan live_cli_test: both CPUs
+// at 100 %, no exit after SIGTERM; demoting the spinning threads with chrt released it at once).
+// The daemon's own code takes no lock on a real-time thread; TSan builds are for finding races.
+#if defined(__SANITIZE_THREAD__)
+constexpr bool kRealTimePoliciesAllowed = false;
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+constexpr bool kRealTimePoliciesAllowed = false;
+#else
+constexpr bool kRealTimePoliciesAllowed = true;
+#endif
+#else
+constexpr bool kRealTimePoliciesAllowed = true;
+#endif
+
 SetupStep apply_thread_config(const ThreadConfig& t, const char* thread_name) {
   SetupStep pin = pin_to_cpu(t.cpu, thread_name);
+  if (!kRealTimePoliciesAllowed) return pin;
   int policy = SCHED_OTHER;
   if (t.policy == SchedPolicy::kFifo) policy = SCHED_FIFO;
   if (t.policy == SchedPolicy::kRr) policy = SCHED_RR;
