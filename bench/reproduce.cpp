@@ -111,10 +111,7 @@ int main(int argc, char** argv) {
         "single estimate.\n\n"
         "| range, °/s | paper, % | ours: mean, % | ours: max, % | offset error after 20 estimates (RMS, ″/s) | "
         "one estimate, not averaged: mean, % |\n|---|---|---|---|---|---|\n";
-  CalibrationConfig single_estimate{};
-  single_estimate.average_count = 1;
-  single_estimate.scale_outlier_rel = 1.0;
-  single_estimate.scale_max_step_rel = 1.0;
+  const CalibrationConfig single_estimate = sim::single_estimate_calibration();
   std::ostringstream equivalent;
   for (const auto& paper : sim::kTable2) {
     const double top = paper.top_deg_s;

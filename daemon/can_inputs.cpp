@@ -2,7 +2,6 @@
 
 #include <linux/can/error.h>
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -44,10 +43,7 @@ void CanInputs::drain(Timestamp now) {
     }
     // A time sync is placed at the frame's kernel receive time: this (not real-time) thread may
     // read it milliseconds later, and that delay would go straight into every time tag.
-    // Bounded by the moment it was read, not by `now`: frames keep arriving while the batch drains.
-    const Timestamp read_at = std::max(now, monotonic_now());
-    const Timestamp rx = kernel_receive_time(rx_realtime_ns, realtime_minus_mono, read_at, Duration::from_s(1));
-    on_frame(f, rx, rx_realtime_ns != 0 && rx != read_at, read_at);
+    on_frame(f, place_received(rx_realtime_ns, realtime_minus_mono, now));
   }
   if (drops != kernel_drops_seen_) {
     bump(c_.can_rx_overflow, static_cast<std::uint32_t>(drops - kernel_drops_seen_));
@@ -55,7 +51,7 @@ void CanInputs::drain(Timestamp now) {
   }
 }
 
-void CanInputs::on_frame(const io::CanFrame& f, Timestamp rx, bool kernel_timed, Timestamp now) {
+void CanInputs::on_frame(const io::CanFrame& f, ReceiveTime rx) {
   if (!f.extended && own_id(f.id)) return;  // our own output and housekeeping sets, looped back by the kernel
   bump(c_.can_rx_frames);
   const io::DecodedInput d = io::decode_input(f, codec_);
@@ -67,12 +63,12 @@ void CanInputs::on_frame(const io::CanFrame& f, Timestamp rx, bool kernel_timed,
     case io::InputVerdict::kTimeSync: {
       if (!sync_gate_.accept(d.sync.counter)) return bump(c_.can_rx_stale_counter);
       bump(c_.time_syncs);
-      if (!kernel_timed) bump(c_.time_sync_untimed);
+      if (!rx.kernel) bump(c_.time_sync_untimed);
       const std::uint64_t fc_us = unwrap_.unwrap(d.sync.fc_time_us_mod);
-      last_sync_ = now;
+      last_sync_ = rx.t;
       // The offset first, then the flag (release): the output thread never uses a stale offset
       // with a fresh flag.
-      sync_slot_.fc_minus_daemon_ns.store(static_cast<std::int64_t>(fc_us) * 1000 - rx.ns(), std::memory_order_relaxed);
+      sync_slot_.fc_minus_daemon_ns.store(static_cast<std::int64_t>(fc_us) * 1000 - rx.t.ns(), std::memory_order_relaxed);
       sync_slot_.synced.store(true, std::memory_order_release);
       return;
     }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "config/orientd_config.hpp"
+#include "daemon/clock.hpp"
 #include "daemon/rings.hpp"
 #include "daemon/runtime_counters.hpp"
 #include "io/command_codec.hpp"
@@ -25,8 +26,7 @@ class CanInputs {
   std::string status(bool json, Timestamp now) const;
 
  private:
-  // `rx`: the frame's receive time, its kernel time when `kernel_timed`; `now`: when it is handled.
-  void on_frame(const io::CanFrame& f, Timestamp rx, bool kernel_timed, Timestamp now);
+  void on_frame(const io::CanFrame& f, ReceiveTime rx);
   bool own_id(std::uint32_t id) const;
 
   const OrientdConfig& cfg_;

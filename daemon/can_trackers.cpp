@@ -1,6 +1,5 @@
 #include "daemon/can_trackers.hpp"
 
-#include <algorithm>
 #include <limits>
 
 #include "daemon/clock.hpp"
@@ -54,7 +53,7 @@ void CanTrackerSource::read_frames(Timestamp now) {
     bump(c_.tracker_can_frames);
     io::TrackerMessage m;
     // A result arrives with its last frame, at that frame's kernel receive time.
-    const Timestamp rx = kernel_receive_time(rx_realtime_ns, realtime_minus_mono, std::max(now, monotonic_now()), Duration::from_s(1));
+    const Timestamp rx = place_received(rx_realtime_ns, realtime_minus_mono, now).t;
     for (int t = 0; t < 2; ++t)
       if (assemblers_[static_cast<std::size_t>(t)].push(f, m)) intake_.accept(t + 1, m, io::kTrackerCanTimeBits, rx);
   }

@@ -1,6 +1,7 @@
 // The daemon's timeline: CLOCK_MONOTONIC as a Timestamp, and absolute-deadline sleeps on it.
 #pragma once
 
+#include <algorithm>
 #include <cerrno>
 #include <ctime>
 
@@ -31,6 +32,18 @@ inline Timestamp kernel_receive_time(std::int64_t rx_realtime_ns, std::int64_t r
   if (rx_realtime_ns == 0) return now;
   const Timestamp t = Timestamp::from_ns(rx_realtime_ns - realtime_minus_monotonic);
   return t > now || t < now - max_age ? now : t;
+}
+
+// A frame just read: its receive time, bounded by the moment it was read (frames keep arriving
+// while a batch drains, so the batch's start is not a bound), and whether that is the kernel's.
+struct ReceiveTime {
+  Timestamp t;
+  bool kernel = false;
+};
+inline ReceiveTime place_received(std::int64_t rx_realtime_ns, std::int64_t realtime_minus_monotonic, Timestamp batch_start) {
+  const Timestamp read_at = std::max(batch_start, monotonic_now());
+  const Timestamp t = kernel_receive_time(rx_realtime_ns, realtime_minus_monotonic, read_at, Duration::from_s(1));
+  return {t, rx_realtime_ns != 0 && t != read_at};
 }
 
 inline timespec to_timespec(Timestamp t) {

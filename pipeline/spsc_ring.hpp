@@ -23,7 +23,7 @@
 // the two sides then trade the line once per element. Without the hint, this layout measured at
 // parity with boost in throughput (session medians 0.86-1.21x) and 1.12-1.39x in round trips; with
 // it, 1.23x and 1.44x (scripts/bench-ring 5; docs/results.md has the latest run). A caller that
-// drains the ring, as the daemon's threads do, pays one hint per drain, about 40 ns.
+// drains the ring, as the daemon's threads do, pays one hint per drain.
 #pragma once
 
 #include <array>

@@ -55,4 +55,17 @@ struct Table2Result {
 };
 Table2Result measure_table2(double top_deg_s, const CalibrationConfig& calibration);
 
+// The calibration with one estimate in use and no gate or step bound: its final error is that
+// of the last single estimate (docs/results.md explains the gap to the paper with it).
+inline CalibrationConfig single_estimate_calibration() {
+  CalibrationConfig c{};
+  c.average_count = 1;
+  c.scale_outlier_rel = 1.0;
+  c.scale_max_step_rel = 1.0;
+  return c;
+}
+// Table 1's 1 s mean: the signal one scale estimate is made from.
+inline constexpr double kOneSecondMeanArcsecS = kTable1[7].mean_arcsec_s;
+static_assert(kTable1[7].window_ms == 1000);
+
 }  // namespace orientd::sim

@@ -41,13 +41,10 @@ TEST(PaperTables, Table2ScaleErrorWithinTwiceThePapers) {
 // by about the error of the 1 s mean it is made from (Table 1: 11.61 ″/s at 1000 ms), at the
 // top of every range. If that stops holding, the explanation there is wrong.
 TEST(PaperTables, Table2OneEstimateIsOffByTheOneSecondMeansError) {
-  CalibrationConfig single{};
-  single.average_count = 1;
-  single.scale_outlier_rel = 1.0;
-  single.scale_max_step_rel = 1.0;
+  const CalibrationConfig single = sim::single_estimate_calibration();
   for (const auto& paper : sim::kTable2) {
     const auto r = sim::measure_table2(paper.top_deg_s, single);
     const double rate_error_arcsec_s = r.scale_error_mean_pct / 100.0 * paper.top_deg_s * 3600.0;
-    EXPECT_NEAR(rate_error_arcsec_s / 11.61, 1.0, 0.3) << paper.top_deg_s;
+    EXPECT_NEAR(rate_error_arcsec_s / sim::kOneSecondMeanArcsecS, 1.0, 0.3) << paper.top_deg_s;
   }
 }
