@@ -16,7 +16,7 @@ __attribute__((noinline)) std::size_t replay_once(const sim::ScenarioData& d) {
   auto est = make_estimator(d.config);
   std::size_t n = 0;
   double sink = 0;
-  replay(*est, d.gyro, d.trackers, Duration::from_ms(100), [&](const EstimatorOutput& o) {
+  replay(*est, d.gyro, d.trackers, d.feed, [&](const EstimatorOutput& o) {
     ++n;
     sink += o.q_inertial_from_body.w();
   });

@@ -224,8 +224,8 @@ void check_consistency(const std::string& name, ConfigResult& r) {
   for (int i = 0; i < 3; ++i) a.row(i) = e.gyro.sensors[i].axis_ref.transpose();
   if (std::fabs(a.determinant()) < 0.1) err("gyro.sensor1.axis", "the three sensitive axes are (nearly) coplanar");
   if (e.gyro.filter.window <= e.gyro.filter.ma_window) err("gyro.filter.window_s", "must exceed gyro.filter.ma_window_s");
-  if (e.fusion.lambda_min_pairs > e.fusion.lambda_window_pairs)
-    err("fusion.lambda_min_pairs", "must not exceed fusion.lambda_window_pairs");
+  if (e.gyro.max_gap.to_seconds() * e.gyro.nominal_rate_hz < 1.2)
+    err("gyro.max_gap_s", "must be at least 1.2 nominal sample periods (1 / gyro.nominal_rate_hz)");
   if (e.gyro_history < e.limits.max_tracker_age + e.fusion.max_propagation)
     err("estimator.gyro_history_s", "must cover limits.max_tracker_age_s + fusion.max_propagation_s");
   if (e.fusion.max_propagation.ns() > 0 && e.fusion.pair_tolerance > e.fusion.max_propagation)
@@ -237,6 +237,10 @@ void check_consistency(const std::string& name, ConfigResult& r) {
     err("run.compute_lead_s", "compute_lead_s + input_guard_s must be under half the output period");
   if (r.config.output.phase >= period) err("output.phase_s", "must be below the output period 1 / output.rate_hz");
   if (run.send_spin >= run.compute_lead) err("run.send_spin_s", "must be below run.compute_lead_s");
+  if (e.gyro.max_extrapolation.to_seconds() <
+      (run.compute_lead + run.input_guard).to_seconds() + 1.0 / e.gyro.nominal_rate_hz)
+    err("gyro.max_extrapolation_s",
+        "must cover run.compute_lead_s + run.input_guard_s + one sample period (else no output trusts the gyro)");
   const bool any_sim = r.config.io.gyro == GyroSourceKind::kSim || r.config.io.trackers == TrackerSourceKind::kSim;
   if (any_sim && (run.duration.ns() == 0 || run.duration > Duration::from_s(7200)))
     err("run.duration_s", "the built-in simulator (io.gyro or io.trackers = \"sim\") pre-computes its run: give 1..7200 s");

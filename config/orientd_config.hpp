@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "pipeline/estimator_config.hpp"
+#include "pipeline/feed_rule.hpp"
 
 namespace orientd {
 
@@ -116,7 +117,7 @@ struct CanConfig {
   int housekeeping_frames() const { return fd ? 1 : 9; }
 };
 
-enum class SimMotion : int { kHold = 0, kOrbital, kConstant, kAccel, kSlew, kSlew2 };
+enum class SimMotion : int { kHold = 0, kOrbital, kConstant, kAccel, kSlew, kSlew2, kOrbitalJitter };
 
 // The built-in simulated sensors (io.* = "sim"): the scenario the simulator plays live.
 struct SimConfig {
@@ -156,6 +157,12 @@ struct OrientdConfig {
 };
 
 const char* to_string(SimMotion m);
+
+// The feed rule of this configuration's output grid and timing (pipeline/feed_rule.hpp): the
+// live output thread, replay and the simulator's runs all take it from here.
+inline FeedRule feed_rule(const OrientdConfig& c) {
+  return FeedRule{Duration::from_seconds(1.0 / c.output.rate_hz), c.output.phase, c.run.compute_lead + c.run.input_guard};
+}
 
 struct ConfigError {
   std::string where;    // "file:line:column" (or "file" when there is no position)

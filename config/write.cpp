@@ -79,6 +79,7 @@ const char* to_string(SimMotion m) {
     case SimMotion::kAccel: return "accel";
     case SimMotion::kSlew: return "slew";
     case SimMotion::kSlew2: return "slew2";
+    case SimMotion::kOrbitalJitter: return "orbital_jitter";
   }
   return "?";
 }

@@ -24,10 +24,8 @@ int run_replay_command(const ReplayOptions& o) {
   std::FILE* f = std::fopen(o.output_path.c_str(), "w");
   if (!f) return std::fprintf(stderr, "orientd replay: cannot write %s\n", o.output_path.c_str()), 1;
   io::write_output_header(f);
-  const Duration period = Duration::from_seconds(1.0 / cfg.config.output.rate_hz);
-  const Duration cutoff = cfg.config.run.compute_lead + cfg.config.run.input_guard;  // as the live output thread
-  replay(*est, gyro.value, trackers.value, period, [&](const EstimatorOutput& out) { io::write_output_row(f, out); }, cutoff,
-         cfg.config.output.phase);
+  replay(*est, gyro.value, trackers.value, feed_rule(cfg.config),
+         [&](const EstimatorOutput& out) { io::write_output_row(f, out); });
   if (std::fclose(f) != 0) return std::fprintf(stderr, "orientd replay: write error on %s\n", o.output_path.c_str()), 1;
   const auto& c = est->counters();
   std::printf("orientd replay: %llu outputs (predict %llu, gyro %llu, single %llu, none %llu) -> %s\n",

@@ -136,7 +136,8 @@ void reload_config(const std::string& path, OrientdConfig& live) {
 struct Runtime::Impl {
   RuntimeOptions opt;
   OrientdConfig& cfg = opt.config;
-  Duration period;
+  FeedRule rule;    // which inputs each cycle uses (pipeline/feed_rule.hpp)
+  Duration period;  // rule.period
 
   // Shared state; each field's writer is named.
   std::atomic<bool> stop{false};          // housekeeping (or the output thread at the end)
@@ -184,7 +185,10 @@ struct Runtime::Impl {
 
   SetupStep setup[3];
 
-  explicit Impl(RuntimeOptions o) : opt(std::move(o)) { period = Duration::from_seconds(1.0 / cfg.output.rate_hz); }
+  explicit Impl(RuntimeOptions o) : opt(std::move(o)) {
+    rule = feed_rule(cfg);
+    period = rule.period;
+  }
 
   static void heartbeat(ThreadHealth& h, Timestamp now, Duration cycle) {
     h.heartbeat_ns.store(now.ns(), std::memory_order_relaxed);
@@ -281,26 +285,26 @@ struct Runtime::Impl {
     h.running.store(false, std::memory_order_relaxed);
   }
 
-  // Feeds every input stamped at or before `cutoff`, merged in time order, gyro first on ties:
-  // the replay rule (pipeline/replay.hpp), so a recording replays to the same outputs.
-  void feed(Timestamp cutoff, Timestamp prev_cutoff, Timestamp now) {
+  // Feeds every input the output at t_j may use, by the feed rule (pipeline/feed_rule.hpp), so a
+  // recording replays to the same outputs; an input the previous cycle should have had is late.
+  void feed(Timestamp tj, Timestamp now) {
     while (true) {
       const GyroEntry* g = gyro_ring->front();
       const TrackerEntry* t = tracker_ring->front();
-      const bool g_ok = g && g->sample.t <= cutoff;
-      const bool t_ok = t && t->sample.t_arrival_ns <= cutoff.ns();
+      const bool g_ok = g && rule.may_use(g->sample.t, tj);
+      const bool t_ok = t && rule.may_use(Timestamp::from_ns(t->sample.t_arrival_ns), tj);
       if (!g_ok && !t_ok) break;
-      if (g_ok && (!t_ok || g->sample.t.ns() <= t->sample.t_arrival_ns)) {
+      if (g_ok && (!t_ok || FeedRule::gyro_first(g->sample.t, Timestamp::from_ns(t->sample.t_arrival_ns)))) {
         const GyroSample s = g->sample;
         hist.ring_transit.record(now - g->pushed);
         gyro_ring->pop();
-        if (s.t <= prev_cutoff) bump(counters.late_inputs);
+        if (rule.late_for(s.t, tj)) bump(counters.late_inputs);
         est->on_gyro(s);
         if (recording && !record_gyro->try_push(s)) bump(counters.record_drops);  // policy: drop newest, count
       } else {
         const TrackerWire w = t->sample;
         tracker_ring->pop();
-        if (w.t_arrival_ns <= prev_cutoff.ns()) bump(counters.late_inputs);
+        if (rule.late_for(Timestamp::from_ns(w.t_arrival_ns), tj)) bump(counters.late_inputs);
         if (!io::mode_uses(tracker_mode, w.tracker)) {
           bump(counters.tracker_mode_dropped);  // left out by the selected mode; not recorded either,
           continue;                            // so a replay of the recording still matches
@@ -340,23 +344,20 @@ struct Runtime::Impl {
   }
 
   void output_loop(ThreadHealth& h) {
-    const Duration lead = cfg.run.compute_lead, guard = cfg.run.input_guard, deadline = cfg.run.send_deadline;
-    const Duration phase = cfg.output.phase;
-    Timestamp prev_cutoff = Timestamp::from_ns(first_j * period.ns()) + phase - lead - guard - period;
+    const Duration lead = cfg.run.compute_lead, deadline = cfg.run.send_deadline;
     std::uint8_t counter = 0;
     std::uint64_t cycles = 0;
     h.running.store(true, std::memory_order_relaxed);
     for (std::int64_t j = first_j; !stop.load(std::memory_order_acquire); ++j) {
-      const Timestamp tj = Timestamp::from_ns(j * period.ns()) + phase;
+      const Timestamp tj = rule.instant(j);
       if (tj > last_tj) break;
       const Timestamp wake = tj - lead;
       sleep_until(wake);
       if (stop.load(std::memory_order_acquire)) break;
       const Timestamp woke = monotonic_now();
       hist.output_wake.record(woke - wake);
-      const Timestamp cutoff = wake - guard;
       apply_commands();
-      feed(cutoff, prev_cutoff, woke);
+      feed(tj, woke);
       const Timestamp fed = monotonic_now();
       hist.feed.record(fed - woke);
       const EstimatorOutput out = est->output_at(tj);
@@ -391,7 +392,6 @@ struct Runtime::Impl {
       if (!output_ring->try_push(w)) bump(counters.output_ring_drops);  // policy: drop newest, count
       publish_snapshot(w, cycles);
       ++counter;
-      prev_cutoff = cutoff;
       const Timestamp done = monotonic_now();
       heartbeat(h, done, done - woke);
     }
@@ -551,10 +551,8 @@ RunResult Runtime::run() {
   // edge falls on a t_j, and the first output is the first t_j after the first sample (as in
   // replay).
   const Timestamp now = monotonic_now() + Duration::from_ms(300);
-  const std::int64_t p = m.period.ns();
-  const Duration phase = m.cfg.output.phase;
-  m.first_j = ((now - phase).ns() + p - 1) / p;
-  const Timestamp t_first = Timestamp::from_ns(m.first_j * p) + phase;
+  m.first_j = m.rule.first_index_at_or_after(now);
+  const Timestamp t_first = m.rule.instant(m.first_j);
   const Timestamp t0 = t_first - m.period + sim_edge_phase(m.cfg);
   if (m.world) shift_sim_world(*m.world, t0);
   // run.duration_s = 0 (hardware sources only): until a signal stops it.

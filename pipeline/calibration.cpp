@@ -90,8 +90,13 @@ void Calibration::add_epoch(const CalibrationEpoch& e, EstimatorCounters& counte
     return Vec3(log_rotvec(a.q_inertial_from_ref.conjugate() * b.q_inertial_from_ref) / (b.t - a.t).to_seconds());
   };
 
+  // An interval whose samples miss more than 1 % of it is not used: the mean signal would not
+  // cover the interval the trackers' rate does.
+  auto covered = [](const CalibrationEpoch& a, const CalibrationEpoch& b) {
+    return (b.gap_time - a.gap_time).to_seconds() <= 0.01 * (b.t - a.t).to_seconds();
+  };
   // Scale factor over the last interval.
-  if (prev && prev->count < e.count) {
+  if (prev && prev->count < e.count && covered(*prev, e)) {
     const Duration span = e.t - prev->t;
     if (span <= cfg_.scale_interval + Duration::from_ms(100)) {
       const Vec3 w = mean_rate(*prev, e);
@@ -112,7 +117,8 @@ void Calibration::add_epoch(const CalibrationEpoch& e, EstimatorCounters& counte
   }
 
   // Zero offset over a longer steady interval, non-overlapping.
-  if (offset_start && offset_start->count < e.count && (!have_offset_end_ || offset_start->t >= last_offset_end_)) {
+  if (offset_start && offset_start->count < e.count && covered(*offset_start, e) &&
+      (!have_offset_end_ || offset_start->t >= last_offset_end_)) {
     const Duration span = e.t - offset_start->t;
     if (span >= cfg_.offset_interval - Duration::from_ms(100) && span <= cfg_.offset_interval * 2) {
       // Steadiness: the two halves must agree.

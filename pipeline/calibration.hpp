@@ -34,6 +34,7 @@ struct CalibrationEpoch {
   Quat q_inertial_from_ref;
   std::array<double, 3> u_sum{};  // Σ U over samples up to t
   std::uint64_t count = 0;
+  Duration gap_time{};            // total gap time up to t (intervals with gaps are not used)
 };
 
 class Calibration {

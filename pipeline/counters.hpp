@@ -14,6 +14,7 @@ namespace orientd {
   X(gyro_rejected_time) /* duplicate or backwards time */ \
   X(gyro_rejected_value) /* non-finite or outside the valid range */ \
   X(gyro_gaps) /* gaps longer than max_gap */ \
+  X(gyro_missing_samples) /* samples missing in those gaps (at the nominal rate) */ \
   /* tracker input */ \
   X(tracker_received) \
   X(tracker_flagged_invalid) \
@@ -52,7 +53,8 @@ namespace orientd {
   X(outputs_predict) \
   X(outputs_gyro) \
   X(outputs_single) \
-  X(outputs_none)
+  X(outputs_none) \
+  X(outputs_gyro_degraded) /* outputs flagged gyro-degraded (a gap in their gyro path, samples stopped) */
 
 struct EstimatorCounters {
 #define ORIENTD_COUNTER_FIELD(name) std::uint64_t name = 0;

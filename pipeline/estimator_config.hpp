@@ -23,8 +23,17 @@ struct RateSensorConfig {
 struct GyroConfig {
   std::array<RateSensorConfig, 3> sensors{};
   double nominal_rate_hz = 700.0;
-  // A gap longer than this between samples is counted as a gap (missed triggers).
-  Duration max_gap = Duration::from_ms(5);
+  // A gap longer than this between samples is a gap (missed triggers): 1.75 nominal periods, so one
+  // missing sample is one. The gyro path across a gap is bridged at the filtered rate and trusted
+  // by nothing (pipeline/gyro_history.hpp).
+  Duration max_gap = Duration::from_us(2500);
+  // The newest sample may be this old at an output and the gyro path still be trusted: the feed
+  // rule's cutoff (3 ms by default) plus a sample period, with margin. Beyond it, the path is
+  // extrapolated at the filtered rate and flagged degraded.
+  Duration max_extrapolation = Duration::from_ms(8);
+  // 1σ per axis of the angle integrated from the rate samples over Δt, as σ·√Δt: Table 1's mean
+  // over 1 s (11.6 ″/s) is 11.6″ after 1 s (9.3″ after 0.5 s; the √ law gives 8.5″).
+  double angle_random_walk_rad_sqrt_s = 12.0 * kRadPerArcsec;
   RateFilterConfig filter{};
   GyroConfig() {
     sensors[0].axis_ref = Vec3::UnitX();
@@ -42,10 +51,11 @@ struct TrackerConfig {
 
 struct FusionConfig {
   Quat lambda_ground = quat_identity();      // Λ = q_st2_from_st1, ground value
-  int lambda_window_pairs = 1800;            // sliding window of recent pairs
-  int lambda_min_pairs = 600;                // pairs before the first in-flight estimate
-  int lambda_update_every = 60;              // re-estimate every N accepted pairs
-  double lambda_accept_rad = 60.0 * kRadPerArcsec;   // a new Λ within this of the old one
+  // 1σ per axis of the ground value (after launch and thermal cycling): the prior's weight.
+  double lambda_ground_sigma_rad = 20.0 * kRadPerArcsec;
+  int lambda_window_pairs = 1800;            // window of recent pairs: grows from the first, then slides
+  int lambda_update_every = 60;              // once the window is full, re-estimate every N pairs
+  double lambda_accept_rad = 120.0 * kRadPerArcsec;  // a new Λ within this of the prior (ground) value
   double pair_gate_sigma = 6.0;              // pair disagreement gate (Mahalanobis, σ)
   Duration pair_tolerance = Duration::from_ms(2);    // "simultaneous" exposures
   Duration pair_wait = Duration::from_ms(200);       // wait for the partner after arrival
@@ -72,6 +82,8 @@ struct PredictorConfig {
   int m_max = 20;
   Vec3 accept_rad = Vec3::Constant(6.0 * kRadPerArcsec);    // ξ, condition (4), fused attitude
   Vec3 accept_single_rad = Vec3(6.0, 6.0, 60.0) * kRadPerArcsec;  // ξ with one tracker, its axes
+  // ξ is at least this many σ of the residual (the epoch's noise and the fit's error at its time).
+  double accept_sigma = 4.0;
   double gyro_agree_rad = 76.0 * kRadPerArcsec;             // ζ, condition (6)
   Duration max_horizon = Duration::from_s(5);               // no prediction further than this
   Duration max_epoch_gap = Duration::from_s(3);             // tracker gap that restarts the window

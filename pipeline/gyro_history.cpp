@@ -11,17 +11,23 @@ const GyroHistory::Entry& GyroHistory::at(std::size_t i) const {
 
 Timestamp GyroHistory::oldest() const { return at(0).t; }
 Timestamp GyroHistory::newest() const { return at(size_ - 1).t; }
-Vec3 GyroHistory::newest_rate() const { return size_ ? at(size_ - 1).omega : Vec3::Zero(); }
 
-void GyroHistory::push(Timestamp t, const Vec3& omega, const std::array<double, 3>& u) {
+void GyroHistory::push(Timestamp t, const Vec3& omega, const std::array<double, 3>& u, bool gap_before,
+                       const Vec3& bridge_rate) {
   if (size_ > 0) {
     const Entry& prev = at(size_ - 1);
-    const double dt = (t - prev.t).to_seconds();
-    q_cum_ = integrate_body_rate(q_cum_, 0.5 * (prev.omega + omega), dt);
+    const Duration dt = t - prev.t;
+    if (gap_before) {
+      q_cum_ = integrate_body_rate(q_cum_, bridge_rate, dt.to_seconds());
+      sig_.gap_time += dt;
+      ++gaps_;
+    } else {
+      q_cum_ = integrate_body_rate(q_cum_, 0.5 * (prev.omega + omega), dt.to_seconds());
+    }
   }
   for (int i = 0; i < 3; ++i) sig_.u_sum[i] += u[i];
   ++sig_.count;
-  ring_[head_] = Entry{t, omega, q_cum_, sig_};
+  ring_[head_] = Entry{t, omega, q_cum_, sig_, gaps_};
   head_ = (head_ + 1) % ring_.size();
   if (size_ < ring_.size()) ++size_;
 }
@@ -36,21 +42,38 @@ std::size_t GyroHistory::last_not_after(Timestamp t) const {
   return lo;
 }
 
-std::optional<Quat> GyroHistory::cumulative_at(Timestamp t) const {
+std::optional<Quat> GyroHistory::cumulative_at(Timestamp t, const Vec3& extrapolation_rate) const {
   const std::size_t i = last_not_after(t);
   if (i == size_) return std::nullopt;
   const Entry& e = at(i);
   if (e.t == t) return e.q_cum;
-  // Interpolate towards the next sample with the mean of the two rates (as push does), or
-  // extrapolate with the last rate.
-  Vec3 w = e.omega;
-  if (i + 1 < size_) w = 0.5 * (e.omega + at(i + 1).omega);
-  return integrate_body_rate(e.q_cum, w, (t - e.t).to_seconds());
+  if (i + 1 == size_) return integrate_body_rate(e.q_cum, extrapolation_rate, (t - e.t).to_seconds());
+  // Towards the next sample at the rate push() used for that interval (exact at both ends for a
+  // bridged gap, since the bridge rate is constant).
+  const Entry& n = at(i + 1);
+  if (n.gaps != e.gaps) {
+    Quat step = e.q_cum.conjugate() * n.q_cum;
+    const Vec3 w = log_rotvec(step) / (n.t - e.t).to_seconds();
+    return integrate_body_rate(e.q_cum, w, (t - e.t).to_seconds());
+  }
+  return integrate_body_rate(e.q_cum, 0.5 * (e.omega + n.omega), (t - e.t).to_seconds());
 }
 
-std::optional<Quat> GyroHistory::delta(Timestamp ta, Timestamp tb) const {
-  const auto a = cumulative_at(ta);
-  const auto b = cumulative_at(tb);
+bool GyroHistory::clean(Timestamp ta, Timestamp tb, Duration max_extrapolation) const {
+  if (tb < ta) std::swap(ta, tb);
+  const std::size_t i = last_not_after(ta), k = last_not_after(tb);
+  if (i == size_ || k == size_) return false;
+  if (at(i).gaps != at(k).gaps) return false;               // a gap between them
+  if (at(k).t == tb) return true;
+  if (k + 1 < size_) return at(k + 1).gaps == at(k).gaps;    // tb inside a gap?
+  return tb - at(k).t <= max_extrapolation;                  // past the newest sample
+}
+
+std::optional<Quat> GyroHistory::delta(Timestamp ta, Timestamp tb, Duration max_extrapolation,
+                                       const Vec3& extrapolation_rate) const {
+  if (!clean(ta, tb, max_extrapolation)) return std::nullopt;
+  const auto a = cumulative_at(ta, extrapolation_rate);
+  const auto b = cumulative_at(tb, extrapolation_rate);
   if (!a || !b) return std::nullopt;
   Quat d = a->conjugate() * *b;
   d.normalize();

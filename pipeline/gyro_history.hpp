@@ -5,11 +5,20 @@
 // Each entry holds the cumulative body rotation q_cum (reference frame, arbitrary origin) after
 // the sample: q_cum,k = q_cum,k−1 ⊗ exp(½(ω_k−1 + ω_k)·Δt). Only relative rotations
 // q_cum(ta)⁻¹ ⊗ q_cum(tb) are meaningful. Between samples the rotation is interpolated with the
-// later sample's rate, after the last sample extrapolated with the last rate.
+// mean of the two samples' rates.
+//
+// Gaps. A sample that follows its predecessor by more than the caller's gap limit is pushed with
+// `gap_before`: the interval is bridged at the rate the caller gives (the filtered rate, not one
+// raw sample's: a single sample carries ≈ 1 °/s of noise, 4″ per missing sample period) and the
+// entry's gap count goes up by one. A path that crosses a gap, ends inside one or runs further
+// than `max_extrapolation` past the newest sample is not clean: it exists (so the output always
+// has an attitude), but nothing may trust it. Past the newest sample, paths are extrapolated at
+// the caller's rate too.
 #pragma once
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -21,25 +30,31 @@ namespace orientd {
 struct CumulativeSignal {
   std::array<double, 3> u_sum{};  // Σ U over all samples so far
   std::uint64_t count = 0;
+  Duration gap_time{};            // total length of the gaps so far
 };
 
 class GyroHistory {
  public:
   explicit GyroHistory(std::size_t capacity);
-  void push(Timestamp t, const Vec3& omega_ref_rad_s, const std::array<double, 3>& u);
+  // bridge_rate is used only with gap_before (the interval since the previous sample).
+  void push(Timestamp t, const Vec3& omega_ref_rad_s, const std::array<double, 3>& u, bool gap_before = false,
+            const Vec3& bridge_rate_rad_s = Vec3::Zero());
 
   bool empty() const { return size_ == 0; }
   Timestamp oldest() const;
   Timestamp newest() const;
-  Vec3 newest_rate() const;
 
-  // Cumulative rotation at t (interpolated/extrapolated); nullopt before the oldest entry or
-  // when empty.
-  std::optional<Quat> cumulative_at(Timestamp t) const;
-  // Rotation from ta to tb in the frame at ta: q_ref(tb) = q_ref(ta) ⊗ delta.
-  std::optional<Quat> delta(Timestamp ta, Timestamp tb) const;
-  // Σ U and count over samples with t_k ≤ t (nullopt before the oldest entry).
+  // Cumulative rotation at t (interpolated; after the newest sample extrapolated at
+  // `extrapolation_rate`); nullopt before the oldest entry or when empty.
+  std::optional<Quat> cumulative_at(Timestamp t, const Vec3& extrapolation_rate_rad_s) const;
+  // Rotation from ta to tb in the frame at ta: q_ref(tb) = q_ref(ta) ⊗ delta. Only on a clean
+  // path (no gap between ta and tb, tb at most max_extrapolation past the newest sample).
+  std::optional<Quat> delta(Timestamp ta, Timestamp tb, Duration max_extrapolation,
+                            const Vec3& extrapolation_rate_rad_s) const;
+  bool clean(Timestamp ta, Timestamp tb, Duration max_extrapolation) const;
+  // Σ U, count and gap time over samples with t_k ≤ t (nullopt before the oldest entry).
   std::optional<CumulativeSignal> signal_at(Timestamp t) const;
+  std::uint64_t gaps() const { return gaps_; }
 
  private:
   struct Entry {
@@ -47,6 +62,7 @@ class GyroHistory {
     Vec3 omega;
     Quat q_cum;
     CumulativeSignal sig;
+    std::uint64_t gaps;  // gaps before this entry since the start
   };
   const Entry& at(std::size_t i) const;  // 0 = oldest
   // Index of the last entry with t_k ≤ t, or size_ if none.
@@ -56,6 +72,7 @@ class GyroHistory {
   std::size_t size_ = 0;
   Quat q_cum_ = quat_identity();
   CumulativeSignal sig_{};
+  std::uint64_t gaps_ = 0;
 };
 
 }  // namespace orientd

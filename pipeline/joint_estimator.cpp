@@ -1,5 +1,6 @@
 #include "pipeline/joint_estimator.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace orientd {
@@ -32,25 +33,53 @@ void JointEstimator::on_gyro(const GyroSample& s) {
     ++counters_.gyro_rejected_value;
     return;
   }
+  bool gap = false;
+  Vec3 bridge = Vec3::Zero();
   if (last_gyro_t_ && s.t - *last_gyro_t_ > cfg_.gyro.max_gap) {
+    // Missed edges or a stalled ADC: bridge the history at the filtered rate where the samples
+    // stopped; nothing trusts a path across it (gyro_history.hpp).
+    gap = true;
     ++counters_.gyro_gaps;
+    const double missing = (s.t - *last_gyro_t_).to_seconds() * cfg_.gyro.nominal_rate_hz - 1.0;
+    counters_.gyro_missing_samples += static_cast<std::uint64_t>(std::max(1.0, std::round(missing)));
+    const RateEstimate r = rates_.evaluate(*last_gyro_t_, rate_changing_);
+    bridge = r.samples && !r.partial ? r.chosen_rad_s : filtered_rate_ref_;
+    // A gap of a quarter of the moving average or more leaves the line fits too few samples at
+    // its edge (0.2 s: 85–130 ″/s off); a few missing samples do not (and the mean's lag under a
+    // slew's acceleration, ≈ 135 ″/s, would be far worse).
+    if (s.t - *last_gyro_t_ >= cfg_.gyro.filter.ma_window / 4) last_gap_end_ = s.t;
   }
   last_gyro_t_ = s.t;
   const Vec3 omega = triad_.omega_ref_rad_s(s.u, calibration_.params());
   rates_.push(RateSample{s.t, omega});
-  history_.push(s.t, omega, s.u);
+  history_.push(s.t, omega, s.u, gap, bridge);
   ++counters_.gyro_accepted;
 }
 
+// The filtered rate of the latest output, not one raw sample's (≈ 1 °/s of noise, which made the
+// factor average 1.77 at rest).
 double JointEstimator::rate_scale() const {
-  return 1.0 + cfg_.tracker.sigma_growth_per_deg_s * history_.newest_rate().norm() / kRadPerDeg;
+  return 1.0 + cfg_.tracker.sigma_growth_per_deg_s * filtered_rate_ref_.norm() / kRadPerDeg;
 }
 
-std::optional<Quat> JointEstimator::gyro_attitude(Timestamp t) const {
+std::optional<Quat> JointEstimator::gyro_delta(Timestamp ta, Timestamp tb) const {
+  return history_.delta(ta, tb, cfg_.gyro.max_extrapolation, filtered_rate_ref_);
+}
+
+std::optional<Quat> JointEstimator::bridged_delta(Timestamp ta, Timestamp tb, Duration max_gap_time) const {
+  const auto sa = history_.signal_at(ta), sb = history_.signal_at(tb);
+  const auto a = history_.cumulative_at(ta, filtered_rate_ref_), b = history_.cumulative_at(tb, filtered_rate_ref_);
+  if (!sa || !sb || !a || !b || (sb->gap_time - sa->gap_time).abs() > max_gap_time) return std::nullopt;
+  if (tb - history_.newest() > cfg_.gyro.max_extrapolation) return std::nullopt;
+  return (a->conjugate() * *b).normalized();
+}
+
+std::optional<JointEstimator::GyroAttitude> JointEstimator::gyro_attitude(Timestamp t, const Vec3& rate_ref) const {
   if (!anchor_) return std::nullopt;
-  const auto cum = history_.cumulative_at(t);
+  const auto cum = history_.cumulative_at(t, rate_ref);
   if (!cum) return std::nullopt;
-  return (anchor_->q_ref * (anchor_cum_.conjugate() * *cum)).normalized();
+  return GyroAttitude{(anchor_->q_ref * (anchor_cum_.conjugate() * *cum)).normalized(),
+                      history_.clean(anchor_->t, t, cfg_.gyro.max_extrapolation)};
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -104,55 +133,91 @@ void JointEstimator::on_tracker(const TrackerSample& s_in) {
   if (pending_[other] && (pending_[other]->t_exposure - s.t_exposure).abs() <= cfg_.fusion.pair_tolerance) {
     const TrackerSample partner = *pending_[other];
     pending_[other].reset();
-    if (idx == 0) fuse(s, partner.q_inertial_from_st, false);
-    else fuse(partner, s.q_inertial_from_st, false);
+    if (idx == 0) fuse(s, partner.q_inertial_from_st);
+    else fuse(partner, s.q_inertial_from_st);
     return;
   }
   pending_[idx] = s;
 }
 
 void JointEstimator::resolve_pending(Timestamp now) {
-  if (pending_[0] && now - pending_[0]->t_arrival >= cfg_.fusion.pair_wait) {
-    const TrackerSample s = *pending_[0];
-    pending_[0].reset();
-    resolve_tracker1(s);
-  }
-  if (pending_[1] && now - pending_[1]->t_arrival >= cfg_.fusion.pair_wait) {
-    const TrackerSample s = *pending_[1];
-    pending_[1].reset();
-    resolve_tracker2_alone(s);
-  }
+  const bool due0 = pending_[0] && now - pending_[0]->t_arrival >= cfg_.fusion.pair_wait;
+  const bool due1 = pending_[1] && now - pending_[1]->t_arrival >= cfg_.fusion.pair_wait;
+  // Both due: the earlier exposure first, so that neither epoch is out of order.
+  const bool second_first = due0 && due1 && pending_[1]->t_exposure < pending_[0]->t_exposure;
+  auto take = [&](int idx) {
+    const TrackerSample s = *pending_[idx];
+    pending_[idx].reset();
+    if (idx == 0) resolve_tracker1(s); else resolve_tracker2_alone(s);
+  };
+  if (second_first) take(1);
+  if (due0) take(0);
+  if (due1 && !second_first) take(1);
 }
 
+// One tracker result without a simultaneous partner (trackers not synchronised, or the
+// partner's result lost or invalid) is an epoch of its own: the fit weighs it per axis, so its
+// 20″ boresight hardly counts where the other tracker sees well. Fusing it with the partner's
+// result propagated by the gyro instead would give that axis the gyro's angle noise (≈ 9″ over
+// 0.5 s) as if it were a tracker's 2″.
+//
+// For Λ, though, a propagated pair is the only measurement unsynchronised trackers give: the
+// newest tracker 2 result, carried to this exposure on a clean gyro path, is a Λ̃ sample whose
+// weight includes the propagation's noise.
 void JointEstimator::resolve_tracker1(const TrackerSample& s1) {
-  // No simultaneous partner: propagate tracker 2's newest sample to this exposure with the gyro.
+  const Vec3 sigma = cfg_.tracker.sigma_rad * rate_scale();
   const auto& p2 = last_valid_[1];
-  if (p2 && (p2->t_exposure - s1.t_exposure).abs() <= cfg_.fusion.max_propagation) {
-    if (const auto d = history_.delta(p2->t_exposure, s1.t_exposure)) {
+  // Each result is in at most one propagated pair: tracker 2's newest, unless already paired.
+  if (p2 && p2->t_exposure != paired_exposure_[1] && (p2->t_exposure - s1.t_exposure).abs() <= cfg_.fusion.max_propagation) {
+    if (const auto d = gyro_delta(p2->t_exposure, s1.t_exposure)) {
       const Quat& l = lambda_.lambda();
       // q_st1(t1) = q_st1(t2) ⊗ Δ and q_st2 = q_st1 ⊗ Λ⁻¹.
       const Quat q2_at_t1 = (p2->q_inertial_from_st * l * *d * l.conjugate()).normalized();
-      fuse(s1, q2_at_t1, true);
-      return;
+      const double prop_rad = cfg_.gyro.angle_random_walk_rad_sqrt_s * std::sqrt((p2->t_exposure - s1.t_exposure).abs().to_seconds());
+      ++counters_.pairs_propagated;
+      paired_exposure_ = {s1.t_exposure, p2->t_exposure};
+      add_lambda_sample(s1.q_inertial_from_st, q2_at_t1, sigma, prop_rad);
     }
   }
-  const Vec3 sigma = cfg_.tracker.sigma_rad * rate_scale();
   process_epoch(Epoch{s1.t_exposure, s1.q_inertial_from_st, sigma, EpochKind::kSingle1});
 }
 
 void JointEstimator::resolve_tracker2_alone(const TrackerSample& s2) {
-  // Tracker 1 epochs are the reference; tracker 2 stands alone only when tracker 1 is silent.
+  // The pair from this side when the nearest tracker 1 result is older (offsets over 0.5 s).
   const auto& p1 = last_valid_[0];
-  if (p1 && (p1->t_exposure - s2.t_exposure).abs() <= cfg_.fusion.max_propagation) return;
+  if (p1 && p1->t_exposure != paired_exposure_[0] && (p1->t_exposure - s2.t_exposure).abs() <= cfg_.fusion.max_propagation) {
+    if (const auto d = gyro_delta(p1->t_exposure, s2.t_exposure)) {
+      // q_st1(t2) = q_st1(t1) ⊗ Δ; pair tracker 1 carried to t2 with tracker 2 at t2.
+      const Quat q1_at_t2 = (p1->q_inertial_from_st * *d).normalized();
+      const double prop_rad = cfg_.gyro.angle_random_walk_rad_sqrt_s * std::sqrt((p1->t_exposure - s2.t_exposure).abs().to_seconds());
+      ++counters_.pairs_propagated;
+      paired_exposure_ = {p1->t_exposure, s2.t_exposure};
+      add_lambda_sample(q1_at_t2, s2.q_inertial_from_st, cfg_.tracker.sigma_rad * rate_scale(), prop_rad);
+    }
+  }
   const auto f = single_from_tracker2(s2.q_inertial_from_st, lambda_.lambda(), cfg_.tracker.sigma_rad * rate_scale());
   process_epoch(Epoch{s2.t_exposure, f.q_inertial_from_st1, f.sigma_st1_rad, EpochKind::kSingle2});
 }
 
-void JointEstimator::fuse(const TrackerSample& s1, const Quat& q2, bool propagated) {
+void JointEstimator::add_lambda_sample(const Quat& q1, const Quat& q2, const Vec3& sigma, double extra_rad) {
+  // One Λ̃'s 1σ per st1 axis: tracker 1's own, tracker 2's seen in st1 axes, and any isotropic
+  // extra noise (a propagation).
+  const Mat3 st1_from_st2 = lambda_.lambda().toRotationMatrix().transpose();
+  const Vec3 var = sigma.cwiseAbs2() + st1_from_st2.cwiseAbs2() * sigma.cwiseAbs2() + Vec3::Constant(2.0 * extra_rad * extra_rad);
+  const Vec3 sample_sigma = var.cwiseSqrt();
+  switch (lambda_.add_pair(q1, q2, cfg_.fusion.pair_gate_sigma * sample_sigma.norm(), sample_sigma)) {
+    case LambdaEstimator::Result::kGated: ++counters_.lambda_samples_rejected; break;
+    case LambdaEstimator::Result::kUpdated: ++counters_.lambda_updates; break;
+    case LambdaEstimator::Result::kUpdateRejected: ++counters_.lambda_rejected; break;
+    case LambdaEstimator::Result::kUsed: break;
+  }
+}
+
+void JointEstimator::fuse(const TrackerSample& s1, const Quat& q2) {
   const double scale = rate_scale();
   const Vec3 sigma = cfg_.tracker.sigma_rad * scale;
   const Quat& l = lambda_.lambda();
-  const FusedAttitude f = fuse_pair(s1.q_inertial_from_st, q2, l, sigma, sigma);
+  const FusedAttitude f = fuse_pair(s1.q_inertial_from_st, q2, l, sigma, sigma, lambda_.sigma_st1_rad());
   const double gate = cfg_.fusion.pair_gate_sigma;
   if (f.mahalanobis2 > gate * gate) {
     // The pair disagrees. One bad epoch is better dropped than replaced by a single tracker
@@ -160,7 +225,7 @@ void JointEstimator::fuse(const TrackerSample& s1, const Quat& q2, bool propagat
     // does the tracker that agrees with the gyro carry on alone.
     ++counters_.pairs_rejected;
     if (++consecutive_pair_rejections_ < 3 || !last_epoch_) return;
-    const auto d = history_.delta(last_epoch_->t, s1.t_exposure);
+    const auto d = gyro_delta(last_epoch_->t, s1.t_exposure);
     if (!d) return;
     const Quat q_prop = last_epoch_->q_ref * *d;
     const auto single2 = single_from_tracker2(q2, l, sigma);
@@ -177,17 +242,8 @@ void JointEstimator::fuse(const TrackerSample& s1, const Quat& q2, bool propagat
     return;
   }
   consecutive_pair_rejections_ = 0;
-  if (propagated) {
-    ++counters_.pairs_propagated;
-  } else {
-    ++counters_.pairs_simultaneous;
-    switch (lambda_.add_pair(s1.q_inertial_from_st, q2, gate * std::sqrt(2.0) * sigma.norm())) {
-      case LambdaEstimator::Result::kGated: ++counters_.lambda_samples_rejected; break;
-      case LambdaEstimator::Result::kUpdated: ++counters_.lambda_updates; break;
-      case LambdaEstimator::Result::kUpdateRejected: ++counters_.lambda_rejected; break;
-      case LambdaEstimator::Result::kUsed: break;
-    }
-  }
+  ++counters_.pairs_simultaneous;
+  add_lambda_sample(s1.q_inertial_from_st, q2, sigma, 0.0);
   process_epoch(Epoch{s1.t_exposure, f.q_inertial_from_st1, f.sigma_st1_rad, EpochKind::kFused});
 }
 
@@ -208,14 +264,33 @@ void JointEstimator::process_epoch(const Epoch& e) {
     threshold = lambda_.lambda().toRotationMatrix().transpose().cwiseAbs() * cfg_.predictor.accept_single_rad;
   }
   threshold *= scale;
+  // ξ is never tighter than the residual's own spread allows: the epoch's noise plus the fit's
+  // error at its time, times accept_sigma. With ξ = 6″ against a fused epoch of ≈ 2″ (2.2″ with
+  // the fit), condition (4) failed on noise alone for ≈ 2 % of epochs; each false cut costs a
+  // second of gyro-only output (10–15″). A change of motion departs by far more (a slew's onset:
+  // ½·a·t² ≈ 130″ in 1 s).
+  const Vec3 residual_sigma = (e.sigma_rad.cwiseAbs2() + predictor_.fit_variance_at(e.t)).cwiseSqrt();
+  threshold = threshold.cwiseMax(cfg_.predictor.accept_sigma * residual_sigma);
 
   // Outliers. The gyro propagation of the previous epoch is a second opinion on this one: far
   // from it, the epoch is an outlier. Failing condition (4) is either a change of motion or a
   // bad epoch the pair gate could not see (an error about an axis the other tracker sees only
   // through its boresight); the gyro decides: if it sides with the fit, the epoch is the odd one.
+  //
+  // Across a short gap (≤ 50 ms of missing samples) the bridged path still tells a degree-sized
+  // outlier from the motion; across a longer one there is no second opinion, and an epoch that
+  // fails condition (4) is held to be the odd one until three in a row say the motion changed.
   std::optional<Quat> q_prop;
-  if (last_epoch_ && e.t - last_epoch_->t <= cfg_.predictor.max_epoch_gap)
-    if (const auto d = history_.delta(last_epoch_->t, e.t)) q_prop = last_epoch_->q_ref * *d;
+  bool no_opinion = false;
+  if (last_epoch_ && e.t - last_epoch_->t <= cfg_.predictor.max_epoch_gap) {
+    if (const auto d = gyro_delta(last_epoch_->t, e.t)) {
+      q_prop = last_epoch_->q_ref * *d;
+    } else if (const auto b = bridged_delta(last_epoch_->t, e.t, Duration::from_ms(50))) {
+      q_prop = last_epoch_->q_ref * *b;
+    } else {
+      no_opinion = true;
+    }
+  }
   std::uint64_t* outlier_counter = nullptr;
   if (q_prop) {
     if (angle_between(e.q_ref, *q_prop) > cfg_.predictor.outlier_rad * scale) {
@@ -223,6 +298,8 @@ void JointEstimator::process_epoch(const Epoch& e) {
     } else if (const auto fit = predictor_.fit_at(e.t); fit && !predictor_.follows(e.t, e.q_ref, threshold)) {
       if (angle_between(*q_prop, *fit) < angle_between(*q_prop, e.q_ref)) outlier_counter = &counters_.tracker_outlier_cond4;
     }
+  } else if (no_opinion && predictor_.fit_at(e.t) && !predictor_.follows(e.t, e.q_ref, threshold)) {
+    outlier_counter = &counters_.tracker_outlier_cond4;
   }
   if (outlier_counter) {
     // Three in a row means the gyro, not the tracker, is off: accept and say so.
@@ -235,18 +312,27 @@ void JointEstimator::process_epoch(const Epoch& e) {
   consecutive_outliers_ = 0;
   if (e.kind == EpochKind::kSingle1) ++counters_.epochs_single1;
   if (e.kind == EpochKind::kSingle2) ++counters_.epochs_single2;
+  if (e.kind != EpochKind::kSingle2) newest_with_[0] = e.t;
+  if (e.kind != EpochKind::kSingle1) newest_with_[1] = e.t;
 
   if (const auto sig = history_.signal_at(e.t))
-    calibration_.add_epoch(CalibrationEpoch{e.t, e.q_ref, sig->u_sum, sig->count}, counters_);
+    calibration_.add_epoch(CalibrationEpoch{e.t, e.q_ref, sig->u_sum, sig->count, sig->gap_time}, counters_);
 
-  switch (predictor_.add(e.t, e.q_ref, threshold)) {
+  predictor_.set_epochs_per_tick(e.kind != EpochKind::kFused && tracker_recent(0) && tracker_recent(1) ? 2 : 1);
+  const Predictor::AddResult added = predictor_.add(e.t, e.q_ref, threshold, e.sigma_rad);
+  switch (added) {
     case Predictor::AddResult::kCut: ++counters_.cond4_fail; break;
     case Predictor::AddResult::kRestarted: ++counters_.window_restarts; break;
     case Predictor::AddResult::kRestored: ++counters_.window_restored; break;
     default: break;
   }
-  if (const auto cum = history_.cumulative_at(e.t)) {
+  if (const auto cum = history_.cumulative_at(e.t, filtered_rate_ref_)) {
+    // Gyro integration starts from the fit's value at the epoch when the epoch joined it (the fit
+    // averages M epochs, and a single tracker's 20″ boresight would otherwise be carried whole
+    // into every gyro output and condition (6)); from the epoch itself after a cut.
     anchor_ = e;
+    if (added == Predictor::AddResult::kAccepted || added == Predictor::AddResult::kRestored)
+      if (const auto fit = predictor_.fit_at(e.t)) anchor_->q_ref = *fit;
     anchor_cum_ = *cum;
   }
   last_epoch_ = e;
@@ -254,6 +340,10 @@ void JointEstimator::process_epoch(const Epoch& e) {
 
 // ---------------------------------------------------------------------------------------------
 // Output
+
+bool JointEstimator::tracker_recent(int idx) const {
+  return last_epoch_ && newest_with_[idx] && last_epoch_->t - *newest_with_[idx] <= cfg_.predictor.max_epoch_gap;
+}
 
 EstimatorOutput JointEstimator::output_at(Timestamp t) {
   resolve_pending(t);
@@ -265,35 +355,50 @@ EstimatorOutput JointEstimator::output_at(Timestamp t) {
   // and the output is flagged degraded. Extrapolating a 1 s line fit over a long gap amplifies
   // its noise without bound.
   const bool gyro_stale = last_gyro_t_ && t - *last_gyro_t_ > cfg_.gyro.filter.ma_window;
-  const RateEstimate rate = rates_.evaluate(gyro_stale ? *last_gyro_t_ : t);
+  // A gap inside the filter window: the line fits would run through its edges; the mean only.
+  const bool gap_in_window = last_gap_end_ && t - *last_gap_end_ < cfg_.gyro.filter.window;
+  const RateEstimate rate = rates_.evaluate(gyro_stale ? *last_gyro_t_ : t, rate_changing_, gap_in_window);
+  rate_changing_ = rate.changing_axes;
+  // After a gap the window holds too few samples for any filter: the rate is held where it was.
+  const bool rate_held = rate.samples == 0 || rate.partial;
+  if (!rate_held) filtered_rate_ref_ = rate.chosen_rad_s;
   Quat q_ref = quat_identity();
   const auto pred = predictor_.predict(t);
-  const auto gyro = gyro_attitude(t);
-  if (pred && gyro) {
-    if (predictor_.agrees(*pred, *gyro)) {
+  // The gyro path from the newest epoch, extrapolated past the newest sample at the filtered rate.
+  // Across a gap (or far past the newest sample) it is a bridge at the filtered rate: the output
+  // then takes the prediction without condition (6) (the paper's trust in the rate sensors does
+  // not hold there), and uses the bridge only when there is no prediction, flagged degraded.
+  const auto gyro = gyro_attitude(t, filtered_rate_ref_);
+  // Both trackers in the window (fused pairs, or unsynchronised results of each): a prediction;
+  // one tracker's results only: single.
+  const bool has1 = tracker_recent(0), has2 = tracker_recent(1);
+  const OutputSource predicted_source = has1 && has2 ? OutputSource::kPredict : OutputSource::kSingle;
+  const bool gyro_trusted = gyro && gyro->clean;
+  if (pred && gyro_trusted) {
+    if (predictor_.agrees(*pred, gyro->q)) {
       q_ref = *pred;
-      out.source = last_epoch_ && last_epoch_->kind != EpochKind::kFused ? OutputSource::kSingle : OutputSource::kPredict;
+      out.source = predicted_source;
     } else {
       ++counters_.cond6_fail;
       predictor_.cut();
-      q_ref = *gyro;
+      q_ref = gyro->q;
       out.source = OutputSource::kGyro;
     }
-  } else if (gyro) {
-    q_ref = *gyro;
-    out.source = OutputSource::kGyro;
   } else if (pred) {
     q_ref = *pred;
-    out.source = OutputSource::kPredict;
+    out.source = predicted_source;
+  } else if (gyro) {
+    q_ref = gyro->q;
+    out.source = OutputSource::kGyro;
   }
   const Quat& body = cfg_.q_ref_from_body;
   out.q_inertial_from_body = (q_ref * body).normalized();
-  out.omega_body_rad_s = body.conjugate() * rate.chosen_rad_s;
+  out.omega_body_rad_s = body.conjugate() * filtered_rate_ref_;
   out.window = predictor_.window();
   if (last_epoch_) {
     out.epoch_age = t - last_epoch_->t;
-    if (last_epoch_->kind != EpochKind::kSingle2) out.flags |= kFlagTracker1Valid;
-    if (last_epoch_->kind != EpochKind::kSingle1) out.flags |= kFlagTracker2Valid;
+    if (has1) out.flags |= kFlagTracker1Valid;
+    if (has2) out.flags |= kFlagTracker2Valid;
   }
   if (calibration_.offset_calibrated()) out.flags |= kFlagOffsetCalibrated;
   if (calibration_.scale_calibrated()) out.flags |= kFlagScaleCalibrated;
@@ -301,7 +406,12 @@ EstimatorOutput JointEstimator::output_at(Timestamp t) {
   if (rate.changing_axes) out.flags |= kFlagRateChanging;
   const std::uint64_t gyro_faults =
       counters_.gyro_rejected_time + counters_.gyro_rejected_value + counters_.gyro_gaps;
-  if (gyro_faults != gyro_faults_at_last_output_ || rate.samples == 0 || gyro_stale) out.flags |= kFlagGyroDegraded;
+  const bool degraded = gyro_faults != gyro_faults_at_last_output_ || rate_held || gyro_stale || gap_in_window ||
+                        (gyro && !gyro->clean);
+  if (degraded) {
+    out.flags |= kFlagGyroDegraded;
+    ++counters_.outputs_gyro_degraded;
+  }
   gyro_faults_at_last_output_ = gyro_faults;
 
   ++counters_.outputs;

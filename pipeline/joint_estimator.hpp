@@ -45,10 +45,19 @@ class JointEstimator final : public Estimator {
   void resolve_pending(Timestamp now);
   void resolve_tracker1(const TrackerSample& s1);
   void resolve_tracker2_alone(const TrackerSample& s2);
-  void fuse(const TrackerSample& s1, const Quat& q2_at_t1, bool propagated);
+  void fuse(const TrackerSample& s1, const Quat& q2);
+  void add_lambda_sample(const Quat& q1, const Quat& q2, const Vec3& tracker_sigma_rad, double extra_rad);
   void process_epoch(const Epoch& e);
-  double rate_scale() const;  // tracker accuracy growth factor at the current rate
-  std::optional<Quat> gyro_attitude(Timestamp t) const;
+  double rate_scale() const;  // tracker accuracy growth factor at the current (filtered) rate
+  // Rotation between two instants from the rate sensors, only on a clean path (no gap).
+  std::optional<Quat> gyro_delta(Timestamp ta, Timestamp tb) const;
+  // The same across gaps bridged at the filtered rate, if they total at most max_gap_time.
+  std::optional<Quat> bridged_delta(Timestamp ta, Timestamp tb, Duration max_gap_time) const;
+  struct GyroAttitude {
+    Quat q;      // reference frame in inertial space
+    bool clean;  // no gap since the anchor epoch, not far past the newest sample
+  };
+  std::optional<GyroAttitude> gyro_attitude(Timestamp t, const Vec3& rate_ref) const;
 
   EstimatorConfig cfg_;
   RateSensorTriad triad_;
@@ -60,9 +69,16 @@ class JointEstimator final : public Estimator {
   EstimatorCounters counters_{};
 
   std::optional<Timestamp> last_gyro_t_;
+  Vec3 filtered_rate_ref_ = Vec3::Zero();  // the latest output's chosen rate, reference frame
+  std::optional<Timestamp> last_gap_end_;  // first sample after the newest gap
+  unsigned rate_changing_ = 0;             // the latest output's changing axes (switch hysteresis)
   std::array<std::optional<TrackerSample>, 2> last_valid_{};   // newest accepted sample per tracker
   std::array<std::optional<TrackerSample>, 2> pending_{};
+  std::array<Timestamp, 2> paired_exposure_{};  // the exposures of the newest propagated pair
   std::optional<Epoch> last_epoch_;
+  // Exposure of the newest epoch with each tracker in it (fused, or that tracker's alone).
+  std::array<std::optional<Timestamp>, 2> newest_with_{};
+  bool tracker_recent(int idx) const;  // within max_epoch_gap of the newest epoch
   int consecutive_outliers_ = 0;
   int consecutive_pair_rejections_ = 0;
   // Anchor of gyro integration: the newest epoch and the cumulative rotation at its time.

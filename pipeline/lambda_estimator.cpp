@@ -3,35 +3,46 @@
 namespace orientd {
 
 LambdaEstimator::LambdaEstimator(const FusionConfig& cfg)
-    : cfg_(cfg), lambda_(cfg.lambda_ground.normalized()), ring_(static_cast<std::size_t>(cfg.lambda_window_pairs)) {}
+    : cfg_(cfg),
+      prior_(cfg.lambda_ground.normalized()),
+      lambda_(prior_),
+      information_(Vec3::Constant(1.0 / (cfg.lambda_ground_sigma_rad * cfg.lambda_ground_sigma_rad))),
+      ring_(static_cast<std::size_t>(cfg.lambda_window_pairs)) {}
 
 bool LambdaEstimator::set_lambda(const Quat& l) {
   if (!is_unit_quaternion(l, 1e-6)) return false;
-  lambda_ = l.normalized();
+  prior_ = l.normalized();
+  lambda_ = prior_;
+  information_ = Vec3::Constant(1.0 / (cfg_.lambda_ground_sigma_rad * cfg_.lambda_ground_sigma_rad));
   size_ = 0;
   head_ = 0;
   since_update_ = 0;
   return true;
 }
 
-LambdaEstimator::Result LambdaEstimator::add_pair(const Quat& q1, const Quat& q2, double gate_rad) {
+LambdaEstimator::Result LambdaEstimator::add_pair(const Quat& q1, const Quat& q2, double gate_rad,
+                                                  const Vec3& sample_sigma) {
   Quat sample = q2.conjugate() * q1;
   sample.normalize();
   sample = align_hemisphere(sample, lambda_);
   if (angle_between(sample, lambda_) > gate_rad) return Result::kGated;
-  ring_[head_] = sample;
+  ring_[head_] = Sample{log_rotvec(prior_.conjugate() * sample), sample_sigma.cwiseProduct(sample_sigma).cwiseInverse()};
   head_ = (head_ + 1) % ring_.size();
-  if (size_ < ring_.size()) ++size_;
-  if (++since_update_ < cfg_.lambda_update_every || static_cast<int>(size_) < cfg_.lambda_min_pairs)
-    return Result::kUsed;
+  const bool growing = size_ < ring_.size();
+  if (growing) ++size_;
+  if (!growing && ++since_update_ < cfg_.lambda_update_every) return Result::kUsed;
   since_update_ = 0;
-  // Recomputed from the window each time (no running sum to drift).
-  Eigen::Vector4d sum = Eigen::Vector4d::Zero();
-  for (std::size_t i = 0; i < size_; ++i) sum += align_hemisphere(ring_[i], lambda_).coeffs();
-  Quat candidate;
-  candidate.coeffs() = sum.normalized();
-  if (angle_between(candidate, lambda_) > cfg_.lambda_accept_rad) return Result::kUpdateRejected;
-  lambda_ = candidate;
+  // Recomputed from the window each time (no running sum to drift); at most window_pairs terms.
+  const double prior_weight = 1.0 / (cfg_.lambda_ground_sigma_rad * cfg_.lambda_ground_sigma_rad);
+  Vec3 num = Vec3::Zero(), den = Vec3::Constant(prior_weight);
+  for (std::size_t i = 0; i < size_; ++i) {
+    num += ring_[i].weight.cwiseProduct(ring_[i].delta_rad);
+    den += ring_[i].weight;
+  }
+  const Vec3 delta = num.cwiseQuotient(den);
+  if (delta.norm() > cfg_.lambda_accept_rad) return Result::kUpdateRejected;
+  lambda_ = (prior_ * exp_rotvec(delta)).normalized();
+  information_ = den;
   in_flight_ = true;
   return Result::kUpdated;
 }

@@ -14,12 +14,14 @@ namespace orientd {
 struct FusedAttitude {
   Quat q_inertial_from_st1;
   Vec3 sigma_st1_rad;      // 1σ per st1 axis of the result (from the information matrix)
-  double mahalanobis2 = 0; // αᵀ(C2 + B·C1·Bᵀ)⁻¹α: pair consistency, ~χ²(3)
+  double mahalanobis2 = 0; // αᵀ(C2 + B·(C1 + CΛ)·Bᵀ)⁻¹α: pair consistency, ~χ²(3)
 };
 
-// sigma1/sigma2: 1σ per axis of each tracker's own frame.
+// sigma1/sigma2: 1σ per axis of each tracker's own frame; lambda_sigma: 1σ of Λ per st1 axis
+// (enters the consistency test only: a Λ known to 20″ must not reject every 2″ pair).
 FusedAttitude fuse_pair(const Quat& q_inertial_from_st1, const Quat& q_inertial_from_st2,
-                        const Quat& lambda_st2_from_st1, const Vec3& sigma1_rad, const Vec3& sigma2_rad);
+                        const Quat& lambda_st2_from_st1, const Vec3& sigma1_rad, const Vec3& sigma2_rad,
+                        const Vec3& lambda_sigma_st1_rad = Vec3::Zero());
 
 // Tracker 2 alone, expressed as the attitude of the st1 frame: Q1 = Q2 ⊗ Λ; its 1σ per st1 axis.
 FusedAttitude single_from_tracker2(const Quat& q_inertial_from_st2, const Quat& lambda_st2_from_st1,

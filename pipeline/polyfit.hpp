@@ -1,6 +1,7 @@
 // Least-squares polynomial of order 0..2 through up to a few dozen points, per axis of a Vec3.
 #pragma once
 
+#include <array>
 #include <cstddef>
 
 #include "pipeline/quat.hpp"
@@ -16,5 +17,15 @@ struct Poly3 {
 // Fits y_i(x_i), i < n, with order ≤ n − 1 (reduced automatically). x should be centred or
 // small (seconds from the newest point) for conditioning.
 Poly3 fit_poly3(const double* x, const Vec3* y, std::size_t n, int order);
+
+// Weighted least squares, each axis on its own: point i of axis a has weight w_i[a] (1/σ²).
+// Also returns, per axis, the inverse normal matrix (ΦᵀWΦ)⁻¹ (top-left (order+1)² block), from
+// which the variance of the fitted value at x is φ(x)ᵀ(ΦᵀWΦ)⁻¹φ(x), φ = (1, x, x²).
+struct WeightedPoly3 {
+  Poly3 poly;
+  std::array<Eigen::Matrix3d, 3> normal_inv{};
+  Vec3 variance_at(double x) const;
+};
+WeightedPoly3 fit_poly3_weighted(const double* x, const Vec3* y, const Vec3* w, std::size_t n, int order);
 
 }  // namespace orientd

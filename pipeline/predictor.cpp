@@ -6,8 +6,10 @@
 namespace orientd {
 
 Predictor::Predictor(const PredictorConfig& cfg) : cfg_(cfg) {
-  cfg_.m_max = std::clamp(cfg_.m_max, 1, static_cast<int>(ring_.size()));
+  cfg_.m_max = std::clamp(cfg_.m_max, 1, static_cast<int>(ring_.size()) / 2);
   cfg_.m0 = std::clamp(cfg_.m0, 1, cfg_.m_max);
+  m0_ = cfg_.m0;
+  m_max_ = cfg_.m_max;
 }
 
 const Predictor::Entry& Predictor::at(int i) const {
@@ -24,20 +26,27 @@ void Predictor::keep_newest(int n) { size_ = std::min(size_, n); }
 
 void Predictor::refit() {
   fitted_ = false;
-  if (size_ < cfg_.m0) return;
+  if (size_ < m0_) return;
   const Quat& newest = at(size_ - 1).q;
   Eigen::Vector4d sum = Eigen::Vector4d::Zero();
   for (int i = 0; i < size_; ++i) sum += align_hemisphere(at(i).q, newest).coeffs();
   q_c_.coeffs() = sum.normalized();
   t_ref_ = at(size_ - 1).t;
   std::array<double, 64> x{};
-  std::array<Vec3, 64> y{};
+  std::array<Vec3, 64> y{}, w{};
   for (int i = 0; i < size_; ++i) {
     x[i] = (at(i).t - t_ref_).to_seconds();
     y[i] = log_rotvec(q_c_.conjugate() * at(i).q);
+    w[i] = at(i).sigma.cwiseAbs2().cwiseInverse();
   }
-  poly_ = fit_poly3(x.data(), y.data(), static_cast<std::size_t>(size_), cfg_.order);
+  fit_ = fit_poly3_weighted(x.data(), y.data(), w.data(), static_cast<std::size_t>(size_), cfg_.order);
+  poly_ = fit_.poly;
   fitted_ = true;
+}
+
+Vec3 Predictor::fit_variance_at(Timestamp t) const {
+  if (!fitted_) return Vec3::Zero();
+  return fit_.variance_at((t - t_ref_).to_seconds());
 }
 
 bool Predictor::same_motion(const Fit& f, Timestamp t, const Quat& q, const Vec3& threshold) {
@@ -46,7 +55,7 @@ bool Predictor::same_motion(const Fit& f, Timestamp t, const Quat& q, const Vec3
   return ((alpha - fit).cwiseAbs().array() < threshold.array()).all();
 }
 
-Predictor::AddResult Predictor::add(Timestamp t, const Quat& q, const Vec3& threshold) {
+Predictor::AddResult Predictor::add(Timestamp t, const Quat& q, const Vec3& threshold, const Vec3& sigma) {
   AddResult result = AddResult::kBuilding;
   if (size_ > 0 && t - at(size_ - 1).t > cfg_.max_epoch_gap) {
     size_ = 0;
@@ -62,40 +71,47 @@ Predictor::AddResult Predictor::add(Timestamp t, const Quat& q, const Vec3& thre
     if (same_motion(before, t, q, threshold)) {
       size_ = before.size;
       paused_ = false;
-      ring_[head_] = Entry{t, q};
+      ring_[head_] = Entry{t, q, sigma};
       head_ = (head_ + 1) % static_cast<int>(ring_.size());
-      size_ = std::min(size_ + 1, cfg_.m_max);
+      size_ = std::min(size_ + 1, m_max_);
       refit();
       return AddResult::kRestored;
     }
   }
-  if (fitted_ && size_ >= cfg_.m0) {
+  if (fitted_ && size_ >= m0_) {
     if (same_motion(Fit{q_c_, t_ref_, poly_, size_}, t, q, threshold)) {
       result = AddResult::kAccepted;
       paused_ = false;
     } else {
       if (!paused_) before_cut_ = Fit{q_c_, t_ref_, poly_, size_};
-      keep_newest(cfg_.m0 - 1);
+      keep_newest(m0_ - 1);
       paused_ = true;
       result = AddResult::kCut;
     }
   }
-  ring_[head_] = Entry{t, q};
+  ring_[head_] = Entry{t, q, sigma};
   head_ = (head_ + 1) % static_cast<int>(ring_.size());
-  size_ = std::min(size_ + 1, cfg_.m_max);
+  size_ = std::min(size_ + 1, m_max_);
   refit();
   return result;
 }
 
+void Predictor::set_epochs_per_tick(int n) {
+  n = std::clamp(n, 1, 2);
+  m0_ = cfg_.m0 * n;
+  m_max_ = cfg_.m_max * n;
+  size_ = std::min(size_, m_max_);
+}
+
 void Predictor::cut() {
   if (!paused_ && fitted_) before_cut_ = Fit{q_c_, t_ref_, poly_, size_};
-  keep_newest(cfg_.m0);
+  keep_newest(m0_);
   paused_ = true;
   refit();
 }
 
 std::optional<Quat> Predictor::fit_at(Timestamp t) const {
-  if (!fitted_ || paused_ || size_ < cfg_.m0) return std::nullopt;
+  if (!fitted_ || paused_ || size_ < m0_) return std::nullopt;
   return (q_c_ * exp_rotvec(poly_.eval((t - t_ref_).to_seconds()))).normalized();
 }
 

@@ -29,8 +29,11 @@ class Predictor {
   explicit Predictor(const PredictorConfig& cfg);
 
   enum class AddResult { kBuilding, kAccepted, kCut, kRestarted, kRestored };
-  // threshold_rad: ξ per reference axis for this epoch (fused or single, scaled with rate).
-  AddResult add(Timestamp t, const Quat& q_inertial_from_ref, const Vec3& threshold_rad);
+  // threshold_rad: ξ per reference axis for this epoch (fused or single, scaled with rate);
+  // sigma_rad: the epoch's 1σ per reference axis, its weight in the fit (1/σ² per axis, so a
+  // single tracker's 20″ boresight barely moves a fit of fused 2″ epochs on that axis).
+  AddResult add(Timestamp t, const Quat& q_inertial_from_ref, const Vec3& threshold_rad,
+                const Vec3& sigma_rad = Vec3::Ones());
 
   // The current fit (not paused, window at least M0) at t, and whether (t, q) follows it within
   // `threshold` (condition 4) — for the caller's outlier test before add().
@@ -43,6 +46,14 @@ class Predictor {
   bool agrees(const Quat& predicted, const Quat& gyro_attitude) const;
   // Cut after a failed condition (6).
   void cut();
+  // Epochs per tracker tick: 1 for fused pairs (or one tracker), 2 while unsynchronised trackers
+  // each give an epoch of their own. M0 and Mmax scale with it, so the window spans the same time
+  // and each axis keeps as many good epochs (the other tracker's weak ones barely count).
+  void set_epochs_per_tick(int n);
+
+  // Variance per axis of the current fit's value at t (rad², from the epochs' σ; white epoch
+  // noise): e.g. 0.21·σ² one second past the newest of 20 equal epochs (linear); 0 without a fit.
+  Vec3 fit_variance_at(Timestamp t) const;
 
   int window() const { return size_; }
   bool paused() const { return paused_; }
@@ -52,6 +63,7 @@ class Predictor {
   struct Entry {
     Timestamp t;
     Quat q;
+    Vec3 sigma;
   };
   struct Fit {
     Quat q_c;
@@ -65,6 +77,7 @@ class Predictor {
   void keep_newest(int n);
 
   PredictorConfig cfg_;
+  int m0_, m_max_;  // cfg_'s, times the epochs per tick
   std::array<Entry, 64> ring_{};
   int head_ = 0, size_ = 0;
   bool paused_ = false;
@@ -73,6 +86,7 @@ class Predictor {
   Quat q_c_ = quat_identity();
   Timestamp t_ref_;
   Poly3 poly_;
+  WeightedPoly3 fit_;
   std::optional<Fit> before_cut_;  // set by a cut, consumed by the next add()
 };
 

@@ -44,7 +44,7 @@ const RateSample& RateFilterBank::at(std::size_t i) const {
   return ring_[(head_ + cap - size_ + i) % cap];
 }
 
-RateEstimate RateFilterBank::evaluate(Timestamp t) const {
+RateEstimate RateFilterBank::evaluate(Timestamp t, unsigned changing_before, bool mean_only) const {
   RateEstimate est;
   // Last sample with t_k <= t, then the first one inside (t - T, t].
   std::size_t end = size_;
@@ -74,6 +74,7 @@ RateEstimate RateFilterBank::evaluate(Timestamp t) const {
   std::size_t lo = begin;
   while (lo > 0 && at(lo - 1).t > first_t - cfg_.ma_window) --lo;
   for (std::size_t i = lo; i < begin; ++i) run += at(i).omega_rad_s;
+  std::size_t n_ma = 0;
   for (std::size_t k = begin; k < end; ++k) {
     run += at(k).omega_rad_s;
     const Timestamp tk = at(k).t;
@@ -81,19 +82,32 @@ RateEstimate RateFilterBank::evaluate(Timestamp t) const {
       run -= at(lo).omega_rad_s;
       ++lo;
     }
+    // An average whose samples span less than half its window (just after a gap) is a few raw
+    // samples' noise: left out of the line.
+    if ((tk - at(lo).t) * 2 < cfg_.ma_window) continue;
     const std::size_t m = k - lo + 1;
-    ma_[k - begin] = run / static_cast<double>(m);
+    ma_[n_ma] = run / static_cast<double>(m);
     const Timestamp mid = at(lo).t + (tk - at(lo).t) / 2;
-    tag_s_[k - begin] = (mid - t).to_seconds();
+    tag_s_[n_ma] = (mid - t).to_seconds();
+    ++n_ma;
   }
-  est.ma_lsq_rad_s = line_value_at_zero(tag_s_.data(), ma_.data(), n);
+  est.ma_lsq_rad_s = n_ma >= 2 ? line_value_at_zero(tag_s_.data(), ma_.data(), n_ma) : est.mean_rad_s;
 
   const double delta = cfg_.switch_k_sigma * cfg_.lsq_sigma_rad_s;
-  const bool vector_changing = (est.lsq_rad_s - est.mean_rad_s).norm() > delta;
+  auto threshold = [&](bool was) { return was ? delta * cfg_.switch_exit_fraction : delta; };
+  // Samples over less than half the window (a gap): a line through them is noise; the mean only.
+  const bool covered = (at(end - 1).t - at(begin).t) * 2 >= cfg_.window;
+  est.partial = !covered;
+  if (mean_only) {
+    est.chosen_rad_s = est.mean_rad_s;
+    return est;
+  }
+  const bool vector_changing = covered && (est.lsq_rad_s - est.mean_rad_s).norm() > threshold(changing_before != 0);
   for (int a = 0; a < 3; ++a) {
     const bool changing = cfg_.switch_mode == RateFilterConfig::Switch::kVector
                               ? vector_changing
-                              : std::fabs(est.lsq_rad_s[a] - est.mean_rad_s[a]) > delta;
+                              : covered && std::fabs(est.lsq_rad_s[a] - est.mean_rad_s[a]) >
+                                               threshold((changing_before >> a & 1u) != 0);
     if (changing) {
       est.chosen_rad_s[a] = est.ma_lsq_rad_s[a];
       est.changing_axes |= 1u << a;

@@ -32,6 +32,11 @@ struct RateFilterConfig {
   Duration ma_window = Duration::from_ms(100);   // stage 1 of filter (c)
   double lsq_sigma_rad_s = 28.6 * kRadPerArcsec; // σ(ω_LSQ(T)) at rest, used by the switch
   double switch_k_sigma = 3.0;                   // Δ = k·σ
+  // Hysteresis: once changing, the rate stays "changing" until the difference falls below this
+  // fraction of Δ. Under a slew's acceleration (0.075 °/s², the mean lags ≈ 135 ″/s) the paper's
+  // single threshold let noise drop the difference under Δ a few % of the time, and each such
+  // output took the lagging mean: ≈ 30 ″/s RMS instead of filter (c)'s 18.
+  double switch_exit_fraction = 0.75;
   enum class Switch { kVector, kPerAxis } switch_mode = Switch::kVector;
 };
 
@@ -42,6 +47,7 @@ struct RateEstimate {
   Vec3 chosen_rad_s = Vec3::Zero();
   unsigned changing_axes = 0;  // bit i set: axis i used filter (c)
   std::size_t samples = 0;     // samples in the window (0: no estimate)
+  bool partial = false;        // they cover less than half the window (a gap): the mean only
 };
 
 // Fixed-capacity history of rate samples; the filters read it. Capacity is set once at
@@ -54,8 +60,11 @@ class RateFilterBank {
   void push(const RateSample& s);
 
   // Estimate at time t from samples with t_k ≤ t. With fewer than 3 samples in the window,
-  // samples == 0 and the values are zero.
-  RateEstimate evaluate(Timestamp t) const;
+  // samples == 0 and the values are zero. `changing_before`: the previous estimate's
+  // changing_axes (hysteresis of the switch). When the samples cover less than half the window
+  // (after a gap), the line fits are not used: the mean of what is there, or nothing.
+  // `mean_only` (a gap inside the window): no line fits, filter (a).
+  RateEstimate evaluate(Timestamp t, unsigned changing_before = 0, bool mean_only = false) const;
 
   const RateFilterConfig& config() const { return cfg_; }
   std::size_t size() const { return size_; }

@@ -35,5 +35,17 @@ int main(int argc, char** argv) {
     if (!err.empty()) std::fprintf(stderr, "orientd-eval: %s\n", err.c_str());
     else std::printf("plot: %s\n", plot_path.c_str());
   }
+  if (!r.covers()) {
+    std::fprintf(stderr,
+                 "orientd-eval: matched %zu of %zu expected outputs (truth rows within the outputs' span; need 99 %%): "
+                 "%s\n",
+                 r.matched, r.expected,
+                 r.outputs == 0 ? "the output file has no rows"
+                 : r.off_grid >= r.outputs / 2
+                     ? "most time tags are not on the truth's grid (output.phase_s of the replay config vs the "
+                       "simulator's?)"
+                     : "outputs are missing inside the span");
+    return 4;
+  }
   return r.non_finite ? 3 : 0;
 }

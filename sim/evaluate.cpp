@@ -65,6 +65,7 @@ EvalResult evaluate(const std::vector<io::TruthSample>& truth, const std::vector
       continue;
     }
     const auto& tr = truth[ti];
+    ++r.matched;
     const bool ok = finite(o);
     if (!ok) ++r.non_finite;
     const Vec3 e_att = ok ? Vec3(error_rotvec(tr.q_inertial_from_body, o.q_inertial_from_body) * kArcsecPerRad)
@@ -92,6 +93,11 @@ EvalResult evaluate(const std::vector<io::TruthSample>& truth, const std::vector
   // Missing: truth instants (the output grid) with no output at all.
   for (const auto& tr : truth)
     if (!seen.count(tr.t.ns())) ++r.missing;
+  if (!outputs.empty()) {
+    const auto [lo, hi] = std::minmax_element(outputs.begin(), outputs.end(),
+                                              [](const EstimatorOutput& a, const EstimatorOutput& b) { return a.t < b.t; });
+    for (const auto& tr : truth) r.expected += tr.t >= lo->t && tr.t <= hi->t;
+  }
   return r;
 }
 
@@ -105,8 +111,9 @@ const PhaseResult& find_phase(const EvalResult& r, const std::string& name) {
 std::string format_report(const EvalResult& r) {
   std::string s;
   char b[512];
-  std::snprintf(b, sizeof b, "outputs %zu  missing %zu  duplicate %zu  off-grid %zu  non-finite %zu\n", r.outputs,
-                r.missing, r.duplicate, r.off_grid, r.non_finite);
+  std::snprintf(b, sizeof b,
+                "outputs %zu  matched %zu of %zu expected  missing %zu  duplicate %zu  off-grid %zu  non-finite %zu\n",
+                r.outputs, r.matched, r.expected, r.missing, r.duplicate, r.off_grid, r.non_finite);
   s += b;
   for (const auto& p : r.phases) {
     const double n = static_cast<double>(p.count ? p.count : 1);

@@ -29,6 +29,12 @@ struct PhaseResult {
 struct EvalResult {
   std::vector<PhaseResult> phases;  // "all" first
   std::size_t outputs = 0, missing = 0, duplicate = 0, off_grid = 0, non_finite = 0;
+  // Truth rows within the outputs' span [first, last output] (what a run of that span should give)
+  // and the outputs matched to one of them by time tag.
+  std::size_t expected = 0, matched = 0;
+  // At least 99 % of the expected outputs matched (and at least one): the evaluation measured the
+  // run, not an empty intersection (e.g. outputs on another phase of the grid than the truth).
+  bool covers() const { return expected > 0 && static_cast<double>(matched) >= 0.99 * static_cast<double>(expected); }
   // Per output, for plots: time, |ω_truth| °/s, window, total attitude error ″, total rate error ″/s.
   struct Point { double t_s, rate_deg_s; int window; double att_err_arcsec, rate_err_arcsec_s; int source; };
   std::vector<Point> series;

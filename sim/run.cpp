@@ -12,7 +12,7 @@ ScenarioRun run_scenario(const ScenarioSpec& spec, double skip_s,
   ScenarioRun r;
   r.data = generate(spec);
   auto est = make_estimator(r.data.config);
-  replay(*est, r.data.gyro, r.data.trackers, Duration::from_ms(100), [&](const EstimatorOutput& o) {
+  replay(*est, r.data.gyro, r.data.trackers, r.data.feed, [&](const EstimatorOutput& o) {
     r.outputs.push_back(o);
     if (on_output) on_output(o, *est);
   });

@@ -19,7 +19,20 @@ Timestamp at_seconds(double t) { return Timestamp::from_ns(std::llround(t * 1e9)
 RateProfile make_profile(const ScenarioSpec& s, Rng& rng) {
   RateProfile p;
   const double wmax = s.max_rate_deg_s * kRadPerDeg;
-  if (s.motion == "orbital" || s.motion == "slew" || s.motion == "slew2") p.base_rad_s = Vec3(0, -kOrbitRate, 0);
+  if (s.motion == "orbital" || s.motion == "orbital_jitter" || s.motion == "slew" || s.motion == "slew2")
+    p.base_rad_s = Vec3(0, -kOrbitRate, 0);
+  if (s.motion == "orbital_jitter") {
+    // The attitude-control residual: per axis, six sinusoids of the attitude at log-uniform
+    // frequencies in 0.005–0.1 Hz, together control_residual_arcsec RMS. As rates: A·2πf, a
+    // quarter period ahead.
+    constexpr int kTerms = 6;
+    const double a = s.control_residual_arcsec * kRadPerArcsec * std::sqrt(2.0 / kTerms);
+    for (int axis = 0; axis < 3; ++axis)
+      for (int k = 0; k < kTerms; ++k) {
+        const double f = 0.005 * std::pow(20.0, rng.uniform());
+        p.jitter.push_back({Vec3::Unit(axis) * (a * 2.0 * kPi * f), f, rng.uniform(0.0, 2.0 * kPi) + 0.5 * kPi});
+      }
+  }
   if (s.motion == "constant") p.base_rad_s = Vec3(0.3, -0.2, 0.4).normalized() * (0.5 * kRadPerDeg);
   if (s.motion == "accel") {
     // At rest until slew_start (offset calibration), then uniform acceleration to max by the end.
@@ -60,7 +73,9 @@ ScenarioData generate(const ScenarioSpec& s) {
   // Tracker mounting: st1 = body; st2 = st1 turned by γ about X1 (boresights γ apart).
   const Quat q_st1_from_st2 = exp_rotvec(Vec3::UnitX() * (s.boresight_angle_deg * kRadPerDeg));
   out.true_lambda = q_st1_from_st2.conjugate();  // Λ = q_st2_from_st1
-  cfg.fusion.lambda_ground = (out.true_lambda * exp_rotvec(random_unit(rng) * (s.lambda_ground_error_arcsec * kRadPerArcsec))).normalized();
+  // 1σ per axis, so the error's size is about √3 of it; in a random direction.
+  cfg.fusion.lambda_ground =
+      (out.true_lambda * exp_rotvec(normal_vec3(rng) * (s.lambda_ground_error_arcsec * kRadPerArcsec))).normalized();
   cfg.tracker.sigma_rad = s.tracker_sigma_arcsec * kRadPerArcsec;
   cfg.tracker.sigma_growth_per_deg_s = s.tracker_sigma_growth_per_deg_s;
 
@@ -87,6 +102,12 @@ ScenarioData generate(const ScenarioSpec& s) {
                                            GyroNoiseChannel(s.noise, s.seed * 101 + 2),
                                            GyroNoiseChannel(s.noise, s.seed * 101 + 3)};
   Rng walk(s.seed * 7 + 3);
+  Rng timing(s.seed * 19 + 7);
+  auto in_gap = [&](double t) {
+    for (const auto& g : s.gyro_gaps)
+      if (t >= g.start_s && t < g.start_s + g.length_s) return true;
+    return false;
+  };
   const auto n_gyro = static_cast<std::size_t>(std::floor(s.duration_s * rate_hz)) + 1;
   out.gyro.reserve(n_gyro);
   std::array<double, 3> bias = b_true;
@@ -94,7 +115,9 @@ ScenarioData generate(const ScenarioSpec& s) {
   for (std::size_t n = 0; n < n_gyro; ++n) {
     const Timestamp t = Timestamp::from_ns(std::llround(static_cast<double>(n) * 1e9 / rate_hz));
     const double ts = t.to_seconds();
-    const Vec3 w = truth.omega_at(ts);
+    // The conversion happens up to gyro_time_jitter_s off the stamp.
+    const Vec3 w = truth.omega_at(ts + s.gyro_time_jitter_s * timing.uniform(-1.0, 1.0));
+    const bool missing = in_gap(ts) || (n > 0 && timing.uniform() < s.gyro_missing_probability);
     GyroSample g{t, {}};
     for (int i = 0; i < 3; ++i) {
       bias[i] += k_true[i] * walk_step * walk.normal();
@@ -104,17 +127,35 @@ ScenarioData generate(const ScenarioSpec& s) {
       const double u = k_true[i] * (axis_true[i].dot(w) + noise[i].next()) + bias[i] + step;
       g.u[i] = std::clamp(u, 0.0, 5000.0);  // the sensor saturates at its supply rails
     }
-    out.gyro.push_back(g);
+    if (!missing) out.gyro.push_back(g);
   }
   out.true_offset_end = bias;
   for (const auto& st : s.gyro_steps) out.true_offset_end[st.sensor] += k_true[st.sensor] * st.step_rad_s;
 
   // Trackers at 1 Hz, delivered one tick late; rows in arrival order.
   Rng trk(s.seed * 13 + 11);
+  Rng lf(s.seed * 23 + 1);
+  // Low-frequency error per tracker and axis: three sinusoids, periods 60–600 s log-uniform.
+  struct Lf { Vec3 amp, freq, phase; };
+  std::array<std::array<Lf, 3>, 2> lf_terms{};
+  const double lf_a = s.tracker_lf_sigma_arcsec * kRadPerArcsec * std::sqrt(2.0 / 3.0);
+  for (auto& tr_terms : lf_terms)
+    for (auto& term : tr_terms)
+      for (int a = 0; a < 3; ++a) {
+        term.amp[a] = lf_a;
+        term.freq[a] = 1.0 / (60.0 * std::pow(10.0, lf.uniform()));
+        term.phase[a] = lf.uniform(0.0, 2.0 * kPi);
+      }
+  auto lf_error = [&](int id, double t) {
+    Vec3 e = Vec3::Zero();
+    for (const auto& term : lf_terms[id - 1])
+      for (int a = 0; a < 3; ++a) e[a] += term.amp[a] * std::sin(2.0 * kPi * term.freq[a] * t + term.phase[a]);
+    return e;
+  };
   for (int k = 0; k * 1.0 <= s.duration_s; ++k) {
     for (int id = 1; id <= 2; ++id) {
       const double te = k * 1.0 + (id == 2 ? s.tracker2_offset_s : 0.0);
-      const double ta = te + s.tracker_delay_s;
+      const double ta = te + s.tracker_delay_s + s.tracker_delay_jitter_s * trk.uniform(-1.0, 1.0);
       if (ta > s.duration_s || te < 0.0) continue;
       if (id == 2 && s.tracker2_dead_after_s >= 0.0 && te >= s.tracker2_dead_after_s) continue;
       TrackerSample ts;
@@ -125,7 +166,8 @@ ScenarioData generate(const ScenarioSpec& s) {
       const Quat q_st = id == 1 ? q_body : (q_body * q_st1_from_st2).normalized();
       const double rate_deg_s = truth.omega_at(te).norm() / kRadPerDeg;
       const Vec3 sigma = s.tracker_sigma_arcsec * kRadPerArcsec * (1.0 + s.tracker_sigma_growth_per_deg_s * rate_deg_s);
-      Vec3 xi = tracker_error_rotvec(sigma, trk);
+      Vec3 xi = tracker_error_rotvec(sigma, trk) + lf_error(id, te);
+      const bool lost = trk.uniform() < s.tracker_loss_probability;
       if (s.outlier_probability > 0.0 && trk.uniform() < s.outlier_probability) {
         const Vec3 axis = random_unit(trk);
         xi += axis * (trk.uniform(0.02, 1.0) * kRadPerDeg);
@@ -133,7 +175,7 @@ ScenarioData generate(const ScenarioSpec& s) {
       ts.q_inertial_from_st = (q_st * exp_rotvec(xi)).normalized();
       ts.valid = !(s.dropout_start_s >= 0.0 && te >= s.dropout_start_s && te < s.dropout_start_s + s.dropout_length_s);
       if (!ts.valid) ts.q_inertial_from_st = quat_identity();
-      out.trackers.push_back(ts);
+      if (!lost) out.trackers.push_back(ts);
     }
   }
   std::stable_sort(out.trackers.begin(), out.trackers.end(),
@@ -159,11 +201,19 @@ ScenarioData generate(const ScenarioSpec& s) {
     phase("dead2", s.tracker2_dead_after_s + 30.0, s.duration_s + 1.0);
   }
   for (const auto& st : s.gyro_steps) phase("gyrostep", st.t_s + 30.0, s.duration_s + 1.0);
+  for (const auto& g : s.gyro_gaps) {
+    phase("gap", g.start_s, g.start_s + g.length_s);
+    phase("gap+30s", g.start_s, g.start_s + g.length_s + 30.0);
+    phase("aftergap", g.start_s + g.length_s + 30.0, s.duration_s + 1.0);
+  }
 
-  // Truth at the 10 Hz output instants.
-  const auto offset_ns = static_cast<std::int64_t>(std::llround(s.truth_offset_s * 1e9));
-  for (int j = 0; j * 0.1 + s.truth_offset_s <= s.duration_s + 1e-9; ++j) {
-    const Timestamp t = Timestamp::from_ns(static_cast<std::int64_t>(j) * 100000000 + offset_ns);
+  // Truth at the output instants.
+  out.feed = s.feed;
+  const std::int64_t offset_ns =
+      s.truth_offset_s >= 0.0 ? static_cast<std::int64_t>(std::llround(s.truth_offset_s * 1e9)) : s.feed.phase.ns();
+  const std::int64_t period_ns = s.feed.period.ns();
+  for (std::int64_t j = 0; static_cast<double>(j * period_ns + offset_ns) * 1e-9 <= s.duration_s + 1e-9; ++j) {
+    const Timestamp t = Timestamp::from_ns(j * period_ns + offset_ns);
     out.truth.push_back({t, truth.q_at(t.to_seconds()), truth.omega_at(t.to_seconds())});
   }
   return out;

@@ -7,7 +7,9 @@
 #include <vector>
 
 #include "io/csv.hpp"
+#include "config/orientd_config.hpp"
 #include "pipeline/estimator_config.hpp"
+#include "pipeline/feed_rule.hpp"
 #include "pipeline/samples.hpp"
 #include "sim/gyro_noise.hpp"
 
@@ -24,8 +26,17 @@ struct GyroStep {
   double step_rad_s;         // offset step, in rate units
 };
 
+struct GyroGap {
+  double start_s;
+  double length_s;           // no rate-sensor samples over [start, start + length)
+};
+
+// Defaults draw the errors wider than the estimator assumes (its ground values, its white
+// tracker noise, its exact timing), so that a test on them shows what a user would get.
 struct ScenarioSpec {
-  std::string motion = "orbital";  // hold | orbital | constant | accel | slew | slew2
+  // hold | orbital | orbital_jitter | constant | accel | slew | slew2. orbital_jitter: orbital
+  // pointing plus an attitude-control residual (≈ 10″ RMS per axis, spectrum 0.005–0.1 Hz).
+  std::string motion = "orbital";
   double duration_s = 600.0;
   std::uint64_t seed = 1;
   double max_rate_deg_s = 1.5;     // slews and accel
@@ -34,6 +45,11 @@ struct ScenarioSpec {
   double boresight_angle_deg = 90.0;
   double tracker2_offset_s = 0.0;  // exposure offset of tracker 2 (0: synchronised)
   double tracker_delay_s = 1.0;    // delivery one tick after exposure
+  double tracker_delay_jitter_s = 0.005;  // delivery delay varies uniformly by ± this
+  // A slowly varying tracker error on top of the white noise (optics, thermal): per tracker and
+  // axis, independent, 1σ this, periods of 1–10 minutes.
+  double tracker_lf_sigma_arcsec = 1.0;
+  double tracker_loss_probability = 0.005;  // per result: never delivered
   double tracker_sigma_growth_per_deg_s = 0.5;
   Vec3 tracker_sigma_arcsec = Vec3(2.0, 2.0, 20.0);
   double outlier_probability = 0.0;  // per tracker sample, flagged valid
@@ -41,17 +57,24 @@ struct ScenarioSpec {
   double dropout_length_s = 0.0;
   double tracker2_dead_after_s = -1.0;  // tracker 2 silent from then on
   std::vector<GyroStep> gyro_steps;
+  std::vector<GyroGap> gyro_gaps;
+  double gyro_time_jitter_s = 20e-6;        // each sample taken up to ± this off its stamp
+  double gyro_missing_probability = 5e-5;   // per edge: the sample is missing (one per ≈ 30 s)
+  double control_residual_arcsec = 10.0;    // orbital_jitter: RMS per axis
   // Rate sensors: truth differs from the ground values in the config by these (1σ, per seed).
   double scale_error_rel = 0.003;
   double offset_error_arcsec_s = 30.0;
   double misalignment_arcsec = 30.0;
   double bias_walk_arcsec_s_per_sqrt_s = 0.05;
-  double lambda_ground_error_arcsec = 2.0;  // ground Λ vs true mounting
+  double lambda_ground_error_arcsec = 20.0;  // ground Λ vs true mounting: 1σ per axis, any direction
   GyroNoiseParams noise = default_gyro_noise();
   bool jitter = true;
-  // Truth rows at j·0.1 s + truth_offset_s (0 ≤ offset < 0.1): the live daemon puts the rate-sensor
-  // edges half a sample period off its output grid and needs the truth on that grid.
-  double truth_offset_s = 0.0;
+  // The feed rule of the config the scenario is run with (the shipped defaults): the in-memory
+  // runs feed by it, and truth rows are written on its output grid j·period + phase.
+  FeedRule feed = feed_rule(OrientdConfig{});
+  // Overrides the truth grid's phase when ≥ 0 (0 ≤ offset < period): the live daemon puts the
+  // rate-sensor edges half a sample period off its output grid and needs the truth on that grid.
+  double truth_offset_s = -1.0;
   // The estimator config the scenario starts from; the simulator then sets what it simulates
   // (ground Λ of its mounting, tracker accuracies) and keeps the rest (ground k, b, axes, filters).
   EstimatorConfig base_config{};
@@ -59,9 +82,10 @@ struct ScenarioSpec {
 
 struct ScenarioData {
   EstimatorConfig config;            // what the estimator is told (ground values)
+  FeedRule feed;                     // the spec's feed rule: output grid and cutoff
   std::vector<GyroSample> gyro;
   std::vector<TrackerSample> trackers;  // in arrival order
-  std::vector<io::TruthSample> truth;        // at the 10 Hz output instants
+  std::vector<io::TruthSample> truth;        // at the output instants of `feed`
   // Truth of what calibration should find, for evaluation.
   std::array<double, 3> true_scale_per_rad_s{};
   std::array<double, 3> true_offset_end{};   // offsets at the end of the run

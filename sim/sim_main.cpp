@@ -16,9 +16,9 @@ int main(int argc, char** argv) {
   CLI::App app{"orientd-sim: truth and sensor simulator"};
   sim::ScenarioSpec s;
   std::string out_dir;
-  std::vector<std::string> steps;
-  app.add_option("--motion", s.motion, "hold|orbital|constant|accel|slew|slew2")
-      ->check(CLI::IsMember({"hold", "orbital", "constant", "accel", "slew", "slew2"}));
+  std::vector<std::string> steps, gaps;
+  app.add_option("--motion", s.motion, "hold|orbital|orbital_jitter|constant|accel|slew|slew2")
+      ->check(CLI::IsMember({"hold", "orbital", "orbital_jitter", "constant", "accel", "slew", "slew2"}));
   app.add_option("--duration", s.duration_s, "seconds")->check(CLI::Range(5.0, 86400.0));
   app.add_option("--seed", s.seed, "random seed");
   app.add_option("--max-rate", s.max_rate_deg_s, "deg/s: peak rate of slew/accel")->check(CLI::Range(0.0, 20.0));
@@ -32,6 +32,17 @@ int main(int argc, char** argv) {
   app.add_option("--gyro-step", steps, "T:SENSOR:ARCSEC_S offset step of a sensor (1..3)");
   app.add_option("--scale-error", s.scale_error_rel, "1 sigma relative scale error vs ground");
   app.add_option("--offset-error", s.offset_error_arcsec_s, "1 sigma offset error vs ground, arcsec/s");
+  app.add_option("--lambda-error", s.lambda_ground_error_arcsec, "1 sigma per axis of the ground Lambda's error, arcsec")
+      ->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--misalignment", s.misalignment_arcsec, "1 sigma rate-sensor axis misalignment, arcsec")->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--delay-jitter", s.tracker_delay_jitter_s, "s, tracker delivery delay varies by +- this")->check(CLI::Range(0.0, 0.1));
+  app.add_option("--tracker-lf", s.tracker_lf_sigma_arcsec, "1 sigma slowly varying tracker error per axis, arcsec")
+      ->check(CLI::Range(0.0, 100.0));
+  app.add_option("--tracker-loss", s.tracker_loss_probability, "per tracker result: lost")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--gyro-time-jitter", s.gyro_time_jitter_s, "s, rate samples taken up to +- this off their stamp")
+      ->check(CLI::Range(0.0, 0.001));
+  app.add_option("--missing-edges", s.gyro_missing_probability, "per rate-sensor edge: missing")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--gyro-gap", gaps, "START:LENGTH seconds without rate-sensor samples");
   app.add_option("--out", out_dir, "output directory")->required();
   CLI11_PARSE(app, argc, argv);
   for (const auto& st : steps) {
@@ -42,6 +53,14 @@ int main(int argc, char** argv) {
       return 2;
     }
     s.gyro_steps.push_back({t, sensor - 1, a * kRadPerArcsec});
+  }
+  for (const auto& g : gaps) {
+    double t = 0, len = 0;
+    if (std::sscanf(g.c_str(), "%lf:%lf", &t, &len) != 2 || !(len > 0) || !(t >= 0)) {
+      std::fprintf(stderr, "orientd-sim: --gyro-gap '%s': expected START:LENGTH in seconds, LENGTH > 0\n", g.c_str());
+      return 2;
+    }
+    s.gyro_gaps.push_back({t, len});
   }
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
@@ -67,7 +86,7 @@ int main(int argc, char** argv) {
   for (const auto& x : d.trackers) io::write_trackers_row(t, x);
   io::write_truth_header(tr);
   for (const auto& x : d.truth) io::write_truth_row(tr, x);
-  OrientdConfig cfg;
+  OrientdConfig cfg;  // the shipped defaults, whose feed rule the scenario used (truth on its grid)
   cfg.estimator = d.config;
   std::fputs(to_toml(cfg).c_str(), c);
   for (std::FILE* f : {g, t, tr, c}) std::fclose(f);

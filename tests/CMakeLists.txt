@@ -12,11 +12,13 @@ endfunction()
 foreach(src pipeline/quat_test pipeline/rate_filters_test pipeline/pair_fusion_test pipeline/predictor_test
             pipeline/calibration_test pipeline/gyro_history_test pipeline/estimator_input_test pipeline/spsc_ring_test sim/gyro_noise_test sim/paper_tables_test
             io/output_codec_test io/dbc_decode_test io/tracker_protocol_test io/ads8688_test io/command_codec_test io/tracker_can_test io/housekeeping_codec_test daemon/histogram_test daemon/clock_test daemon/tracker_intake_test daemon/state_file_test daemon/serial_trackers_test
-            io/csv_test config/config_test replay/accuracy_test replay/golden_test)
+            io/csv_test config/config_test replay/accuracy_orbital_test replay/accuracy_slew_test replay/accuracy_gap_test
+            replay/accuracy_bad_input_test replay/lambda_startup_test replay/golden_test)
   get_filename_component(name ${src} NAME)
   orientd_test(${name} ${src}.cpp)
 endforeach()
-set_tests_properties(accuracy_test paper_tables_test PROPERTIES LABELS accuracy TIMEOUT 1200)
+set_tests_properties(accuracy_orbital_test accuracy_slew_test accuracy_gap_test accuracy_bad_input_test lambda_startup_test
+                     paper_tables_test PROPERTIES LABELS accuracy TIMEOUT 1200)
 
 # Real-time threads allocate nothing after start-up (62 s live run). The sanitizers interpose the
 # allocator themselves, so this test exists only in plain builds.

@@ -69,7 +69,7 @@ TEST(EstimatorInput, GarbageIsCountedAndNeverPoisonsOutput) {
   }
   auto est = make_estimator(d.config);
   std::size_t n = 0, bad = 0;
-  replay(*est, g, tr, Duration::from_ms(100), [&](const EstimatorOutput& o) {
+  replay(*est, g, tr, d.feed, [&](const EstimatorOutput& o) {
     ++n;
     bad += !finite(o);
   });
@@ -105,7 +105,7 @@ TEST(EstimatorInput, OutlierThePairCannotSeeIsCaughtByTheGyroVote) {
   auto est = make_estimator(d.config);
   double worst_arcsec = 0;
   std::size_t j = 0;
-  replay(*est, d.gyro, d.trackers, Duration::from_ms(100), [&](const EstimatorOutput& o) {
+  replay(*est, d.gyro, d.trackers, d.feed, [&](const EstimatorOutput& o) {
     while (j < d.truth.size() && d.truth[j].t < o.t) ++j;
     if (o.t > Timestamp::from_ns(145'000'000'000) && o.t < Timestamp::from_ns(160'000'000'000))
       worst_arcsec = std::max(worst_arcsec, angle_between(o.q_inertial_from_body, d.truth[j].q_inertial_from_body) * kArcsecPerRad);
@@ -132,7 +132,7 @@ TEST(EstimatorInput, SamplesThatStopHoldTheRateAndFlagTheOutput) {
     if (s.t_arrival < stop) tr.push_back(s);
   auto est = make_estimator(d.config);
   std::size_t flagged_before = 0;
-  replay(*est, g, tr, Duration::from_ms(100), [&](const EstimatorOutput& o) {
+  replay(*est, g, tr, d.feed, [&](const EstimatorOutput& o) {
     if (o.t > Timestamp::from_ns(90'000'000'000)) flagged_before += (o.flags & kFlagGyroDegraded) != 0;
   });
   EXPECT_EQ(flagged_before, 0u);

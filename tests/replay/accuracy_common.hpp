@@ -1,0 +1,75 @@
+// Shared by the accuracy tests: scenarios run on the daemon's feed rule (sim::run_scenario feeds
+// by pipeline/feed_rule.hpp with the shipped config's timing) and the simulator's default
+// errors, which are wider than the estimator assumes (ground Λ 20″ per axis, misalignment 30″,
+// scale 0.3 %, offsets 30 ″/s drifting, slowly varying tracker errors, delivery jitter, lost
+// results, sample-time jitter, missing edges). Figures are per-axis RMS pooled over 5 seeds
+// (the root of the seeds' mean squares), printed for docs/results.md.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "sim/run.hpp"
+
+namespace orientd::accuracy {
+
+inline constexpr std::array<std::uint64_t, 5> kSeeds = {1, 2, 3, 4, 5};
+
+struct Pooled {
+  Vec3 attitude_arcsec = Vec3::Zero();
+  Vec3 rate_arcsec_s = Vec3::Zero();
+  std::vector<sim::PhaseResult> per_seed;
+};
+
+inline void print_phase(const std::string& what, const sim::PhaseResult& p) {
+  std::printf("%-40s att RMS %6.2f %6.2f %6.2f ″  rate RMS %6.2f %6.2f %6.2f ″/s  predict %5.1f%%  M %4.1f\n", what.c_str(),
+              p.attitude_arcsec.rms[0], p.attitude_arcsec.rms[1], p.attitude_arcsec.rms[2], p.rate_arcsec_s.rms[0],
+              p.rate_arcsec_s.rms[1], p.rate_arcsec_s.rms[2],
+              100.0 * static_cast<double>(p.source_counts[1]) / static_cast<double>(p.count ? p.count : 1), p.mean_window);
+}
+
+// Runs `make(seed)` for every seed, evaluates `phase` from `skip_s` on, and pools the seeds.
+inline Pooled pooled(const std::string& what, const std::function<sim::ScenarioSpec(std::uint64_t)>& make,
+                     const std::string& phase, double skip_s,
+                     const std::function<void(const sim::ScenarioRun&)>& check = {}) {
+  Pooled out;
+  for (const auto seed : kSeeds) {
+    const auto r = sim::run_scenario(make(seed), skip_s);
+    const auto& p = sim::find_phase(r.eval, phase);
+    EXPECT_GT(p.count, 0u) << what << " seed " << seed << ": phase " << phase << " is empty";
+    EXPECT_EQ(r.eval.non_finite, 0u) << what << " seed " << seed;
+    print_phase(what + " seed " + std::to_string(seed), p);
+    if (check) check(r);
+    for (int a = 0; a < 3; ++a) {
+      out.attitude_arcsec[a] += p.attitude_arcsec.rms[a] * p.attitude_arcsec.rms[a];
+      out.rate_arcsec_s[a] += p.rate_arcsec_s.rms[a] * p.rate_arcsec_s.rms[a];
+    }
+    out.per_seed.push_back(p);
+  }
+  out.attitude_arcsec = (out.attitude_arcsec / static_cast<double>(kSeeds.size())).cwiseSqrt();
+  out.rate_arcsec_s = (out.rate_arcsec_s / static_cast<double>(kSeeds.size())).cwiseSqrt();
+  std::printf("%-40s att RMS %6.2f %6.2f %6.2f ″  rate RMS %6.2f %6.2f %6.2f ″/s  (5 seeds pooled)\n",
+              (what + " POOLED").c_str(), out.attitude_arcsec[0], out.attitude_arcsec[1], out.attitude_arcsec[2],
+              out.rate_arcsec_s[0], out.rate_arcsec_s[1], out.rate_arcsec_s[2]);
+  return out;
+}
+
+inline void expect_within(const Vec3& v, double bound, const std::string& what) {
+  for (int a = 0; a < 3; ++a) EXPECT_LE(v[a], bound) << what << " axis " << a;
+}
+
+inline sim::ScenarioSpec orbital(std::uint64_t seed, double duration_s = 1800) {
+  sim::ScenarioSpec s;
+  s.motion = "orbital";
+  s.duration_s = duration_s;
+  s.seed = seed;
+  return s;
+}
+
+}  // namespace orientd::accuracy

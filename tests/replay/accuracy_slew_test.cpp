@@ -1,0 +1,40 @@
+// Reorientation like the paper's Figs. 6–8 on the daemon's feed rule, 5 seeds pooled: the
+// paper's 20″ and 18 ″/s over the slew phase, for slews to 1.5 and 2 °/s.
+#include "accuracy_common.hpp"
+
+using namespace orientd;
+using namespace orientd::accuracy;
+
+namespace {
+sim::ScenarioSpec slew(std::uint64_t seed, const char* motion) {
+  sim::ScenarioSpec s;
+  s.motion = motion;
+  s.duration_s = 400;
+  s.seed = seed;
+  return s;
+}
+}  // namespace
+
+TEST(Slew, ToOnePointFiveDegPerSecond) {
+  const auto p = pooled("slew 1.5 °/s, slew phase", [](std::uint64_t s) { return slew(s, "slew"); }, "slew", 60,
+                        [](const sim::ScenarioRun& r) {
+                          // Fig. 7: M collapses to M0 at the slew's onset and climbs back to Mmax after it.
+                          int min_during = 100, max_before = 0, final_m = 0;
+                          for (const auto& pt : r.eval.series) {
+                            if (pt.t_s > 100 && pt.t_s < 120) max_before = std::max(max_before, pt.window);
+                            if (pt.t_s >= 120 && pt.t_s < 140) min_during = std::min(min_during, pt.window);
+                            if (pt.t_s > 390) final_m = pt.window;
+                          }
+                          EXPECT_EQ(max_before, 20);
+                          EXPECT_LE(min_during, 4);
+                          EXPECT_EQ(final_m, 20);
+                        });
+  expect_within(p.attitude_arcsec, 20.0, "attitude (paper: 20″)");
+  expect_within(p.rate_arcsec_s, 18.0, "rate (paper: 18 ″/s)");
+}
+
+TEST(Slew, ToTwoDegPerSecond) {
+  const auto p = pooled("slew 2 °/s, slew phase", [](std::uint64_t s) { return slew(s, "slew2"); }, "slew", 60);
+  expect_within(p.attitude_arcsec, 20.0, "attitude (paper: 20″)");
+  expect_within(p.rate_arcsec_s, 18.0, "rate (paper: 18 ″/s)");
+}
