@@ -7,13 +7,16 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <fstream>
+#include <algorithm>
 #include <sstream>
 
 #include "pipeline/rate_filters.hpp"
 #include "sim/fusion_study.hpp"
 #include "sim/gyro_noise.hpp"
 #include "sim/paper_tables.hpp"
+#include "sim/pooled.hpp"
 #include "sim/run.hpp"
 
 using namespace orientd;
@@ -136,85 +139,100 @@ int main(int argc, char** argv) {
         "mean of 20 estimates, is below the paper's figures in every range. `tests/sim/paper_tables_test` holds the mean "
         "and the worst sensor to at most twice the paper's error, and one estimate to 11.61 ″/s ± 30 %.\n\n";
 
-  // Joint filter
-  md << "## Joint filter (per-axis RMS; outputs after the first 60 s; 3 seeds)\n\n"
-        "| scenario | seed | attitude X / Y / Z, ″ | rate X / Y / Z, ″/s | predict % | mean M |\n|---|---|---|---|---|---|\n";
-  auto row = [&](const char* name, std::uint64_t seed, const sim::PhaseResult& p) {
-    md << "| " << name << " | " << seed << " | " << f2(p.attitude_arcsec.rms[0]) << " / " << f2(p.attitude_arcsec.rms[1])
-       << " / " << f2(p.attitude_arcsec.rms[2]) << " | " << f2(p.rate_arcsec_s.rms[0]) << " / "
-       << f2(p.rate_arcsec_s.rms[1]) << " / " << f2(p.rate_arcsec_s.rms[2]) << " | "
-       << f2(100.0 * static_cast<double>(p.source_counts[1]) / static_cast<double>(p.count)) << " | " << f2(p.mean_window)
-       << " |\n";
-  };
+  // Joint filter, on the daemon's feed rule and the simulator's default (wide) errors, 5 seeds.
+  const std::vector<std::uint64_t> seeds = {1, 2, 3, 4, 5};
+  md << "## Joint filter on the daemon's path (per-axis RMS from 120 s on, 5 seeds pooled)\n\n"
+        "Every run feeds the estimator by the daemon's feed rule (inputs stamped up to t_j − 3 ms; "
+        "pipeline/feed_rule.hpp) and draws the simulator's default errors, wider than the estimator "
+        "assumes (docs/estimator.md): ground Λ 20″ per axis off, rate-sensor misalignment 30″, scale 0.3 %, "
+        "offsets 30 ″/s drifting, slowly varying tracker errors of 1″, delivery jitter ± 5 ms, 0.5 % of "
+        "results lost, sample-time jitter ± 20 µs, one missing edge per ≈ 30 s. Pooled = root of the seeds' "
+        "mean squares; the range is the seeds' per-axis worst. The same scenarios are asserted by "
+        "tests/replay/accuracy_*_test.cpp.\n\n"
+        "| scenario | phase | attitude X / Y / Z, ″ | worst seed, ″ | rate X / Y / Z, ″/s | paper |\n|---|---|---|---|---|---|\n";
+  auto trip = [](const Vec3& v) { return f2(v[0]) + " / " + f2(v[1]) + " / " + f2(v[2]); };
   std::string plot_err;
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+  auto pooled_row = [&](const std::string& name, const std::string& ph, double skip,
+                        const std::function<sim::ScenarioSpec(std::uint64_t)>& make, const char* paper) {
+    const auto p = sim::run_pooled(seeds, make, ph, skip);
+    Vec3 worst_seed = Vec3::Zero();
+    for (const auto& s1 : p.per_seed)
+      for (int a = 0; a < 3; ++a) worst_seed[a] = std::max(worst_seed[a], s1.attitude_arcsec.rms[a]);
+    md << "| " << name << " | " << ph << " | " << trip(p.attitude_arcsec) << " | " << trip(worst_seed) << " | "
+       << trip(p.rate_arcsec_s) << " | " << paper << " |\n";
+  };
+  auto orbital = [](std::uint64_t seed, double dur) {
     sim::ScenarioSpec o;
     o.motion = "orbital";
-    o.duration_s = 1800;
+    o.duration_s = dur;
     o.seed = seed;
-    row("orbital, 30 min", seed, sim::find_phase(sim::run_scenario(o, 60).eval, "all"));
-  }
+    return o;
+  };
+  pooled_row("orbital, 30 min", "all", 120, [&](std::uint64_t s) { return orbital(s, 1800); }, "2″, 12 ″/s");
+  pooled_row("orbital, ground Λ 60″ off", "all", 120, [&](std::uint64_t s) {
+    auto o = orbital(s, 1800);
+    o.lambda_ground_error_arcsec = 60.0 / std::sqrt(3.0);
+    return o;
+  }, "2″, 12 ″/s");
+  pooled_row("orbital, 15 min", "all", 120, [&](std::uint64_t s) { return orbital(s, 900); }, "—");
+  pooled_row("orbital 15 min, trackers 0.5 s apart", "all", 120, [&](std::uint64_t s) {
+    auto o = orbital(s, 900);
+    o.tracker2_offset_s = 0.5;
+    return o;
+  }, "—");
+  pooled_row("orbital_jitter (10″ ACS residual), 15 min", "all", 120, [&](std::uint64_t s) {
+    auto o = orbital(s, 900);
+    o.motion = "orbital_jitter";
+    return o;
+  }, "— (asked: 5″)");
   for (const char* m : {"slew", "slew2"}) {
-    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-      sim::ScenarioSpec s;
-      s.motion = m;
-      s.duration_s = 400;
-      s.seed = seed;
-      const auto r = sim::run_scenario(s, 60);
-      row(std::string(m) == "slew" ? "slew to 1.5 °/s (slew phase)" : "slew to 2 °/s (slew phase)", seed, sim::find_phase(r.eval, "slew"));
-      if (seed == 1 && std::string(m) == "slew") plot_err = sim::plot_series(r.eval, docs + "/fig6-8-slew.png", "slew to 1.5 deg/s, seed 1");
-    }
+    pooled_row(std::string(m) == "slew" ? "slew to 1.5 °/s" : "slew to 2 °/s", "slew", 60, [&](std::uint64_t s) {
+      auto o = orbital(s, 400);
+      o.motion = m;
+      return o;
+    }, "20″, 18 ″/s");
   }
-  md << "\nPaper: up to 2″ and 12 ″/s in orbital flight; 20″ and 18 ″/s during reorientation. "
-     << (plot_err.empty() ? "\n\n![Figs. 6–8: rate profile, window M, errors](fig6-8-slew.png)\n" : "(plot: " + plot_err + ")\n");
-  md << "\nThe slew is accelerate 20 s / coast 40 s / decelerate 20 s about a fixed axis, on top of orbital pointing. "
-        "M drops to M0 = 4 at the onset of each acceleration and climbs back to Mmax = 20 after it (the plot's "
-        "second panel), as in the paper's Fig. 7.\n";
-
-  // Bad input: recovery against the same seed's nominal run.
-  md << "\n## Bad input (orbital, 600 s, seed 4; per-axis attitude RMS, ″, and the counters that saw it)\n\n"
-        "| case | phase evaluated | attitude X / Y / Z | nominal X / Y / Z | counters |\n|---|---|---|---|---|\n";
-  {
-    sim::ScenarioSpec base;
-    base.motion = "orbital";
-    base.duration_s = 600;
-    base.seed = 4;
-    const auto nominal = sim::run_scenario(base, 60);
-    const auto& n = sim::find_phase(nominal.eval, "all");
-    auto triple_att = [](const sim::PhaseResult& p) {
-      return f2(p.attitude_arcsec.rms[0]) + " / " + f2(p.attitude_arcsec.rms[1]) + " / " + f2(p.attitude_arcsec.rms[2]);
-    };
-    auto bad = [&](const char* name, const char* ph, sim::ScenarioSpec s, auto counters) {
-      const auto r = sim::run_scenario(s, 60);
-      md << "| " << name << " | " << ph << " | " << triple_att(sim::find_phase(r.eval, ph)) << " | " << triple_att(n) << " | "
-         << counters(r.counters) << " |\n";
-    };
-    auto num = [](std::uint64_t v) { return std::to_string(v); };
-    sim::ScenarioSpec o = base;
+  for (const double gap : {10.0 / 700.0, 0.2, 1.0, 10.0}) {
+    pooled_row("rate-sensor gap " + f2(gap) + " s at 300 s", "gap+30s", 120, [&](std::uint64_t s) {
+      auto o = orbital(s, 600);
+      o.gyro_gaps.push_back({300.0, gap});
+      return o;
+    }, "—");
+  }
+  pooled_row("orbital, 10 min (nominal for the rows below)", "all", 120, [&](std::uint64_t s) { return orbital(s, 600); }, "—");
+  pooled_row("3 % outliers flagged valid", "all", 120, [&](std::uint64_t s) {
+    auto o = orbital(s, 600);
     o.outlier_probability = 0.03;
-    bad("3 % outliers flagged valid", "all", o, [&](const EstimatorCounters& c) {
-      return "pairs_rejected " + num(c.pairs_rejected) + ", tracker_outlier " + num(c.tracker_outlier) +
-             ", tracker_outlier_cond4 " + num(c.tracker_outlier_cond4);
-    });
-    sim::ScenarioSpec dr = base;
-    dr.dropout_start_s = 200;
-    dr.dropout_length_s = 30;
-    bad("both trackers out 30 s", "recover", dr, [&](const EstimatorCounters& c) {
-      return "tracker_flagged_invalid " + num(c.tracker_flagged_invalid) + ", window_restarts " + num(c.window_restarts);
-    });
-    sim::ScenarioSpec g = base;
-    g.gyro_steps.push_back({200.0, 1, 100.0 * kRadPerArcsec});
-    bad("offset step 100 ″/s on sensor 2", "gyrostep", g, [&](const EstimatorCounters& c) {
-      return "offset_steps_detected " + num(c.offset_steps_detected) + ", offset_rejected " + num(c.offset_rejected);
-    });
-    sim::ScenarioSpec dd = base;
-    dd.tracker2_dead_after_s = 200;
-    bad("tracker 2 dead", "dead2", dd, [&](const EstimatorCounters& c) {
-      return "epochs_single1 " + num(c.epochs_single1) + ", outputs_single " + num(c.outputs_single);
-    });
-    md << "\n`recover`, `gyrostep` and `dead2` start 30 s after the fault ends or begins (sim/scenario.cpp). With "
-          "tracker 2 dead the attitude about tracker 1's boresight (Z) rests on one tracker's 20″ axis.\n";
+    return o;
+  }, "—");
+  pooled_row("both trackers out 30 s (from 30 s after)", "recover", 120, [&](std::uint64_t s) {
+    auto o = orbital(s, 600);
+    o.dropout_start_s = 200;
+    o.dropout_length_s = 30;
+    return o;
+  }, "—");
+  pooled_row("offset step 100 ″/s on sensor 2 (from 30 s after)", "gyrostep", 120, [&](std::uint64_t s) {
+    auto o = orbital(s, 600);
+    o.gyro_steps.push_back({200.0, 1, 100.0 * kRadPerArcsec});
+    return o;
+  }, "—");
+  pooled_row("tracker 2 dead (from 30 s after)", "dead2", 120, [&](std::uint64_t s) {
+    auto o = orbital(s, 600);
+    o.tracker2_dead_after_s = 200;
+    return o;
+  }, "— (Z: one tracker's 20″ boresight)");
+  {
+    sim::ScenarioSpec s = orbital(1, 400);
+    s.motion = "slew";
+    const auto r = sim::run_scenario(s, 60);
+    plot_err = sim::plot_series(r.eval, docs + "/fig6-8-slew.png", "slew to 1.5 deg/s, seed 1, daemon feed rule");
   }
+  md << "\n" << (plot_err.empty() ? "![Figs. 6–8: rate profile, window M, errors](fig6-8-slew.png)\n" : "(plot: " + plot_err + ")\n");
+  md << "\nThe slew is accelerate 20 s / coast 40 s / decelerate 20 s about a fixed axis, on top of orbital pointing; "
+        "M drops to M0 = 4 at the onset of each acceleration and climbs back to Mmax = 20 after it (the plot's second "
+        "panel), as in the paper's Fig. 7. Gap rows: from the gap's start to 30 s after its end. Where a figure is "
+        "above the paper's, docs/estimator.md says why (Λ about tracker 1's boresight converges as 20″/√N; the "
+        "attitude-control residual is beyond a polynomial's reach at a 1–2 s horizon).\n\n";
 
   for (const char* part : {"/results-speed.md", "/results-runtime.md"}) {
     std::ifstream in(docs + part);

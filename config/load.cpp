@@ -237,10 +237,6 @@ void check_consistency(const std::string& name, ConfigResult& r) {
     err("run.compute_lead_s", "compute_lead_s + input_guard_s must be under half the output period");
   if (r.config.output.phase >= period) err("output.phase_s", "must be below the output period 1 / output.rate_hz");
   if (run.send_spin >= run.compute_lead) err("run.send_spin_s", "must be below run.compute_lead_s");
-  if (e.gyro.max_extrapolation.to_seconds() <
-      (run.compute_lead + run.input_guard).to_seconds() + 1.0 / e.gyro.nominal_rate_hz)
-    err("gyro.max_extrapolation_s",
-        "must cover run.compute_lead_s + run.input_guard_s + one sample period (else no output trusts the gyro)");
   const bool any_sim = r.config.io.gyro == GyroSourceKind::kSim || r.config.io.trackers == TrackerSourceKind::kSim;
   if (any_sim && (run.duration.ns() == 0 || run.duration > Duration::from_s(7200)))
     err("run.duration_s", "the built-in simulator (io.gyro or io.trackers = \"sim\") pre-computes its run: give 1..7200 s");
@@ -320,6 +316,7 @@ ConfigResult load_config_text(std::string_view text, const std::string& name) {
   }
   Loader(name, r).walk(doc, "");
   if (r.ok()) check_consistency(name, r);
+  if (r.ok()) r.config.estimator = with_feed_rule(r.config.estimator, feed_rule(r.config));
   return r;
 }
 

@@ -163,6 +163,12 @@ const char* to_string(SimMotion m);
 inline FeedRule feed_rule(const OrientdConfig& c) {
   return FeedRule{Duration::from_seconds(1.0 / c.output.rate_hz), c.output.phase, c.run.compute_lead + c.run.input_guard};
 }
+// The estimator's limits that follow from the feed rule: how far past the newest sample an
+// output's gyro path may run and still be trusted (the cutoff plus the gap limit).
+inline EstimatorConfig with_feed_rule(EstimatorConfig e, const FeedRule& rule) {
+  e.gyro.max_extrapolation = rule.cutoff + e.gyro.max_gap;
+  return e;
+}
 
 struct ConfigError {
   std::string where;    // "file:line:column" (or "file" when there is no position)

@@ -28,9 +28,9 @@ struct GyroConfig {
   // by nothing (pipeline/gyro_history.hpp).
   Duration max_gap = Duration::from_us(2500);
   // The newest sample may be this old at an output and the gyro path still be trusted: the feed
-  // rule's cutoff (3 ms by default) plus a sample period, with margin. Beyond it, the path is
-  // extrapolated at the filtered rate and flagged degraded.
-  Duration max_extrapolation = Duration::from_ms(8);
+  // rule's cutoff plus max_gap (newer samples are not fed; older means samples are missing).
+  // Not a key of its own: set from the feed rule (config/orientd_config.hpp, with_feed_rule).
+  Duration max_extrapolation = Duration::from_us(5500);
   // 1σ per axis of the angle integrated from the rate samples over Δt, as σ·√Δt: Table 1's mean
   // over 1 s (11.6 ″/s) is 11.6″ after 1 s (9.3″ after 0.5 s; the √ law gives 8.5″).
   double angle_random_walk_rad_sqrt_s = 12.0 * kRadPerArcsec;

@@ -318,7 +318,10 @@ void JointEstimator::process_epoch(const Epoch& e) {
   if (const auto sig = history_.signal_at(e.t))
     calibration_.add_epoch(CalibrationEpoch{e.t, e.q_ref, sig->u_sum, sig->count, sig->gap_time}, counters_);
 
-  predictor_.set_epochs_per_tick(e.kind != EpochKind::kFused && tracker_recent(0) && tracker_recent(1) ? 2 : 1);
+  // Unsynchronised: both trackers in use, and no fused pair among the last three epochs (a lost
+  // partner's result alone is not that).
+  consecutive_unfused_ = e.kind == EpochKind::kFused ? 0 : consecutive_unfused_ + 1;
+  predictor_.set_epochs_per_tick(consecutive_unfused_ >= 3 && tracker_recent(0) && tracker_recent(1) ? 2 : 1);
   const Predictor::AddResult added = predictor_.add(e.t, e.q_ref, threshold, e.sigma_rad);
   switch (added) {
     case Predictor::AddResult::kCut: ++counters_.cond4_fail; break;

@@ -80,6 +80,7 @@ class JointEstimator final : public Estimator {
   std::array<std::optional<Timestamp>, 2> newest_with_{};
   bool tracker_recent(int idx) const;  // within max_epoch_gap of the newest epoch
   int consecutive_outliers_ = 0;
+  int consecutive_unfused_ = 0;  // epochs since the last fused pair
   int consecutive_pair_rejections_ = 0;
   // Anchor of gyro integration: the newest epoch and the cumulative rotation at its time.
   std::optional<Epoch> anchor_;

@@ -68,7 +68,7 @@ ScenarioData generate(const ScenarioSpec& s) {
   Rng rng(s.seed * 0x2545F4914F6CDD1Dull + 17);
   ScenarioData out;
   EstimatorConfig& cfg = out.config;
-  cfg = s.base_config;
+  cfg = with_feed_rule(s.base_config, s.feed);
 
   // Tracker mounting: st1 = body; st2 = st1 turned by γ about X1 (boresights γ apart).
   const Quat q_st1_from_st2 = exp_rotvec(Vec3::UnitX() * (s.boresight_angle_deg * kRadPerDeg));

@@ -15,17 +15,13 @@
 #include <string>
 #include <vector>
 
-#include "sim/run.hpp"
+#include "sim/pooled.hpp"
 
 namespace orientd::accuracy {
 
 inline constexpr std::array<std::uint64_t, 5> kSeeds = {1, 2, 3, 4, 5};
 
-struct Pooled {
-  Vec3 attitude_arcsec = Vec3::Zero();
-  Vec3 rate_arcsec_s = Vec3::Zero();
-  std::vector<sim::PhaseResult> per_seed;
-};
+using sim::Pooled;
 
 inline void print_phase(const std::string& what, const sim::PhaseResult& p) {
   std::printf("%-40s att RMS %6.2f %6.2f %6.2f ″  rate RMS %6.2f %6.2f %6.2f ″/s  predict %5.1f%%  M %4.1f\n", what.c_str(),
@@ -38,22 +34,15 @@ inline void print_phase(const std::string& what, const sim::PhaseResult& p) {
 inline Pooled pooled(const std::string& what, const std::function<sim::ScenarioSpec(std::uint64_t)>& make,
                      const std::string& phase, double skip_s,
                      const std::function<void(const sim::ScenarioRun&)>& check = {}) {
-  Pooled out;
-  for (const auto seed : kSeeds) {
-    const auto r = sim::run_scenario(make(seed), skip_s);
+  std::size_t k = 0;
+  const Pooled out = sim::run_pooled({kSeeds.begin(), kSeeds.end()}, make, phase, skip_s, [&](const sim::ScenarioRun& r) {
+    const auto seed = kSeeds[k++];
     const auto& p = sim::find_phase(r.eval, phase);
     EXPECT_GT(p.count, 0u) << what << " seed " << seed << ": phase " << phase << " is empty";
     EXPECT_EQ(r.eval.non_finite, 0u) << what << " seed " << seed;
     print_phase(what + " seed " + std::to_string(seed), p);
     if (check) check(r);
-    for (int a = 0; a < 3; ++a) {
-      out.attitude_arcsec[a] += p.attitude_arcsec.rms[a] * p.attitude_arcsec.rms[a];
-      out.rate_arcsec_s[a] += p.rate_arcsec_s.rms[a] * p.rate_arcsec_s.rms[a];
-    }
-    out.per_seed.push_back(p);
-  }
-  out.attitude_arcsec = (out.attitude_arcsec / static_cast<double>(kSeeds.size())).cwiseSqrt();
-  out.rate_arcsec_s = (out.rate_arcsec_s / static_cast<double>(kSeeds.size())).cwiseSqrt();
+  });
   std::printf("%-40s att RMS %6.2f %6.2f %6.2f ″  rate RMS %6.2f %6.2f %6.2f ″/s  (5 seeds pooled)\n",
               (what + " POOLED").c_str(), out.attitude_arcsec[0], out.attitude_arcsec[1], out.attitude_arcsec[2],
               out.rate_arcsec_s[0], out.rate_arcsec_s[1], out.rate_arcsec_s[2]);
