@@ -88,6 +88,8 @@ bool parse_vec3(const std::string_view* f, const char* name, Vec3& w, std::strin
 
 }  // namespace
 
+std::size_t split_fields(std::string_view line, std::string_view* fields, std::size_t max) { return split(line, fields, max); }
+
 bool parse_seconds(std::string_view s, Timestamp& out) {
   while (!s.empty() && (s.front() == ' ')) s.remove_prefix(1);
   while (!s.empty() && (s.back() == ' ' || s.back() == '\r')) s.remove_suffix(1);
@@ -132,14 +134,31 @@ std::string format_seconds(Timestamp t) {
   return buf;
 }
 
+bool parse_gyro_row(const std::string_view* f, GyroSample& s, std::string& err) {
+  if (!parse_seconds(f[0], s.t)) return err = "t_s is not a time in seconds: '" + std::string(f[0]) + "'", false;
+  for (int i = 0; i < 3; ++i)
+    if (!parse_double(f[1 + i], s.u[i]))
+      return err = "u" + std::to_string(i + 1) + " is not a finite number: '" + std::string(f[1 + i]) + "'", false;
+  return true;
+}
+
+bool parse_tracker_row(const std::string_view* f, TrackerSample& s, std::string& err) {
+  if (!parse_seconds(f[0], s.t_exposure)) return err = "t_exposure_s is not a time: '" + std::string(f[0]) + "'", false;
+  if (!parse_seconds(f[1], s.t_arrival)) return err = "t_arrival_s is not a time: '" + std::string(f[1]) + "'", false;
+  long id = 0, valid = 0;
+  if (!parse_int(f[2], id) || (id != 1 && id != 2)) return err = "tracker must be 1 or 2: '" + std::string(f[2]) + "'", false;
+  s.tracker = static_cast<int>(id);
+  if (!parse_quat(f + 3, s.q_inertial_from_st, err)) return false;
+  if (!parse_int(f[7], valid) || (valid != 0 && valid != 1)) return err = "valid must be 0 or 1: '" + std::string(f[7]) + "'", false;
+  s.valid = valid == 1;
+  return true;
+}
+
 Parsed<std::vector<GyroSample>> read_gyro_csv(const std::string& path) {
   Parsed<std::vector<GyroSample>> p;
-  p.error = read_lines(path, "t_s,u1,u2,u3", 4, [&](const std::string_view* f, std::string& err) {
+  p.error = read_lines(path, kGyroHeader, 4, [&](const std::string_view* f, std::string& err) {
     GyroSample s;
-    if (!parse_seconds(f[0], s.t)) return err = "t_s is not a time in seconds: '" + std::string(f[0]) + "'", false;
-    for (int i = 0; i < 3; ++i)
-      if (!parse_double(f[1 + i], s.u[i]))
-        return err = "u" + std::to_string(i + 1) + " is not a finite number: '" + std::string(f[1 + i]) + "'", false;
+    if (!parse_gyro_row(f, s, err)) return false;
     p.value.push_back(s);
     return true;
   });
@@ -148,17 +167,9 @@ Parsed<std::vector<GyroSample>> read_gyro_csv(const std::string& path) {
 
 Parsed<std::vector<TrackerSample>> read_trackers_csv(const std::string& path) {
   Parsed<std::vector<TrackerSample>> p;
-  p.error = read_lines(path, "t_exposure_s,t_arrival_s,tracker,q0,q1,q2,q3,valid", 8,
-                       [&](const std::string_view* f, std::string& err) {
+  p.error = read_lines(path, kTrackersHeader, 8, [&](const std::string_view* f, std::string& err) {
     TrackerSample s;
-    if (!parse_seconds(f[0], s.t_exposure)) return err = "t_exposure_s is not a time: '" + std::string(f[0]) + "'", false;
-    if (!parse_seconds(f[1], s.t_arrival)) return err = "t_arrival_s is not a time: '" + std::string(f[1]) + "'", false;
-    long id = 0, valid = 0;
-    if (!parse_int(f[2], id) || (id != 1 && id != 2)) return err = "tracker must be 1 or 2: '" + std::string(f[2]) + "'", false;
-    s.tracker = static_cast<int>(id);
-    if (!parse_quat(f + 3, s.q_inertial_from_st, err)) return false;
-    if (!parse_int(f[7], valid) || (valid != 0 && valid != 1)) return err = "valid must be 0 or 1: '" + std::string(f[7]) + "'", false;
-    s.valid = valid == 1;
+    if (!parse_tracker_row(f, s, err)) return false;
     p.value.push_back(s);
     return true;
   });

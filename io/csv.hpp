@@ -30,6 +30,17 @@ struct TruthSample {
 bool parse_seconds(std::string_view text, Timestamp& out);
 std::string format_seconds(Timestamp t);
 
+inline constexpr std::string_view kGyroHeader = "t_s,u1,u2,u3";
+inline constexpr std::string_view kTrackersHeader = "t_exposure_s,t_arrival_s,tracker,q0,q1,q2,q3,valid";
+
+// One data row's fields (at least 4 / 8) into a sample; false with `err` saying what is wrong.
+bool parse_gyro_row(const std::string_view* fields, GyroSample& s, std::string& err);
+bool parse_tracker_row(const std::string_view* fields, TrackerSample& s, std::string& err);
+// Splits a line on commas into at most `max` fields; returns the count.
+std::size_t split_fields(std::string_view line, std::string_view* fields, std::size_t max);
+
+// Whole files into memory (tests, tools on short files); `orientd replay` streams instead
+// (io/csv_stream.hpp).
 Parsed<std::vector<GyroSample>> read_gyro_csv(const std::string& path);
 Parsed<std::vector<TrackerSample>> read_trackers_csv(const std::string& path);
 Parsed<std::vector<TruthSample>> read_truth_csv(const std::string& path);

@@ -37,9 +37,6 @@ struct FeedRule {
   bool late_for(Timestamp stamp, Timestamp t_j) const { return stamp <= feed_until(t_j - period); }
   // Merge order of a gyro sample and a tracker row that are both due: gyro first on ties.
   static bool gyro_first(Timestamp gyro_t, Timestamp tracker_arrival) { return gyro_t <= tracker_arrival; }
-  // The last output a recording ending with `last_stamp` supports: the first instant whose feed
-  // covers it (the live run's last cycle). Later instants would be extrapolations past the data.
-  bool covers_end(Timestamp t_j, Timestamp last_stamp) const { return feed_until(t_j) >= last_stamp; }
 };
 
 }  // namespace orientd

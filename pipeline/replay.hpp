@@ -10,6 +10,7 @@
 // Spans of samples are wrapped by SpanSource.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <span>
 
@@ -33,20 +34,26 @@ class SpanSource {
   std::size_t i_ = 0;
 };
 
-// The replay loop over pull sources; `last_gyro_t` is the stamp of the last gyro sample (the end
-// of the data). The gyro source must yield samples in increasing stamp order for the end rule to
-// hold; the estimator itself rejects and counts any that do not.
+struct ReplayResult {
+  std::uint64_t outputs = 0;
+  std::uint64_t trackers_after_end = 0;  // tracker rows arrived after the last output's feed: not used
+};
+
+// The replay loop over pull sources. The last output is the first whose feed took the last gyro
+// sample (the source ran dry); a source that stops on an error ends the run there too (the caller
+// reports the error).
 template <class GyroSrc, class TrackerSrc, class OnOutput>
-void replay_sources(Estimator& est, GyroSrc& gyro, TrackerSrc& trackers, Timestamp first_gyro_t, Timestamp last_gyro_t,
-                    const FeedRule& rule, OnOutput&& on_output) {
-  if (rule.period.ns() <= 0 || last_gyro_t < first_gyro_t) return;
+ReplayResult replay_sources(Estimator& est, GyroSrc& gyro, TrackerSrc& trackers, const FeedRule& rule,
+                            OnOutput&& on_output) {
+  ReplayResult result;
   std::optional<GyroSample> g;
   std::optional<TrackerSample> t;
   GyroSample gs;
   TrackerSample ts;
   if (gyro.next(gs)) g = gs;
   if (trackers.next(ts)) t = ts;
-  for (std::int64_t j = rule.first_index_at_or_after(first_gyro_t);; ++j) {
+  if (!g || rule.period.ns() <= 0) return result;
+  for (std::int64_t j = rule.first_index_at_or_after(g->t);; ++j) {
     const Timestamp tj = rule.instant(j);
     while (true) {
       const bool g_ok = g && rule.may_use(g->t, tj);
@@ -61,17 +68,19 @@ void replay_sources(Estimator& est, GyroSrc& gyro, TrackerSrc& trackers, Timesta
       }
     }
     on_output(est.output_at(tj));
-    if (rule.covers_end(tj, last_gyro_t)) break;
+    ++result.outputs;
+    if (!g) break;
   }
+  for (; t; t = trackers.next(ts) ? std::optional<TrackerSample>(ts) : std::nullopt) ++result.trackers_after_end;
+  return result;
 }
 
 template <class OnOutput>
 void replay(Estimator& est, std::span<const GyroSample> gyro, std::span<const TrackerSample> trackers,
             const FeedRule& rule, OnOutput&& on_output) {
-  if (gyro.empty()) return;
   SpanSource<GyroSample> g(gyro);
   SpanSource<TrackerSample> t(trackers);
-  replay_sources(est, g, t, gyro.front().t, gyro.back().t, rule, on_output);
+  replay_sources(est, g, t, rule, on_output);
 }
 
 }  // namespace orientd

@@ -212,7 +212,9 @@ ScenarioData generate(const ScenarioSpec& s) {
   const std::int64_t offset_ns =
       s.truth_offset_s >= 0.0 ? static_cast<std::int64_t>(std::llround(s.truth_offset_s * 1e9)) : s.feed.phase.ns();
   const std::int64_t period_ns = s.feed.period.ns();
-  for (std::int64_t j = 0; static_cast<double>(j * period_ns + offset_ns) * 1e-9 <= s.duration_s + 1e-9; ++j) {
+  // Up to one period past the end: the replay's last output is the first whose feed takes the
+  // last sample, up to a period after it.
+  for (std::int64_t j = 0; static_cast<double>(j * period_ns + offset_ns) * 1e-9 <= s.duration_s + s.feed.period.to_seconds() + 1e-9; ++j) {
     const Timestamp t = Timestamp::from_ns(j * period_ns + offset_ns);
     out.truth.push_back({t, truth.q_at(t.to_seconds()), truth.omega_at(t.to_seconds())});
   }

@@ -33,6 +33,10 @@ add_test(NAME replay_determinism_cli
           -DEVAL=$<TARGET_FILE:orientd-eval> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/determinism
           -P ${CMAKE_CURRENT_SOURCE_DIR}/replay/determinism.cmake)
 
+add_test(NAME replay_streaming_cli
+  COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:orientd-sim> -DORIENTD=$<TARGET_FILE:orientd>
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/streaming -P ${CMAKE_CURRENT_SOURCE_DIR}/replay/streaming.cmake)
+
 # The live daemon through its command line: frames, record → replay byte for byte, SIGTERM.
 add_test(NAME live_cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon/live_cli_test.sh $<TARGET_FILE:orientd>
          ${CMAKE_CURRENT_BINARY_DIR}/live_cli ${PROJECT_SOURCE_DIR})
