@@ -36,6 +36,8 @@ add_test(NAME replay_determinism_cli
 add_test(NAME replay_streaming_cli
   COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:orientd-sim> -DORIENTD=$<TARGET_FILE:orientd>
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/streaming -P ${CMAKE_CURRENT_SOURCE_DIR}/replay/streaming.cmake)
+# Streams 100 MB: a property of the code, not of the sanitizers, which would take minutes on it.
+set_tests_properties(replay_streaming_cli PROPERTIES LABELS long TIMEOUT 600)
 
 # The live daemon through its command line: frames, record → replay byte for byte, SIGTERM.
 add_test(NAME live_cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon/live_cli_test.sh $<TARGET_FILE:orientd>

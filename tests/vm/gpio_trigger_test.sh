@@ -88,10 +88,13 @@ awk -v o="${off:-0}" 'BEGIN { d = o - 1000; exit !(d > -0.010 && d < 0.010) }' |
 tl=$(grep -m1 "^VM: can-decode: truth:" <<< "$c") || fail "no truth comparison"
 read -r ax ay az rate np px py pz < <(sed -E 's/.*attitude RMS ([0-9.]+) ([0-9.]+) ([0-9.]+) arcsec.*rate RMS ([0-9.]+) .*; ([0-9]+) predicted sets: attitude RMS ([0-9.]+) ([0-9.]+) ([0-9.]+) .*/\1 \2 \3 \4 \5 \6 \7 \8/' <<< "$tl")
 echo "against truth: attitude RMS $ax $ay $az arcsec, rate RMS $rate arcsec/s; $np predicted sets: $px $py $pz arcsec"
-# Under emulation the output still leaves the predictor for gyro propagation now and then in this
-# window (emulated edge jitter, calibration converging), with tens of arcseconds: the whole window
-# is held to 40", the predicted sets to 5". A wrong time mapping or frame layout gives hundreds.
+# Missed edges and emulated jitter no longer cost accuracy: across a gap the gyro path is trusted
+# by nothing and the prediction carries the output (flagged), so the whole window is held near the
+# predicted sets' own accuracy (1.5x + 3"), whatever the machine's load. The predicted sets are
+# held to 10": the simulated ground mounting (Lambda) is 20" off per axis and about 25 pairs have
+# been seen by 30 s, which measure it to 20"/sqrt(25) = 4" (1 sigma) about tracker 1's boresight.
+# A wrong time mapping or frame layout gives hundreds.
 awk -v x="$ax" -v y="$ay" -v z="$az" -v r="$rate" -v n="$np" -v a="$px" -v b="$py" -v c="$pz" \
-  'BEGIN { exit !(x <= 40 && y <= 40 && z <= 40 && r <= 40 && n >= 60 && a <= 5 && b <= 5 && c <= 5) }' ||
+  'BEGIN { exit !(n >= 60 && a <= 10 && b <= 10 && c <= 10 && x <= 1.5 * a + 3 && y <= 1.5 * b + 3 && z <= 1.5 * c + 3 && r <= 40) }' ||
   fail "output too far from the truth: $tl"
 echo "gpio_trigger_test: $edges of $made edges at 700 Hz taken, trigger loss reported and cleared, $valid valid output sets and $hk_valid housekeeping sets on vcan0, $samples tracker results over CAN, attitude RMS $ax/$ay/$az arcsec against truth"
