@@ -42,8 +42,9 @@ void JointEstimator::on_gyro(const GyroSample& s) {
     ++counters_.gyro_gaps;
     const double missing = (s.t - *last_gyro_t_).to_seconds() * cfg_.gyro.nominal_rate_hz - 1.0;
     counters_.gyro_missing_samples += static_cast<std::uint64_t>(std::max(1.0, std::round(missing)));
-    const RateEstimate r = rates_.evaluate(*last_gyro_t_, rate_changing_);
-    bridge = r.samples && !r.partial ? r.chosen_rad_s : filtered_rate_ref_;
+    // The latest output's filtered rate (at most a period old): evaluating the filters here would
+    // cost O(window) per gap on the real-time path, and under load gaps come by the thousand.
+    bridge = filtered_rate_ref_;
     // A gap of a quarter of the moving average or more leaves the line fits too few samples at
     // its edge (0.2 s: 85–130 ″/s off); a few missing samples do not (and the mean's lag under a
     // slew's acceleration, ≈ 135 ″/s, would be far worse).

@@ -56,6 +56,8 @@ class LambdaEstimator {
   std::vector<Sample> ring_;
   std::size_t head_ = 0, size_ = 0;
   int since_update_ = 0;
+  int since_recompute_ = 0;
+  Vec3 sum_wd_ = Vec3::Zero(), sum_w_ = Vec3::Zero();  // Σ w·δ and Σ w over the window
 };
 
 }  // namespace orientd
