@@ -80,6 +80,15 @@ std::optional<Quat> GyroHistory::delta(Timestamp ta, Timestamp tb, Duration max_
   return d;
 }
 
+std::optional<Quat> GyroHistory::bridged_delta(Timestamp ta, Timestamp tb, Duration max_extrapolation,
+                                               Duration max_gap_time, const Vec3& extrapolation_rate) const {
+  const auto sa = signal_at(ta), sb = signal_at(tb);
+  const auto a = cumulative_at(ta, extrapolation_rate), b = cumulative_at(tb, extrapolation_rate);
+  if (!sa || !sb || !a || !b || (sb->gap_time - sa->gap_time).abs() > max_gap_time) return std::nullopt;
+  if (tb - newest() > max_extrapolation) return std::nullopt;
+  return (a->conjugate() * *b).normalized();
+}
+
 std::optional<CumulativeSignal> GyroHistory::signal_at(Timestamp t) const {
   const std::size_t i = last_not_after(t);
   if (i == size_) return std::nullopt;

@@ -52,6 +52,10 @@ class GyroHistory {
   std::optional<Quat> delta(Timestamp ta, Timestamp tb, Duration max_extrapolation,
                             const Vec3& extrapolation_rate_rad_s) const;
   bool clean(Timestamp ta, Timestamp tb, Duration max_extrapolation) const;
+  // The same rotation across bridged gaps too, if the gaps between ta and tb total at most
+  // max_gap_time (a bridge is a constant-rate guess: fine for telling a degree-sized outlier).
+  std::optional<Quat> bridged_delta(Timestamp ta, Timestamp tb, Duration max_extrapolation, Duration max_gap_time,
+                                    const Vec3& extrapolation_rate_rad_s) const;
   // Σ U, count and gap time over samples with t_k ≤ t (nullopt before the oldest entry).
   std::optional<CumulativeSignal> signal_at(Timestamp t) const;
   std::uint64_t gaps() const { return gaps_; }

@@ -67,14 +67,6 @@ std::optional<Quat> JointEstimator::gyro_delta(Timestamp ta, Timestamp tb) const
   return history_.delta(ta, tb, cfg_.gyro.max_extrapolation, filtered_rate_ref_);
 }
 
-std::optional<Quat> JointEstimator::bridged_delta(Timestamp ta, Timestamp tb, Duration max_gap_time) const {
-  const auto sa = history_.signal_at(ta), sb = history_.signal_at(tb);
-  const auto a = history_.cumulative_at(ta, filtered_rate_ref_), b = history_.cumulative_at(tb, filtered_rate_ref_);
-  if (!sa || !sb || !a || !b || (sb->gap_time - sa->gap_time).abs() > max_gap_time) return std::nullopt;
-  if (tb - history_.newest() > cfg_.gyro.max_extrapolation) return std::nullopt;
-  return (a->conjugate() * *b).normalized();
-}
-
 std::optional<JointEstimator::GyroAttitude> JointEstimator::gyro_attitude(Timestamp t, const Vec3& rate_ref) const {
   if (!anchor_) return std::nullopt;
   const auto cum = history_.cumulative_at(t, rate_ref);
@@ -286,7 +278,8 @@ void JointEstimator::process_epoch(const Epoch& e) {
   if (last_epoch_ && e.t - last_epoch_->t <= cfg_.predictor.max_epoch_gap) {
     if (const auto d = gyro_delta(last_epoch_->t, e.t)) {
       q_prop = last_epoch_->q_ref * *d;
-    } else if (const auto b = bridged_delta(last_epoch_->t, e.t, Duration::from_ms(50))) {
+    } else if (const auto b = history_.bridged_delta(last_epoch_->t, e.t, cfg_.gyro.max_extrapolation,
+                                                     Duration::from_ms(50), filtered_rate_ref_)) {
       q_prop = last_epoch_->q_ref * *b;
     } else {
       no_opinion = true;

@@ -51,8 +51,6 @@ class JointEstimator final : public Estimator {
   double rate_scale() const;  // tracker accuracy growth factor at the current (filtered) rate
   // Rotation between two instants from the rate sensors, only on a clean path (no gap).
   std::optional<Quat> gyro_delta(Timestamp ta, Timestamp tb) const;
-  // The same across gaps bridged at the filtered rate, if they total at most max_gap_time.
-  std::optional<Quat> bridged_delta(Timestamp ta, Timestamp tb, Duration max_gap_time) const;
   struct GyroAttitude {
     Quat q;      // reference frame in inertial space
     bool clean;  // no gap since the anchor epoch, not far past the newest sample

@@ -41,7 +41,6 @@ class LambdaEstimator {
   bool in_flight() const { return in_flight_; }
   // 1σ of the current Λ per st1 axis: the prior's and the window's information together.
   Vec3 sigma_st1_rad() const { return information_.cwiseSqrt().cwiseInverse(); }
-  std::size_t pairs() const { return size_; }
 
  private:
   struct Sample {

@@ -14,11 +14,8 @@ struct Poly3 {
   Vec3 eval(double x) const { return c[0] + x * (c[1] + x * c[2]); }
 };
 
-// Fits y_i(x_i), i < n, with order ≤ n − 1 (reduced automatically). x should be centred or
-// small (seconds from the newest point) for conditioning.
-Poly3 fit_poly3(const double* x, const Vec3* y, std::size_t n, int order);
-
-// Weighted least squares, each axis on its own: point i of axis a has weight w_i[a] (1/σ²).
+// Weighted least squares, each axis on its own: point i of axis a has weight w_i[a] (1/σ²);
+// order ≤ n − 1 (reduced automatically); x centred or small (seconds from the newest point).
 // Also returns, per axis, the inverse normal matrix (ΦᵀWΦ)⁻¹ (top-left (order+1)² block), from
 // which the variance of the fitted value at x is φ(x)ᵀ(ΦᵀWΦ)⁻¹φ(x), φ = (1, x, x²).
 struct WeightedPoly3 {

@@ -40,7 +40,6 @@ void Predictor::refit() {
     w[i] = at(i).sigma.cwiseAbs2().cwiseInverse();
   }
   fit_ = fit_poly3_weighted(x.data(), y.data(), w.data(), static_cast<std::size_t>(size_), cfg_.order);
-  poly_ = fit_.poly;
   fitted_ = true;
 }
 
@@ -79,11 +78,11 @@ Predictor::AddResult Predictor::add(Timestamp t, const Quat& q, const Vec3& thre
     }
   }
   if (fitted_ && size_ >= m0_) {
-    if (same_motion(Fit{q_c_, t_ref_, poly_, size_}, t, q, threshold)) {
+    if (same_motion(Fit{q_c_, t_ref_, fit_.poly, size_}, t, q, threshold)) {
       result = AddResult::kAccepted;
       paused_ = false;
     } else {
-      if (!paused_) before_cut_ = Fit{q_c_, t_ref_, poly_, size_};
+      if (!paused_) before_cut_ = Fit{q_c_, t_ref_, fit_.poly, size_};
       keep_newest(m0_ - 1);
       paused_ = true;
       result = AddResult::kCut;
@@ -104,7 +103,7 @@ void Predictor::set_epochs_per_tick(int n) {
 }
 
 void Predictor::cut() {
-  if (!paused_ && fitted_) before_cut_ = Fit{q_c_, t_ref_, poly_, size_};
+  if (!paused_ && fitted_) before_cut_ = Fit{q_c_, t_ref_, fit_.poly, size_};
   keep_newest(m0_);
   paused_ = true;
   refit();
@@ -112,11 +111,11 @@ void Predictor::cut() {
 
 std::optional<Quat> Predictor::fit_at(Timestamp t) const {
   if (!fitted_ || paused_ || size_ < m0_) return std::nullopt;
-  return (q_c_ * exp_rotvec(poly_.eval((t - t_ref_).to_seconds()))).normalized();
+  return (q_c_ * exp_rotvec(fit_.poly.eval((t - t_ref_).to_seconds()))).normalized();
 }
 
 bool Predictor::follows(Timestamp t, const Quat& q, const Vec3& threshold) const {
-  return fitted_ && same_motion(Fit{q_c_, t_ref_, poly_, size_}, t, q, threshold);
+  return fitted_ && same_motion(Fit{q_c_, t_ref_, fit_.poly, size_}, t, q, threshold);
 }
 
 std::optional<Quat> Predictor::predict(Timestamp t) const {

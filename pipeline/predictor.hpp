@@ -85,7 +85,6 @@ class Predictor {
   bool fitted_ = false;
   Quat q_c_ = quat_identity();
   Timestamp t_ref_;
-  Poly3 poly_;
   WeightedPoly3 fit_;
   std::optional<Fit> before_cut_;  // set by a cut, consumed by the next add()
 };
