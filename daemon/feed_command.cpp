@@ -1,5 +1,7 @@
 #include "daemon/feed_command.hpp"
 
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <thread>
@@ -14,6 +16,28 @@
 
 namespace orientd {
 namespace {
+
+// SIGTERM or SIGINT ends the feed early with its summary (a test script stops it when its own
+// stimulus ends); the handler only sets this flag, and the sleeps below return on it.
+std::atomic<bool> g_feed_stop{false};
+extern "C" void on_feed_stop(int) { g_feed_stop.store(true, std::memory_order_relaxed); }
+
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_feed_stop;  // no SA_RESTART: clock_nanosleep returns EINTR
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGINT, &sa, nullptr);
+}
+
+// Sleeps until t; false when a stop signal came first.
+bool sleep_or_stop(Timestamp t) {
+  const timespec ts = to_timespec(t);
+  while (!g_feed_stop.load(std::memory_order_relaxed)) {
+    if (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != EINTR) return true;
+  }
+  return false;
+}
 
 std::int64_t json_int(const std::string& answer, const std::string& key, bool& found) {
   const std::string k = "\"" + key + "\": ";
@@ -46,6 +70,7 @@ int run_feed_trackers_command(const FeedOptions& o) {
   OrientdConfig cfg = r.config;
   if (cfg.io.gyro != GyroSourceKind::kSim)
     return std::fprintf(stderr, "orientd feed-trackers: the daemon's gyro must be simulated (io.gyro = \"sim\")\n"), 1;
+  install_stop_handlers();
   Timestamp t0;
   if (!sim_epoch(o.status_socket, t0, cfg.run.duration))
     return std::fprintf(stderr, "orientd feed-trackers: no simulator epoch from %s\n", o.status_socket.c_str()), 1;
@@ -69,12 +94,13 @@ int run_feed_trackers_command(const FeedOptions& o) {
   };
   auto sync_until = [&](Timestamp t) {
     while (next_sync <= t && next_sync < end) {
-      sleep_until(next_sync);
+      if (!sleep_or_stop(next_sync)) return false;
       const std::int64_t fc_us = (monotonic_now().ns() + offset_ns) / 1000;
       send(io::encode_time_sync({sync_counter++, static_cast<std::uint64_t>(fc_us)}, inputs));
       ++syncs;
       next_sync += Duration::from_s(1);
     }
+    return true;
   };
   for (const TrackerSample& s : world->data.trackers) {
     if (s.t_arrival >= end) break;
@@ -82,8 +108,7 @@ int run_feed_trackers_command(const FeedOptions& o) {
       ++skipped;
       continue;
     }
-    sync_until(s.t_arrival);
-    sleep_until(s.t_arrival);
+    if (!sync_until(s.t_arrival) || !sleep_or_stop(s.t_arrival)) break;
     io::TrackerMessage m;
     const int k = s.tracker == 2 ? 1 : 0;
     m.tracker_id = static_cast<std::uint8_t>(s.tracker);
@@ -96,10 +121,11 @@ int run_feed_trackers_command(const FeedOptions& o) {
     for (const io::CanFrame& f : io::encode_tracker_can(m, base[k])) send(f);
     ++results;
   }
-  sync_until(end);
-  std::printf("feed-trackers: %llu results sent, %llu before the start skipped, %llu time syncs, %llu frames refused\n",
+  if (!g_feed_stop.load(std::memory_order_relaxed)) sync_until(end);
+  std::printf("feed-trackers: %llu results sent, %llu before the start skipped, %llu time syncs, %llu frames refused%s\n",
               static_cast<unsigned long long>(results), static_cast<unsigned long long>(skipped),
-              static_cast<unsigned long long>(syncs), static_cast<unsigned long long>(failures));
+              static_cast<unsigned long long>(syncs), static_cast<unsigned long long>(failures),
+              g_feed_stop.load(std::memory_order_relaxed) ? " (stopped by a signal)" : "");
   return failures == 0 && results > 0 ? 0 : 1;
 }
 

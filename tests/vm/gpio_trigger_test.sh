@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole hardware path on Debian's real kernel under QEMU. gpio-sim (built for that kernel by
 # scripts/vm/build-gpio-sim) provides a real GPIO character device; a stimulus toggles its line at
-# 700 Hz; orientd (io.trigger = "gpio", libgpiod 1.6) takes each rising edge's kernel timestamp as
+# 350 Hz (see below); orientd (io.trigger = "gpio", libgpiod 1.6) takes each rising edge's kernel timestamp as
 # the sample time. Both star trackers and the flight computer's time sync arrive on vcan0 from
 # `orientd feed-trackers` (io.trackers = "can", tracker_link.time = "fc_time"); output and
 # housekeeping sets go out on vcan0. Passes when every stimulus edge became a sample (none lost,
@@ -10,6 +10,11 @@
 # every tracker result was used, hostile tracker frames and a select-mode command were counted,
 # and the decoded output agrees with the simulated truth.
 # Emulated timing jitter is milliseconds: this checks function, counts and values, not latency.
+# The rate sensors run at 350 Hz here, not the flight 700 Hz: under TCG one rising edge through
+# gpio-sim, the line's IRQ thread and the daemon's acquisition costs about 1.2 ms of the guest's
+# one CPU in the kernel (measured: 91 % busy at 700 Hz with 30 % of the stimulus's periods woken
+# late, and the daemon's housekeeping, the status client and the tracker feed starved by the
+# real-time threads; 2-4 % late at 350 Hz). Latency at 700 Hz is measured natively (orientd latency).
 #   tests/vm/gpio_trigger_test.sh ORIENTD WORKDIR SOURCEDIR
 set -euo pipefail
 orientd=$1; work=$2; src=$3
@@ -24,6 +29,8 @@ cfg=$work/vm.toml
 sed -e 's/^output = "stdout".*/output = "can"/' -e 's/^trigger = "timer".*/trigger = "gpio"/' -e 's/^cpu = 1/cpu = 0/' \
   -e 's/^trackers = "sim".*/trackers = "can"/' -e 's/^motion = .*/motion = "orbital"/' \
   -e 's|^socket = .*|socket = "/tmp/orientd.sock"|' "$src/config/default.toml" > "$cfg"
+gyro_hz=350
+printf '\n[gyro]\nnominal_rate_hz = %s.0\nmax_gap_s = %s\n' $gyro_hz "$(awk -v r=$gyro_hz 'BEGIN { print 1.5 / r }')" >> "$cfg"
 printf '\n[can]\ninterface = "vcan0"\n\n[gpio]\nchip = "/dev/gpiochip0"\nline = 0\ntimeout_s = 0.2\n' >> "$cfg"
 printf '\n[tracker_link]\ncan_interface = "vcan0"\ntime = "fc_time"\n' >> "$cfg"
 grep -q '^trigger = "gpio"' "$cfg" && grep -q '^trackers = "can"' "$cfg" || fail "could not set io.trigger / io.trackers"
@@ -49,17 +56,19 @@ grep -q "^VM: edges back: orientd: healthy" <<< "$c" || fail "status did not rec
 line=$(grep -m1 "^VM: can-decode:" <<< "$c")
 valid=$(sed -E 's/.* ([0-9]+) output sets valid.*/\1/' <<< "$line")
 grep -q " 0 invalid or incomplete, .* 0 counter gaps" <<< "$line" || fail "damaged or lost output sets: $line"
-[ "$valid" = "$cycles" ] && [ "$valid" -ge 450 ] || fail "$cycles sets sent, $valid valid on vcan0 (want ≥ 450 in 46 s)"
+# The daemon runs until 2 s after the stimulus's last edge (≥ 46 s): at 10 Hz, ≥ 450 sets.
+[ "$valid" = "$cycles" ] && [ "$valid" -ge 450 ] || fail "$cycles sets sent, $valid valid on vcan0 (want ≥ 450 in ≥ 46 s)"
 # Every valid set decoded a second time with docs/orientd.dbc: the same values signal by signal.
 dl=$(grep -m1 "^VM: can-decode: dbc:" <<< "$c") || fail "no DBC decode"
 grep -q " 0 signal mismatches" <<< "$dl" || fail "the DBC disagrees with the codec: $dl"
 dbc_sets=$(sed -E 's/.*dbc: ([0-9]+) sets decoded.*/\1/' <<< "$dl")
-[ "$dbc_sets" -ge 490 ] || fail "only $dbc_sets sets decoded with the DBC"
+[ "$dbc_sets" = $((valid + $(sed -E 's/.*can-decode: ([0-9]+) housekeeping sets valid.*/\1/' <<< "$(grep -m1 "^VM: can-decode: .* housekeeping sets valid" <<< "$c")"))) ] ||
+  fail "$dbc_sets sets decoded with the DBC, not every output and housekeeping set"
 # The 1 Hz housekeeping set: every one valid, in sequence.
 hk=$(grep -m1 "^VM: can-decode: .* housekeeping sets valid" <<< "$c") || fail "no housekeeping summary"
 hk_valid=$(sed -E 's/.*can-decode: ([0-9]+) housekeeping sets valid.*/\1/' <<< "$hk")
 grep -q " 0 invalid or incomplete, .* 0 counter gaps" <<< "$hk" || fail "damaged or lost housekeeping sets: $hk"
-[ "$hk_valid" -ge 44 ] || fail "$hk_valid housekeeping sets (want ≥ 44 in 46 s)"
+[ "$hk_valid" -ge $((valid / 10 - 3)) ] || fail "$hk_valid housekeeping sets in $valid output cycles (want 1 Hz)"
 # Trackers over CAN: every result fed reached the estimator, except those the select-mode
 # command left out; the hostile frames were counted.
 fed=$(sed -nE 's/^VM: feed: feed-trackers: ([0-9]+) results sent.*/\1/p' <<< "$c")
@@ -82,9 +91,9 @@ untimed=$(counter time_sync_untimed)
 off=$(sed -nE 's/^VM: time sync: .*flight computer - daemon ([0-9.-]+) s.*/\1/p' <<< "$c")
 echo "time sync: flight computer - daemon ${off:-?} s (fed 1000 s)"
 awk -v o="${off:-0}" 'BEGIN { d = o - 1000; exit !(d > -0.010 && d < 0.010) }' || fail "time-sync offset ${off:-missing}, fed 1000 s"
-# Values: the decoded output sets against the simulated truth, from 30 s (the trackers start about
-# 5 s in, once the feed has built its world under emulation, and the in-flight calibration of the
-# rate sensors' offset and scale takes some 25 s more) to 42 s (the stimulus ends soon after).
+# Values: the decoded output sets against the simulated truth, from 25 s after the first edge (the
+# trackers are already on CAN then; the in-flight calibration of the rate sensors' offset and scale
+# takes about 25 s) to 1 s before the last (the guest works the window out from its clock).
 tl=$(grep -m1 "^VM: can-decode: truth:" <<< "$c") || fail "no truth comparison"
 read -r ax ay az rate np px py pz < <(sed -E 's/.*attitude RMS ([0-9.]+) ([0-9.]+) ([0-9.]+) arcsec.*rate RMS ([0-9.]+) .*; ([0-9]+) predicted sets: attitude RMS ([0-9.]+) ([0-9.]+) ([0-9.]+) .*/\1 \2 \3 \4 \5 \6 \7 \8/' <<< "$tl")
 echo "against truth: attitude RMS $ax $ay $az arcsec, rate RMS $rate arcsec/s; $np predicted sets: $px $py $pz arcsec"
@@ -94,8 +103,10 @@ echo "against truth: attitude RMS $ax $ay $az arcsec, rate RMS $rate arcsec/s; $
 # of gyro output, and calibration is still converging in this short window), whatever the load. The predicted sets are
 # held to 10": the simulated ground mounting (Lambda) is 20" off per axis and about 25 pairs have
 # been seen by 30 s, which measure it to 20"/sqrt(25) = 4" (1 sigma) about tracker 1's boresight.
-# A wrong time mapping or frame layout gives hundreds.
+# A wrong time mapping or frame layout gives hundreds. The rate is held to 120"/s: the rate filter
+# is tuned for 700 Hz, and at 350 Hz it gave 58"/s over a whole native 60 s run (orientd run, timer
+# trigger, orbital) and 83"/s here; a swapped or negated axis gives the orbital rate's size, 300-500"/s.
 awk -v x="$ax" -v y="$ay" -v z="$az" -v r="$rate" -v n="$np" -v a="$px" -v b="$py" -v c="$pz" \
-  'BEGIN { exit !(n >= 60 && a <= 10 && b <= 10 && c <= 10 && x <= 3 * a + 5 && y <= 3 * b + 5 && z <= 3 * c + 5 && r <= 40) }' ||
+  'BEGIN { exit !(n >= 60 && a <= 10 && b <= 10 && c <= 10 && x <= 3 * a + 5 && y <= 3 * b + 5 && z <= 3 * c + 5 && r <= 120) }' ||
   fail "output too far from the truth: $tl"
-echo "gpio_trigger_test: $edges of $made edges at 700 Hz taken, trigger loss reported and cleared, $valid valid output sets and $hk_valid housekeeping sets on vcan0, $samples tracker results over CAN, attitude RMS $ax/$ay/$az arcsec against truth"
+echo "gpio_trigger_test: $edges of $made edges at $gyro_hz Hz taken, trigger loss reported and cleared, $valid valid output sets and $hk_valid housekeeping sets on vcan0, $samples tracker results over CAN, attitude RMS $ax/$ay/$az arcsec against truth"
