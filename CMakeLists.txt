@@ -21,7 +21,11 @@ find_package(CLI11 REQUIRED)
 add_library(orientd_warnings INTERFACE)
 target_compile_options(orientd_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
-  -Wno-restrict -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+  -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+# -Wno-restrict is a GCC option: clang (the fuzz build) does not know it and warned once per file.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(orientd_warnings INTERFACE -Wno-restrict)
+endif()
 if(ORIENTD_WERROR)
   target_compile_options(orientd_warnings INTERFACE -Werror)
 endif()

@@ -1,7 +1,14 @@
 // TOML → OrientdConfig, validating every key against the registry (config/schema.cpp).
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <cstring>
+#include <filesystem>
 #include <sstream>
 #include <toml++/toml.h>
 
@@ -56,6 +63,12 @@ std::string allowed(const KeySpec& s) {
   }
   return {};
 }
+
+// A config file is at most this large (the shipped ones are a few KiB).
+constexpr long kMaxConfigBytes = 1 << 20;
+
+// How far from 1 the norm of a configured unit vector or quaternion may be (it is normalised).
+constexpr double kUnitNormTolerance = 1e-6;
 
 bool number(const toml::node& n, double& v) {
   if (!n.is_number()) return false;
@@ -137,6 +150,9 @@ class Loader {
       case Kind::kDuration:
         if (!number(n, v)) return bad(n, s, key, type_name(n));
         if (v < s.min || v > s.max) return bad(n, s, key, fmt(v));
+        // Durations are kept in whole nanoseconds, and none of them is meaningful below 1 µs:
+        // 1e-9 s would silently become a 1 ns run, a smaller one zero ("until SIGTERM").
+        if (s.kind == Kind::kDuration && v != 0.0 && v < 1e-6) return bad(n, s, key, fmt(v) + " (below 1 µs)");
         if (s.kind == Kind::kDouble) *static_cast<double*>(f) = v * s.scale;
         else *static_cast<Duration*>(f) = Duration::from_seconds(v);
         return;
@@ -187,17 +203,19 @@ class Loader {
         double c[4] = {0, 0, 0, 0};
         for (std::size_t i = 0; i < dim; ++i) {
           if (!number(*arr->get(i), c[i])) return bad(*arr->get(i), s, key, std::string("element of type ") + type_name(*arr->get(i)));
-          if (c[i] < s.min || c[i] > s.max) return bad(*arr->get(i), s, key, "element " + fmt(c[i]));
+          // A unit vector or quaternion may have an element just past ±1 within its norm tolerance.
+          const double slack = s.kind == Kind::kVec3 ? 0.0 : kUnitNormTolerance;
+          if (c[i] < s.min - slack || c[i] > s.max + slack) return bad(*arr->get(i), s, key, "element " + fmt(c[i]));
         }
         if (s.kind == Kind::kVec3) {
           *static_cast<Vec3*>(f) = Vec3(c[0], c[1], c[2]) * s.scale;
         } else if (s.kind == Kind::kUnitVec3) {
           const Vec3 a(c[0], c[1], c[2]);
-          if (std::fabs(a.norm() - 1.0) > 1e-6) return bad(n, s, key, "norm " + fmt(a.norm()));
+          if (std::fabs(a.norm() - 1.0) > kUnitNormTolerance) return bad(n, s, key, "norm " + fmt(a.norm()));
           *static_cast<Vec3*>(f) = a.normalized();
         } else {
           const Quat q = quat_wxyz(c[0], c[1], c[2], c[3]);
-          if (!is_unit_quaternion(q, 1e-6)) return bad(n, s, key, "norm " + fmt(q.norm()));
+          if (!is_unit_quaternion(q, kUnitNormTolerance)) return bad(n, s, key, "norm " + fmt(q.norm()));
           *static_cast<Quat*>(f) = q.normalized();
         }
         return;
@@ -237,6 +255,20 @@ void check_consistency(const std::string& name, ConfigResult& r) {
     err("run.compute_lead_s", "compute_lead_s + input_guard_s must be under half the output period");
   if (r.config.output.phase >= period) err("output.phase_s", "must be below the output period 1 / output.rate_hz");
   if (run.send_spin >= run.compute_lead) err("run.send_spin_s", "must be below run.compute_lead_s");
+  {
+    // Paths the daemon creates: a Unix socket address holds 107 bytes and a NUL; the state file
+    // (and its temporary) must not be the status socket, or the first save would replace it.
+    const std::string& sock = r.config.status.socket;
+    if (sock.size() >= sizeof(sockaddr_un{}.sun_path))
+      err("status.socket", std::to_string(sock.size()) + " bytes: a Unix socket path holds at most " +
+                               std::to_string(sizeof(sockaddr_un{}.sun_path) - 1));
+    const auto same = [](const std::string& x, const std::string& y) {
+      return std::filesystem::path(x).lexically_normal() == std::filesystem::path(y).lexically_normal();
+    };
+    const std::string& state = r.config.persist.path;
+    if (r.config.persist.enabled && (same(state, sock) || same(state + ".tmp", sock) || same(state + ".rejected", sock)))
+      err("persist.path", "must differ from status.socket (with its .tmp and .rejected companions)");
+  }
   const bool any_sim = r.config.io.gyro == GyroSourceKind::kSim || r.config.io.trackers == TrackerSourceKind::kSim;
   if (any_sim && (run.duration.ns() == 0 || run.duration > Duration::from_s(7200)))
     err("run.duration_s", "the built-in simulator (io.gyro or io.trackers = \"sim\") pre-computes its run: give 1..7200 s");
@@ -321,15 +353,40 @@ ConfigResult load_config_text(std::string_view text, const std::string& name) {
 }
 
 ConfigResult load_config_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    ConfigResult r;
-    r.errors.push_back({path, "", "cannot open file"});
+  ConfigResult r;
+  auto fail = [&](const std::string& why) {
+    r.errors.push_back({path, "", why});
     return r;
+  };
+  // Non-blocking, so a FIFO cannot hang start-up; a regular file only; bounded, so /dev/zero or
+  // a huge file is refused before it is read.
+  const int fd = open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return fail(std::string("cannot open: ") + std::strerror(errno));
+  struct stat st {};
+  if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    close(fd);
+    return fail(S_ISDIR(st.st_mode) ? "is a directory, not a config file" : "is not a regular file (a FIFO, socket or device)");
   }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return load_config_text(ss.str(), path);
+  if (st.st_size > kMaxConfigBytes) {
+    close(fd);
+    return fail(std::to_string(st.st_size) + " bytes: larger than a config file may be (" + std::to_string(kMaxConfigBytes) + ")");
+  }
+  std::string text(static_cast<std::size_t>(st.st_size), '\0');
+  std::size_t got = 0;
+  while (got < text.size()) {
+    const ssize_t n = read(fd, text.data() + got, text.size() - got);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const std::string e = std::strerror(errno);
+      close(fd);
+      return fail("cannot read: " + e);
+    }
+    if (n == 0) break;
+    got += static_cast<std::size_t>(n);
+  }
+  close(fd);
+  text.resize(got);
+  return load_config_text(text, path);
 }
 
 }  // namespace orientd

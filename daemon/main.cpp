@@ -16,10 +16,26 @@
 #include "io/command_codec.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <vector>
 #include <unistd.h>
 
 using namespace orientd;
+
+namespace {
+// Seconds given on the command line: a finite number, 0 or at least 1 µs (nan, inf, negatives and
+// 1e-9 are refused with the option's name, not ignored).
+const CLI::Validator kSeconds(
+    [](std::string& text) -> std::string {
+      char* end = nullptr;
+      const double v = std::strtod(text.c_str(), &end);
+      if (end == text.c_str() || *end != '\0' || !std::isfinite(v)) return "not a finite number of seconds: " + text;
+      if (v < 0) return "negative: " + text;
+      if (v != 0 && v < 1e-6) return "below 1 µs: " + text;
+      return {};
+    },
+    "SECONDS");
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"orientd: star-tracker + MEMS rate-sensor attitude daemon"};
@@ -28,7 +44,7 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "run the live daemon");
   RunOptions rn;
   run->add_option("--config", rn.config_path, "config TOML (default: the built-in default, simulated sensors)");
-  run->add_option("--duration", rn.duration_s, "seconds to run (overrides run.duration_s; 0: until SIGTERM)");
+  run->add_option("--duration", rn.duration_s, "seconds to run (overrides run.duration_s; 0: until SIGTERM)")->check(kSeconds);
   run->add_flag("--require-rt", rn.require_rt, "refuse to start without real-time scheduling and memory locking");
   run->add_option("--record", rn.record_dir, "record inputs, truth, outputs and the effective config in this directory");
   run->add_option("--out", rn.output_csv, "write output.csv here");
@@ -38,7 +54,7 @@ int main(int argc, char** argv) {
   auto* lat = app.add_subcommand("latency", "run the live daemon and report its latencies");
   LatencyOptions lo;
   lat->add_option("--config", lo.run.config_path, "config TOML (default: the built-in default)");
-  lat->add_option("--duration", lo.run.duration_s, "seconds to run (default 60)");
+  lat->add_option("--duration", lo.run.duration_s, "seconds to run (default 60)")->check(kSeconds);
   lat->add_flag("--require-rt", lo.run.require_rt, "refuse to start without real-time privileges");
   lat->add_option("--report", lo.report_json, "JSON report to write")->capture_default_str();
   lat->add_option("--plot", lo.plot_png, "histogram PNG to write")->capture_default_str();
@@ -72,7 +88,7 @@ int main(int argc, char** argv) {
   feed->add_option("--socket", fopt.status_socket, "the daemon's status socket")->required();
   feed->add_option("--interface", fopt.interface, "CAN interface")->capture_default_str();
   feed->add_option("--fc-offset", fopt.fc_offset_s, "s: the flight computer's clock minus CLOCK_MONOTONIC")->capture_default_str();
-  feed->add_option("--duration", fopt.duration_s, "s to feed (default: until the simulated results run out)");
+  feed->add_option("--duration", fopt.duration_s, "s to feed (default: until the simulated results run out)")->check(kSeconds);
 
   // The flight computer's side, for tests and integration: frames in can-utils text for cansend.
   auto* cmdc = app.add_subcommand("can-command", "print a command or time-sync frame for cansend (the flight computer's side)");

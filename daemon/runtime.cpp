@@ -26,6 +26,7 @@
 #include "daemon/housekeeping.hpp"
 #include "daemon/rt_setup.hpp"
 #include "daemon/sim_sources.hpp"
+#include "daemon/instance_lock.hpp"
 #include "daemon/state_file.hpp"
 #include "daemon/status_socket.hpp"
 #include "io/socketcan.hpp"
@@ -167,6 +168,7 @@ struct Runtime::Impl {
   bool recording = false;
 
   std::unique_ptr<SimWorld> world;
+  InstanceLock status_lock, state_lock;  // held for the whole run
   EstimatorConfig estimator_cfg;
   std::unique_ptr<Estimator> est;
   std::unique_ptr<TriggerSource> trigger;
@@ -437,6 +439,12 @@ RunResult Runtime::run() {
   m.stop_fd = eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
   if (m.stop_fd < 0) return close(sig_fd), fail(std::string("eventfd: ") + std::strerror(errno));
 
+  // One daemon per status socket and state file, decided before either is touched.
+  if (m.cfg.status.enabled)
+    if (const std::string e = m.status_lock.take(m.cfg.status.socket); !e.empty()) return close(sig_fd), fail(e);
+  if (m.cfg.persist.enabled)
+    if (const std::string e = m.state_lock.take(m.cfg.persist.path); !e.empty()) return close(sig_fd), fail(e);
+
   // Devices first: a missing one fails start-up before the long set-up steps.
   if (m.cfg.io.output == OutputSinkKind::kCan)
     if (const std::string e = m.can_socket.open(m.cfg.can.interface, m.cfg.can.fd); !e.empty())
@@ -495,8 +503,17 @@ RunResult Runtime::run() {
       case StateLoad::kMissing:
         std::fprintf(stderr, "orientd: no saved calibration at %s: starting from the ground values\n", m.cfg.persist.path.c_str());
         break;
-      case StateLoad::kRejected:
-        std::fprintf(stderr, "orientd: warning: ignoring %s; starting from the ground values\n", why.c_str());
+      case StateLoad::kRejected: {
+        // Kept, not overwritten by the first save: it may hold a calibration a person wants back
+        // (e.g. one written by a newer version).
+        std::string e;
+        const std::string aside = set_aside_rejected(m.cfg.persist.path, e);
+        std::fprintf(stderr, "orientd: warning: ignoring %s; kept as %s; starting from the ground values\n", why.c_str(),
+                     aside.empty() ? e.c_str() : aside.c_str());
+        break;
+      }
+      case StateLoad::kUnreadable:
+        std::fprintf(stderr, "orientd: warning: %s: left alone and not saved over; starting from the ground values\n", why.c_str());
         break;
     }
   }

@@ -1,6 +1,7 @@
 #include "daemon/state_file.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <array>
@@ -8,13 +9,21 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <sstream>
 
 namespace orientd {
 namespace {
 
 std::string errno_text() { return std::strerror(errno); }
+
+const char* file_kind(mode_t m) {
+  if (S_ISDIR(m)) return "a directory";
+  if (S_ISLNK(m)) return "a symbolic link";
+  if (S_ISFIFO(m)) return "a FIFO";
+  if (S_ISSOCK(m)) return "a socket";
+  if (S_ISCHR(m) || S_ISBLK(m)) return "a device";
+  return S_ISREG(m) ? "a regular file" : "not a file";
+}
 
 std::string num(double v) {
   char b[40];
@@ -141,7 +150,15 @@ bool save_state_atomic(const std::string& path, const PersistentState& s, std::u
   const std::string tmp = path + ".tmp";
   const auto slash = path.rfind('/');
   const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash == 0 ? 1 : slash);
-  const int fd = open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  // Only a regular file (or nothing) at the path is replaced: a symlink, socket, FIFO or device
+  // there is not ours to overwrite, and saving stops with the reason until it is gone.
+  struct stat st {};
+  if (lstat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+    return error = path + " is " + file_kind(st.st_mode) + ", not a regular file: not replaced", false;
+  // A temporary left by a crash, or planted, is removed (unlink removes a symlink, never its
+  // target) and the new one created exclusively, so nothing but a fresh file of ours is written.
+  if (unlink(tmp.c_str()) != 0 && errno != ENOENT) return error = "cannot remove the old " + tmp + ": " + errno_text(), false;
+  const int fd = open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd < 0) return error = "cannot create " + tmp + ": " + errno_text(), false;
   const std::string text = encode_state(s, ground);
   if (!write_all(fd, text) || fsync(fd) != 0) {
@@ -165,14 +182,46 @@ bool save_state_atomic(const std::string& path, const PersistentState& s, std::u
 }
 
 StateLoad load_state(const std::string& path, const EstimatorConfig& cfg, PersistentState& out, std::string& error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return StateLoad::kMissing;
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // Non-blocking and without following a symlink: a FIFO, device or link at the path is refused
+  // at once instead of hanging start-up or reading without end.
+  const int fd = open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    if (errno == ENOENT) return StateLoad::kMissing;
+    error = path + ": cannot open: " + (errno == ELOOP ? std::string("it is a symbolic link") : errno_text());
+    return StateLoad::kUnreadable;
+  }
+  struct stat st {};
+  if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    error = path + " is " + file_kind(st.st_mode) + ", not a regular file";
+    close(fd);
+    return StateLoad::kUnreadable;
+  }
+  if (st.st_size > kMaxStateBytes) {
+    error = path + ": " + std::to_string(st.st_size) + " bytes, more than a state file's " + std::to_string(kMaxStateBytes);
+    close(fd);
+    return StateLoad::kRejected;
+  }
+  std::string text(static_cast<std::size_t>(st.st_size), '\0');
+  std::size_t got = 0;
+  while (got < text.size()) {
+    const ssize_t n = read(fd, text.data() + got, text.size() - got);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    got += static_cast<std::size_t>(n);
+  }
+  close(fd);
+  text.resize(got);
   if (!decode_state(text, cfg, out, error)) {
     error = path + ": " + error;
     return StateLoad::kRejected;
   }
   return StateLoad::kLoaded;
+}
+
+std::string set_aside_rejected(const std::string& path, std::string& error) {
+  const std::string aside = path + ".rejected";
+  if (rename(path.c_str(), aside.c_str()) != 0) return error = "cannot rename " + path + " to " + aside + ": " + errno_text(), "";
+  return aside;
 }
 
 }  // namespace orientd

@@ -40,7 +40,17 @@ bool decode_state(std::string_view text, const EstimatorConfig& cfg, PersistentS
 // Writes `path` atomically (see above). False with a one-line reason on any failure.
 bool save_state_atomic(const std::string& path, const PersistentState& s, std::uint32_t ground, std::string& error);
 
-enum class StateLoad { kLoaded, kMissing, kRejected };
+// A state file is at most this large; anything bigger is not one of ours.
+inline constexpr long kMaxStateBytes = 64 * 1024;
+// kRejected: a regular file whose content is refused (see decode_state, or too large): the caller
+// keeps it aside (set_aside_rejected) rather than overwrite it. kUnreadable: not a regular file (a
+// directory, FIFO, device or symlink), or unreadable: left alone, and save_state_atomic refuses
+// to replace it. The file is opened non-blocking without following links, and read up to
+// kMaxStateBytes, so no path makes start-up hang or read without end.
+enum class StateLoad { kLoaded, kMissing, kRejected, kUnreadable };
 StateLoad load_state(const std::string& path, const EstimatorConfig& cfg, PersistentState& out, std::string& error);
+// Renames a rejected state file to `path`.rejected (replacing an older one); returns the new name,
+// or "" with `error` set.
+std::string set_aside_rejected(const std::string& path, std::string& error);
 
 }  // namespace orientd

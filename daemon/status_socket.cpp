@@ -32,7 +32,9 @@ void set_timeouts(int fd, int ms) {
 StatusServer::~StatusServer() {
   if (fd_ >= 0) {
     close(fd_);
-    unlink(path_.c_str());
+    // Only the socket this server bound: if another process has replaced it since, it stays.
+    struct stat st {};
+    if (lstat(path_.c_str(), &st) == 0 && S_ISSOCK(st.st_mode) && st.st_dev == dev_ && st.st_ino == ino_) unlink(path_.c_str());
   }
 }
 
@@ -41,13 +43,30 @@ std::string StatusServer::open(const std::string& path) {
   if (!make_address(path, a)) return "status socket path too long or empty: " + path;
   const int fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
   if (fd < 0) return std::string("status socket: ") + std::strerror(errno);
-  unlink(path.c_str());  // a socket file left by a killed daemon
+  // Only a socket is ever removed here, and only a dead one (left by a killed daemon): a live
+  // one belongs to another orientd, and anything else at the path is not ours.
+  struct stat st {};
+  if (lstat(path.c_str(), &st) == 0) {
+    if (!S_ISSOCK(st.st_mode)) {
+      close(fd);
+      return "refusing to replace " + path + ": it exists and is not a socket";
+    }
+    const int probe = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    const bool live = probe >= 0 && connect(probe, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+    if (probe >= 0) close(probe);
+    if (live) {
+      close(fd);
+      return path + " is served by another running orientd (stop it, or give this one another status.socket)";
+    }
+    unlink(path.c_str());
+  }
   if (bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || listen(fd, 8) != 0) {
     const std::string e = std::strerror(errno);
     close(fd);
     return "cannot listen on " + path + ": " + e;
   }
   chmod(path.c_str(), 0660);
+  if (lstat(path.c_str(), &st) == 0) dev_ = st.st_dev, ino_ = st.st_ino;
   fd_ = fd;
   path_ = path;
   return {};

@@ -4,6 +4,8 @@
 // send its request within 200 ms is dropped.
 #pragma once
 
+#include <sys/types.h>
+
 #include <functional>
 #include <string>
 
@@ -16,7 +18,8 @@ class StatusServer {
   StatusServer(const StatusServer&) = delete;
   StatusServer& operator=(const StatusServer&) = delete;
 
-  // Binds and listens at `path` (a stale socket file is replaced). "" on success, else why.
+  // Binds and listens at `path`. A dead socket left there is replaced; a live one (another
+  // orientd) or anything that is not a socket is refused. "" on success, else why.
   std::string open(const std::string& path);
   int fd() const { return fd_; }
   // Accepts one pending client and answers it with render(json).
@@ -26,6 +29,8 @@ class StatusServer {
  private:
   int fd_ = -1;
   std::string path_;
+  dev_t dev_ = 0;  // the bound socket file: the destructor removes only this one
+  ino_t ino_ = 0;
   std::uint64_t served_ = 0;
 };
 

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -47,6 +50,14 @@ TEST(Config, BrokenConfigsNameLineAndKey) {
       {"[threads.acquisition]\npolicy = \"idle\"\n", "bad.toml:2:10: threads.acquisition.policy: expected one of: other|fifo|rr"},
       {"[threads.trackers]\npriority = 120\n", "bad.toml:2:12: threads.trackers.priority"},
       {"[run]\nduration_s = 0\n", "run.duration_s: the built-in simulator"},
+      {"[run]\nduration_s = 1e-9\n", "bad.toml:2:14: run.duration_s: expected seconds in [0, 86400], got 1e-09 (below 1 µs)"},
+      {"[run]\nduration_s = nan\n", "bad.toml:2:14: run.duration_s"},
+      {"[run]\nduration_s = -5.0\n", "bad.toml:2:14: run.duration_s"},
+      {"[status]\nsocket = \"/run/orientd/ssssssssssssssssssssssssssssssssssssssssssssssssssssssssssssssssssssssssssssssssssssssssssssssssssss\"\n", "status.socket: 113 bytes: a Unix socket path holds at most 107"},
+      {"[status]\nsocket = \"/var/lib/orientd/cal.state\"\n[persist]\nenabled = true\npath = \"/var/lib/orientd/cal.state\"\n",
+       "persist.path: must differ from status.socket"},
+      {"[status]\nsocket = \"/var/lib/orientd/cal.state.tmp\"\n[persist]\nenabled = true\npath = \"/var/lib/orientd/./cal.state\"\n",
+       "persist.path: must differ from status.socket"},
       {"[run]\ncompute_lead_s = 0.04\ninput_guard_s = 0.02\n", "run.compute_lead_s: compute_lead_s + input_guard_s"},
       {"[io]\noutput = \"serial\"\n", "bad.toml:2:10: io.output: expected one of: stdout|none|can"},
       {"[can]\ninterface = \"can0; rm -rf /\"\n", "bad.toml:2:13: can.interface: expected a network interface name"},
@@ -91,4 +102,39 @@ TEST(Config, EveryKeyIsDocumented) {
     const std::string row = "| `" + k.key + "` | " + k.type + " | " + k.unit + " | `" + k.default_value + "` | " + k.range + " |";
     EXPECT_NE(doc.find(row), std::string::npos) << "docs/config.md lacks or has a stale row for " << k.key << ":\n" << row;
   }
+}
+
+// Within the documented norm tolerance (1e-6) a quaternion or unit vector is accepted even when
+// an element is just past 1; beyond it, refused.
+TEST(Config, UnitNormToleranceAppliesToElementsToo) {
+  EXPECT_TRUE(load_config_text("[fusion]\nlambda_ground = [1.0000001, 0, 0, 0]\n", "q.toml").ok());
+  EXPECT_TRUE(load_config_text("[gyro.sensor1]\naxis = [1.0000001, 0, 0]\n", "a.toml").ok());
+  EXPECT_FALSE(load_config_text("[fusion]\nlambda_ground = [1.00001, 0, 0, 0]\n", "q.toml").ok());
+}
+
+// A config path that is not a regular file is refused at once with what it is: a directory, a
+// FIFO with no writer (which used to hang the daemon) and /dev/zero (which used to be read 2 GB).
+TEST(Config, NonRegularConfigPathsAreRefusedAtOnce) {
+  const std::string d = ::testing::TempDir() + "/config_paths";
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d + "/dir.toml");
+  ASSERT_EQ(mkfifo((d + "/fifo.toml").c_str(), 0600), 0);
+  const struct {
+    std::string path, says;
+  } cases[] = {{d + "/dir.toml", "is a directory"},
+               {d + "/fifo.toml", "not a regular file"},
+               {"/dev/zero", "not a regular file"},
+               {d + "/missing.toml", "cannot open: No such file or directory"}};
+  for (const auto& c : cases) {
+    const ConfigResult r = load_config_file(c.path);
+    ASSERT_FALSE(r.ok()) << c.path;
+    EXPECT_NE(r.errors.front().format().find(c.says), std::string::npos) << r.errors.front().format();
+  }
+  {
+    std::ofstream big(d + "/big.toml");
+    big << "# " << std::string(2u << 20, 'x') << "\n";
+  }
+  const ConfigResult r = load_config_file(d + "/big.toml");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.errors.front().format().find("larger than a config file"), std::string::npos) << r.errors.front().format();
 }

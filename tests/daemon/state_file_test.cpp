@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -12,8 +13,11 @@
 #include <random>
 
 #include "daemon/state_file.hpp"
+#include "temp_files.hpp"
 
 using namespace orientd;
+using orientd::test::first_line;
+using orientd::test::temp_dir;
 
 namespace {
 
@@ -30,12 +34,6 @@ PersistentState sample_state(std::uint32_t n) {
   return s;
 }
 
-std::string temp_dir(const char* name) {
-  const std::string d = ::testing::TempDir() + "/" + name;
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
-}
 
 }  // namespace
 
@@ -137,4 +135,69 @@ TEST(StateFile, KilledWriterLeavesOldOrNewState) {
     saves_seen += n % 100000;
   }
   EXPECT_GT(saves_seen, 200u);  // the kills landed while the child was busy writing, not only after its first save
+}
+
+// Hostile paths (issue: no file clobbered, no hang): what is at the state path and its temporary
+// is checked before it is read, replaced or written through.
+TEST(StateFilePaths, NonRegularFilesAreRefusedAtOnceAndNeverReplaced) {
+  const std::string d = temp_dir("state_paths");
+  const EstimatorConfig cfg;
+  PersistentState out;
+  std::string err;
+  const std::uint32_t ground = ground_fingerprint(cfg);
+
+  // A directory: refused, not thrown; and not saved over.
+  std::filesystem::create_directory(d + "/dir.state");
+  EXPECT_EQ(load_state(d + "/dir.state", cfg, out, err), StateLoad::kUnreadable);
+  EXPECT_NE(err.find("a directory"), std::string::npos) << err;
+  EXPECT_FALSE(save_state_atomic(d + "/dir.state", sample_state(1), ground, err));
+  EXPECT_TRUE(std::filesystem::is_directory(d + "/dir.state"));
+
+  // A FIFO with no writer: the open does not block (the test would hang), and it stays a FIFO.
+  ASSERT_EQ(mkfifo((d + "/fifo.state").c_str(), 0600), 0);
+  EXPECT_EQ(load_state(d + "/fifo.state", cfg, out, err), StateLoad::kUnreadable);
+  EXPECT_NE(err.find("FIFO"), std::string::npos) << err;
+  EXPECT_FALSE(save_state_atomic(d + "/fifo.state", sample_state(1), ground, err));
+  EXPECT_TRUE(std::filesystem::is_fifo(d + "/fifo.state"));
+
+  // A device: refused without reading it (/dev/zero would never end).
+  EXPECT_EQ(load_state("/dev/zero", cfg, out, err), StateLoad::kUnreadable);
+
+  // A symlink to a file of someone else's: not followed on load, and not replaced on save.
+  { std::ofstream(d + "/victim") << "precious\n"; }
+  std::filesystem::create_symlink(d + "/victim", d + "/link.state");
+  EXPECT_EQ(load_state(d + "/link.state", cfg, out, err), StateLoad::kUnreadable);
+  EXPECT_FALSE(save_state_atomic(d + "/link.state", sample_state(1), ground, err));
+  EXPECT_EQ(first_line(d + "/victim"), "precious");
+}
+
+TEST(StateFilePaths, PlantedTemporarySymlinkIsRemovedNotFollowed) {
+  const std::string d = temp_dir("state_tmp_link");
+  const EstimatorConfig cfg;
+  std::string err;
+  { std::ofstream(d + "/victim") << "precious\n"; }
+  std::filesystem::create_symlink(d + "/victim", d + "/cal.state.tmp");
+  ASSERT_TRUE(save_state_atomic(d + "/cal.state", sample_state(4), ground_fingerprint(cfg), err)) << err;
+  EXPECT_EQ(first_line(d + "/victim"), "precious");
+  PersistentState out;
+  EXPECT_EQ(load_state(d + "/cal.state", cfg, out, err), StateLoad::kLoaded) << err;
+  EXPECT_FALSE(std::filesystem::exists(d + "/cal.state.tmp"));
+}
+
+TEST(StateFilePaths, RejectedFileIsKeptAsideAndOversizeIsRejectedUnread) {
+  const std::string d = temp_dir("state_rejected");
+  const EstimatorConfig cfg;
+  PersistentState out;
+  std::string err;
+  const std::string path = d + "/cal.state";
+  { std::ofstream(path) << "orientd-state 2\nfrom a newer version\n"; }
+  ASSERT_EQ(load_state(path, cfg, out, err), StateLoad::kRejected);
+  const std::string aside = set_aside_rejected(path, err);
+  ASSERT_EQ(aside, path + ".rejected") << err;
+  EXPECT_FALSE(std::filesystem::exists(path));
+  EXPECT_EQ(first_line(aside), "orientd-state 2");
+
+  { std::ofstream(path) << std::string(static_cast<std::size_t>(kMaxStateBytes) + 1, 'x'); }
+  EXPECT_EQ(load_state(path, cfg, out, err), StateLoad::kRejected);
+  EXPECT_NE(err.find("bytes"), std::string::npos) << err;
 }

@@ -6,6 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <regex>
+
+#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -88,6 +91,25 @@ TEST(Dbc, DescribesEveryFrameOfTheOutputSetAndTheInputs) {
   EXPECT_TRUE(dbc.count(0x191));
   for (std::uint32_t id = 0x1B0; id < 0x1B9; ++id) EXPECT_TRUE(dbc.count(id)) << std::hex << id;  // housekeeping
   for (std::uint32_t id = 0x1A0; id < 0x1A8; ++id) EXPECT_TRUE(dbc.count(id)) << std::hex << id;  // trackers
+}
+
+// Factors and offsets in plain decimal: at least one common third-party DBC parser silently
+// drops a signal whose factor is written in exponent notation (1.49E-008), so none may be.
+TEST(Dbc, FactorsAndOffsetsArePlainDecimals) {
+  std::ifstream in(std::string(ORIENTD_SOURCE_DIR) + "/docs/orientd.dbc");
+  ASSERT_TRUE(in);
+  const std::regex sg(R"(^\s*SG_ .*\(([^,]*),([^)]*)\))");
+  const std::regex plain(R"(^-?[0-9]+(\.[0-9]+)?$)");
+  std::string line;
+  int signals = 0;
+  for (int n = 1; std::getline(in, line); ++n) {
+    std::smatch m;
+    if (!std::regex_search(line, m, sg)) continue;
+    ++signals;
+    EXPECT_TRUE(std::regex_match(m[1].str(), plain)) << "line " << n << ": factor " << m[1];
+    EXPECT_TRUE(std::regex_match(m[2].str(), plain)) << "line " << n << ": offset " << m[2];
+  }
+  EXPECT_GT(signals, 50);
 }
 
 // Every signal of `frames` by "MESSAGE.Signal" (multiplexed signals only under their value).
