@@ -68,7 +68,7 @@ struct IoConfig {
   OutputSinkKind output = OutputSinkKind::kStdout;  // stdout: frames in can-utils text format; can: SocketCAN
 };
 
-// io.trigger = "gpio": the rate-sensor ADC's data-ready line (rising edges, libgpiod).
+// io.trigger = "gpio": the rate sensors' sample-clock line (rising edges, libgpiod).
 struct GpioConfig {
   std::string chip = "/dev/gpiochip0";     // the GPIO character device
   int line = 0;                            // line offset on that chip

@@ -194,9 +194,9 @@ const std::vector<KeySpec>& key_specs() {
       {"io.output", Kind::kEnum, "-", 0, 0, 1, "where output frames go (stdout: can-utils text lines; none; can: SocketCAN can.interface)",
        FIELD(io.output), "stdout|none|can", set_enum<OutputSinkKind>, get_enum<OutputSinkKind>},
 
-      {"gpio.chip", Kind::kPath, "-", 0, 0, 1, "GPIO character device of the data-ready line (io.trigger = \"gpio\")",
+      {"gpio.chip", Kind::kPath, "-", 0, 0, 1, "GPIO character device of the sample-clock (trigger) line (io.trigger = \"gpio\")",
        FIELD(gpio.chip)},
-      {"gpio.line", Kind::kInt, "-", 0, 1023, 1, "line offset of the data-ready line on gpio.chip", FIELD(gpio.line)},
+      {"gpio.line", Kind::kInt, "-", 0, 1023, 1, "line offset of the sample-clock (trigger) line on gpio.chip", FIELD(gpio.line)},
       {"gpio.timeout_s", Kind::kDuration, "s", 0.002, 10.0, 1, "no edge this long is a trigger loss (counted, unhealthy)",
        FIELD(gpio.timeout)},
 

@@ -1,5 +1,5 @@
 #!/bin/busybox sh
-# Guest /init for tests/vm/gpio_trigger_test.sh: a gpio-sim chip whose line 0 is the data-ready
+# Guest /init for tests/vm/gpio_trigger_test.sh: a gpio-sim chip whose line 0 is the sample-clock
 # trigger, orientd woken by its edges (io.trigger = "gpio") and sending on vcan0, the trackers and
 # time sync fed on vcan0, a stimulus at the config's gyro.nominal_rate_hz below the GPIO IRQ thread, a 1.5 s pause in it
 # (trigger lost), then edges again; hostile tracker frames and a select-mode command on the way.
@@ -14,7 +14,7 @@ mount -t configfs none /sys/kernel/config
 g=/sys/kernel/config/gpio-sim/orientd
 mkdir $g $g/bank0 $g/bank0/line0
 echo 4 > $g/bank0/num_lines
-echo data-ready > $g/bank0/line0/name
+echo sample-clock > $g/bank0/line0/name
 echo 1 > $g/live
 chip=$(cat $g/bank0/chip_name); dev=$(cat $g/dev_name)
 pull=/sys/devices/platform/$dev/$chip/sim_gpio0/pull
