@@ -33,9 +33,9 @@ uptime_s() { cut -d' ' -f1 /proc/uptime; }
 candump -L vcan0 > /tmp/capture.log &
 dump=$!
 # The run outlasts the stimulus however slow the guest is; SIGTERM ends it after the last edge.
-/usr/bin/orientd run --config /etc/orientd/vm.toml --duration 90 --no-frames --quiet --record /tmp/rec > /tmp/run.log 2> /tmp/run.err &
+/usr/bin/orientd run --config /etc/orientd/vm.toml --duration 110 --no-frames --quiet --record /tmp/rec > /tmp/run.log 2> /tmp/run.err &
 daemon=$!
-for i in $(seq 300); do /usr/bin/orientd status --socket /tmp/orientd.sock > /dev/null 2>&1 && break; sleep 0.1; done
+for i in $(seq 600); do /usr/bin/orientd status --socket /tmp/orientd.sock > /dev/null 2>&1 && break; sleep 0.1; done
 t_daemon=$(uptime_s)  # the output timeline starts as the status socket opens: the first set's time, within 0.2 s
 echo "VM: daemon up; status before any edge: $(st | head -1)"
 # The flight computer 1000 s ahead of CLOCK_MONOTONIC; both trackers from the daemon's own simulated world.

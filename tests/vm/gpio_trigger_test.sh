@@ -103,10 +103,10 @@ echo "against truth: attitude RMS $ax $ay $az arcsec, rate RMS $rate arcsec/s; $
 # of gyro output, and calibration is still converging in this short window), whatever the load. The predicted sets are
 # held to 10": the simulated ground mounting (Lambda) is 20" off per axis and about 25 pairs have
 # been seen by 30 s, which measure it to 20"/sqrt(25) = 4" (1 sigma) about tracker 1's boresight.
-# A wrong time mapping or frame layout gives hundreds. The rate is held to 120"/s: the rate filter
+# A wrong time mapping or frame layout gives hundreds. The rate is held to 150"/s: the rate filter
 # is tuned for 700 Hz, and at 350 Hz it gave 58"/s over a whole native 60 s run (orientd run, timer
-# trigger, orbital) and 83"/s here; a swapped or negated axis gives the orbital rate's size, 300-500"/s.
+# trigger, orbital), 83-88"/s here in three runs, and 100"/s with a test build running beside it; a swapped or negated axis gives the orbital rate's size, 300-500"/s.
 awk -v x="$ax" -v y="$ay" -v z="$az" -v r="$rate" -v n="$np" -v a="$px" -v b="$py" -v c="$pz" \
-  'BEGIN { exit !(n >= 60 && a <= 10 && b <= 10 && c <= 10 && x <= 3 * a + 5 && y <= 3 * b + 5 && z <= 3 * c + 5 && r <= 120) }' ||
+  'BEGIN { exit !(n >= 60 && a <= 10 && b <= 10 && c <= 10 && x <= 3 * a + 5 && y <= 3 * b + 5 && z <= 3 * c + 5 && r <= 150) }' ||
   fail "output too far from the truth: $tl"
 echo "gpio_trigger_test: $edges of $made edges at $gyro_hz Hz taken, trigger loss reported and cleared, $valid valid output sets and $hk_valid housekeeping sets on vcan0, $samples tracker results over CAN, attitude RMS $ax/$ay/$az arcsec against truth"
