@@ -5,8 +5,8 @@
 // the DBC cannot drift from the codecs.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <fstream>
-#include <regex>
 
 #include <fstream>
 #include <map>
@@ -98,16 +98,28 @@ TEST(Dbc, DescribesEveryFrameOfTheOutputSetAndTheInputs) {
 TEST(Dbc, FactorsAndOffsetsArePlainDecimals) {
   std::ifstream in(std::string(ORIENTD_SOURCE_DIR) + "/docs/orientd.dbc");
   ASSERT_TRUE(in);
-  const std::regex sg(R"(^\s*SG_ .*\(([^,]*),([^)]*)\))");
-  const std::regex plain(R"(^-?[0-9]+(\.[0-9]+)?$)");
+  // [-]digits[.digits] (std::regex is avoided: GCC 12 warns inside it under ASan).
+  const auto plain = [](const std::string& v) {
+    std::size_t i = v.size() > 0 && v[0] == '-' ? 1 : 0;
+    const std::size_t first_digit = i;
+    while (i < v.size() && std::isdigit(static_cast<unsigned char>(v[i]))) ++i;
+    if (i == first_digit) return false;
+    if (i == v.size()) return true;
+    if (v[i++] != '.' || i == v.size()) return false;
+    while (i < v.size() && std::isdigit(static_cast<unsigned char>(v[i]))) ++i;
+    return i == v.size();
+  };
   std::string line;
   int signals = 0;
   for (int n = 1; std::getline(in, line); ++n) {
-    std::smatch m;
-    if (!std::regex_search(line, m, sg)) continue;
+    const auto sg = line.find_first_not_of(' ');
+    if (sg == std::string::npos || line.compare(sg, 4, "SG_ ") != 0) continue;  // signal lines only, not CM_ SG_
+    const auto open = line.find('(', sg), comma = line.find(',', open), close = line.find(')', comma);
+    ASSERT_TRUE(open != std::string::npos && comma != std::string::npos && close != std::string::npos) << "line " << n;
     ++signals;
-    EXPECT_TRUE(std::regex_match(m[1].str(), plain)) << "line " << n << ": factor " << m[1];
-    EXPECT_TRUE(std::regex_match(m[2].str(), plain)) << "line " << n << ": offset " << m[2];
+    const std::string factor = line.substr(open + 1, comma - open - 1), offset = line.substr(comma + 1, close - comma - 1);
+    EXPECT_TRUE(plain(factor)) << "line " << n << ": factor " << factor;
+    EXPECT_TRUE(plain(offset)) << "line " << n << ": offset " << offset;
   }
   EXPECT_GT(signals, 50);
 }
