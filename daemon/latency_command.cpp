@@ -149,7 +149,7 @@ int run_latency_command(LatencyOptions o) {
     have_cyc = parse_cyclictest_histogram(ss.str(), cyc, cyc_bins);
     if (!have_cyc) std::fprintf(stderr, "orientd latency: could not read cyclictest's histogram (%s)\n", cyclic_out.c_str());
   }
-  if (r.exit_code != 0) return r.exit_code;
+  if (r.exit_code != 0 || !r.started) return r.exit_code;  // no run, no report
 
   const RuntimeHistograms& h = rt.histograms();
   const std::vector<Named> hs = {

@@ -29,6 +29,9 @@ bool load_run_config(const std::string& path, double duration_s, OrientdConfig& 
 }
 
 int run_run_command(const RunOptions& o) {
+  // SIGTERM/SIGINT/SIGHUP are blocked from here on and read by the runtime from a signalfd, so a
+  // stop that arrives while the config loads is seen at the first check, never lost or fatal.
+  if (!block_stop_signals()) return std::fprintf(stderr, "orientd: cannot block SIGTERM/SIGINT\n"), 1;
   RuntimeOptions ro;
   if (!load_run_config(o.config_path, o.duration_s, ro.config)) return 1;
   ro.config_path = o.config_path;
@@ -39,7 +42,7 @@ int run_run_command(const RunOptions& o) {
   ro.print_status = !o.quiet;
   Runtime rt(std::move(ro));
   const RunResult r = rt.run();
-  if (r.exit_code != 0) return r.exit_code;
+  if (r.exit_code != 0 || !r.started) return r.exit_code;
   std::printf("# counters:\n");
 #define ORIENTD_RC_PRINT(name) std::printf("#   %-26s %llu\n", #name, static_cast<unsigned long long>(r.counters.name));
   ORIENTD_RUNTIME_COUNTERS(ORIENTD_RC_PRINT)

@@ -22,16 +22,17 @@
 #include "daemon/can_trackers.hpp"
 #include "daemon/clock.hpp"
 #include "daemon/gpio_trigger.hpp"
-#include "daemon/serial_trackers.hpp"
 #include "daemon/housekeeping.hpp"
-#include "daemon/rt_setup.hpp"
-#include "daemon/sim_sources.hpp"
 #include "daemon/instance_lock.hpp"
+#include "daemon/rings.hpp"
+#include "daemon/rt_setup.hpp"
+#include "daemon/sd_notify.hpp"
+#include "daemon/serial_trackers.hpp"
+#include "daemon/sim_sources.hpp"
 #include "daemon/state_file.hpp"
 #include "daemon/status_socket.hpp"
 #include "io/socketcan.hpp"
 #include "pipeline/estimator.hpp"
-#include "daemon/rings.hpp"
 
 namespace orientd {
 namespace {
@@ -416,6 +417,65 @@ Runtime::~Runtime() {
 }
 const RuntimeHistograms& Runtime::histograms() const { return impl_->hist; }
 
+namespace {
+sigset_t stop_signals() {
+  sigset_t sigs;
+  sigemptyset(&sigs);
+  sigaddset(&sigs, SIGTERM);
+  sigaddset(&sigs, SIGINT);
+  sigaddset(&sigs, SIGHUP);
+  return sigs;
+}
+}  // namespace
+
+bool block_stop_signals() {
+  const sigset_t sigs = stop_signals();
+  return pthread_sigmask(SIG_BLOCK, &sigs, nullptr) == 0;
+}
+
+namespace {
+
+// Simulates the run on a start-up thread while this one watches the signals (blocked, read from
+// sig_fd) and tells systemd that start-up is progressing: the world of a 2 h run takes tens of
+// seconds here and minutes on a slow or emulated machine. Returns null, with the signal's name in
+// `stop`, when SIGTERM or SIGINT came first; the generation then ends within a few ms.
+std::unique_ptr<SimWorld> generate_world_until_signal(const OrientdConfig& cfg, int sig_fd, std::string& stop) {
+  std::atomic<bool> cancel{false};
+  std::atomic<bool> finished{false};
+  const int done_fd = eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);  // wakes the wait below; optional
+  std::unique_ptr<SimWorld> world;
+  const Timestamp started = monotonic_now();
+  std::fprintf(stderr, "orientd: simulating %.0f s of sensor data before the run starts\n", cfg.run.duration.to_seconds());
+  std::thread gen([&] {
+    world = make_sim_world(cfg, cfg.run.duration, &cancel);
+    finished.store(true, std::memory_order_release);
+    const std::uint64_t one = 1;
+    if (done_fd >= 0) (void)!write(done_fd, &one, sizeof one);
+  });
+  SystemdNotifier systemd;
+  while (!finished.load(std::memory_order_acquire)) {
+    systemd.starting(Duration::from_seconds(30.0), "simulating the run's sensor data");
+    pollfd pfds[2] = {{sig_fd, POLLIN, 0}, {done_fd, POLLIN, 0}};  // a negative fd is skipped
+    poll(pfds, 2, done_fd >= 0 ? 5000 : 50);
+    if (pfds[0].revents & POLLIN) {
+      signalfd_siginfo si{};
+      // SIGHUP (reload) means nothing before the run: the config is the one just loaded.
+      if (read(sig_fd, &si, sizeof si) == static_cast<ssize_t>(sizeof si) && si.ssi_signo != SIGHUP) {
+        stop = signal_name(static_cast<int>(si.ssi_signo));
+        cancel.store(true, std::memory_order_relaxed);
+        break;
+      }
+    }
+  }
+  gen.join();
+  if (done_fd >= 0) close(done_fd);
+  if (cancel.load(std::memory_order_relaxed)) return nullptr;
+  std::fprintf(stderr, "orientd: sensor data simulated in %.1f s\n", (monotonic_now() - started).to_seconds());
+  return world;
+}
+
+}  // namespace
+
 RunResult Runtime::run() {
   Impl& m = *impl_;
   RunResult result;
@@ -428,12 +488,8 @@ RunResult Runtime::run() {
 
   // Signals arrive through signalfd in housekeeping only: block them before any thread exists
   // (threads inherit the mask).
-  sigset_t sigs;
-  sigemptyset(&sigs);
-  sigaddset(&sigs, SIGTERM);
-  sigaddset(&sigs, SIGINT);
-  sigaddset(&sigs, SIGHUP);
-  if (pthread_sigmask(SIG_BLOCK, &sigs, nullptr) != 0) return fail("cannot block SIGTERM/SIGINT");
+  if (!block_stop_signals()) return fail("cannot block SIGTERM/SIGINT");
+  const sigset_t sigs = stop_signals();
   const int sig_fd = signalfd(-1, &sigs, SFD_CLOEXEC | SFD_NONBLOCK);
   if (sig_fd < 0) return fail(std::string("signalfd: ") + std::strerror(errno));
   m.stop_fd = eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
@@ -474,7 +530,15 @@ RunResult Runtime::run() {
   // The built-in simulator pre-computes the run (allocation happens here, not on a real-time thread).
   const bool sim = m.cfg.io.gyro == GyroSourceKind::kSim || m.cfg.io.trackers == TrackerSourceKind::kSim;
   if (sim) {
-    m.world = make_sim_world(m.cfg, m.cfg.run.duration);
+    std::string stop;
+    m.world = generate_world_until_signal(m.cfg, sig_fd, stop);
+    if (!m.world) {
+      // SIGTERM/SIGINT while the run was being simulated: a clean stop, nothing was started.
+      close(sig_fd);
+      std::fprintf(stderr, "orientd: %s during start-up: stopped before the run began\n", stop.c_str());
+      result.stop_reason = stop;
+      return result;
+    }
     m.estimator_cfg = m.world->data.config;  // the file's estimator config with the simulator's ground Λ and tracker accuracies
   } else {
     m.estimator_cfg = m.cfg.estimator;  // all hardware: the config file describes the hardware
@@ -591,6 +655,7 @@ RunResult Runtime::run() {
   else m.sink = std::make_unique<NullSink>();
   hk.set_world(m.world.get(), t_first);
   hk.set_links(&m.tracker_link_state, &m.time_sync);
+  result.started = true;
   m.go.store(true, std::memory_order_release);
   m.go.notify_all();
 

@@ -60,6 +60,7 @@ struct RuntimeHistograms {
 struct RunResult {
   int exit_code = 0;
   std::string stop_reason;        // "duration", "SIGTERM", "SIGINT", "setup"
+  bool started = false;           // false: stopped (or failed) before the threads ran
   RuntimeCounterValues counters{};
   // Longest loop body of each real-time thread (wake-up to going back to sleep), µs.
   double worst_cycle_us_acquisition = 0, worst_cycle_us_trackers = 0, worst_cycle_us_output = 0;
@@ -71,6 +72,10 @@ struct RunResult {
   double rate_rms_arcsec_s = 0;
   std::uint64_t truth_compared = 0;
 };
+
+// Blocks SIGTERM, SIGINT and SIGHUP in the calling thread (and every thread it starts later);
+// Runtime::run reads them from a signalfd. Call it first thing in a command that runs the daemon.
+bool block_stop_signals();
 
 class Runtime {
  public:

@@ -25,4 +25,10 @@ void SystemdNotifier::watchdog(Timestamp now, bool healthy) {
 
 void SystemdNotifier::stopping() { sd_notify(0, "STOPPING=1"); }
 
+void SystemdNotifier::starting(Duration within, const std::string& status_line) {
+  if (ready_sent_) return;
+  const std::string msg = "EXTEND_TIMEOUT_USEC=" + std::to_string(within.ns() / 1000) + "\nSTATUS=" + status_line;
+  sd_notify(0, msg.c_str());
+}
+
 }  // namespace orientd

@@ -17,6 +17,10 @@ class SystemdNotifier {
   // Sends WATCHDOG=1 when healthy and half the watchdog interval has passed since the last kick.
   void watchdog(Timestamp now, bool healthy);
   void stopping();
+  // While start-up makes progress (the simulator's world): EXTEND_TIMEOUT_USEC, so a slow machine
+  // is not killed by TimeoutStartSec as long as this keeps coming; `within` is the time allowed
+  // until the next call.
+  void starting(Duration within, const std::string& status_line);
   bool watchdog_enabled() const { return watchdog_interval_.ns() > 0; }
 
  private:

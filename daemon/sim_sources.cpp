@@ -7,7 +7,7 @@
 
 namespace orientd {
 
-std::unique_ptr<SimWorld> make_sim_world(const OrientdConfig& cfg, Duration run) {
+std::unique_ptr<SimWorld> make_sim_world(const OrientdConfig& cfg, Duration run, const std::atomic<bool>* cancel) {
   sim::ScenarioSpec spec;
   spec.motion = to_string(cfg.sim.motion);
   spec.seed = static_cast<std::uint64_t>(cfg.sim.seed);
@@ -17,6 +17,7 @@ std::unique_ptr<SimWorld> make_sim_world(const OrientdConfig& cfg, Duration run)
   spec.duration_s = run.to_seconds() + 2.0;  // covers the last cycle's inputs and a late stop
   spec.base_config = cfg.estimator;
   spec.feed = feed_rule(cfg);
+  spec.cancel = cancel;
   // Sim time 0 sits half a sample period after an output instant (sim_edge_phase), so truth
   // rows on the output grid are at k·period − half a sample period of sim time.
   const std::int64_t period_ns = Duration::from_seconds(1.0 / cfg.output.rate_hz).ns();

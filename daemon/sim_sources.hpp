@@ -19,7 +19,8 @@ struct SimWorld {
 };
 
 // Generates the scenario for `run` (plus a margin) from cfg.sim, starting from cfg.estimator.
-std::unique_ptr<SimWorld> make_sim_world(const OrientdConfig& cfg, Duration run);
+// `cancel` (may be null) stops the generation early; the result then has data.cancelled set.
+std::unique_ptr<SimWorld> make_sim_world(const OrientdConfig& cfg, Duration run, const std::atomic<bool>* cancel = nullptr);
 // Where the simulated edges sit relative to the output grid: half a sample period after each
 // t_j. Real data-ready edges have an arbitrary phase; edges exactly on t_j would be the worst
 // case, an interrupt and a wake-up on the very instant the output thread sends.

@@ -48,25 +48,36 @@ std::vector<double> gyro_noise_autocovariance(const GyroNoiseParams& p, int max_
 
 GyroNoiseChannel::GyroNoiseChannel(const GyroNoiseParams& p, std::uint64_t seed)
     : p_(p), rng_(seed), taps_(fractional_difference_taps(p.fd_d, p.fd_taps)),
-      history_(taps_.size(), 0.0) {
+      history_(2 * taps_.size(), 0.0) {
   gm_phi_ = std::exp(-1.0 / (p.sample_rate_hz * p.gm_tau_s));
   gm_state_ = p.gm_sigma_rad_s * rng_.normal();
-  // Fill the FD history so the output is stationary from the first sample.
-  for (auto& h : history_) h = rng_.normal();
+  // Fill the FD history so the output is stationary from the first sample. The i-th draw is
+  // the input of age n − i at the first next() (the 0th is overwritten by it).
+  const std::size_t n = taps_.size();
+  for (std::size_t i = 0; i < n; ++i) history_[n - 1 - i] = history_[2 * n - 1 - i] = rng_.normal();
 }
 
 double GyroNoiseChannel::next() {
   double fd = 0.0;
-  if (!taps_.empty()) {
-    history_[pos_] = rng_.normal();
-    // y_n = Σ π_m e_{n-m}
-    const std::size_t n = taps_.size();
-    std::size_t idx = pos_;
-    for (std::size_t m = 0; m < n; ++m) {
-      fd += taps_[m] * history_[idx];
-      idx = idx == 0 ? n - 1 : idx - 1;
+  const std::size_t n = taps_.size();
+  if (n > 0) {
+    // The newest input goes in front of the window; both copies keep the window contiguous.
+    pos_ = pos_ == 0 ? n - 1 : pos_ - 1;
+    history_[pos_] = history_[pos_ + n] = rng_.normal();
+    // y_n = Σ π_m e_{n-m}: four partial sums in a fixed order (the same result on every
+    // machine), which the compiler can pipeline; the start-up world of a 2 h run is 420 M terms.
+    const double* e = history_.data() + pos_;
+    const double* pi = taps_.data();
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    std::size_t m = 0;
+    for (; m + 4 <= n; m += 4) {
+      s0 += pi[m] * e[m];
+      s1 += pi[m + 1] * e[m + 1];
+      s2 += pi[m + 2] * e[m + 2];
+      s3 += pi[m + 3] * e[m + 3];
     }
-    pos_ = (pos_ + 1) % n;
+    for (; m < n; ++m) s0 += pi[m] * e[m];
+    fd = (s0 + s1) + (s2 + s3);
   }
   gm_state_ = gm_phi_ * gm_state_ + std::sqrt(1.0 - gm_phi_ * gm_phi_) * p_.gm_sigma_rad_s * rng_.normal();
   return p_.fd_sigma_rad_s * fd + p_.white_sigma_rad_s * rng_.normal() + gm_state_;

@@ -46,7 +46,9 @@ class GyroNoiseChannel {
   GyroNoiseParams p_;
   Rng rng_;
   std::vector<double> taps_;
-  std::vector<double> history_;  // white inputs of the FD filter, circular
+  // White inputs of the FD filter, newest first from pos_: a ring of n written twice (at pos_
+  // and pos_ + n), so the n newest are always contiguous.
+  std::vector<double> history_;
   std::size_t pos_ = 0;
   double gm_state_ = 0.0;
   double gm_phi_ = 0.0;

@@ -95,7 +95,9 @@ ScenarioData generate(const ScenarioSpec& s) {
   const Vec3 q0_axis = random_unit(rng);
   const Quat q0 = exp_rotvec(q0_axis * rng.uniform(0.0, kPi));
   const double rate_hz = cfg.gyro.nominal_rate_hz;
-  const Truth truth(profile, q0, s.duration_s + 2.0, rate_hz);
+  auto cancelled = [&] { return s.cancel != nullptr && s.cancel->load(std::memory_order_relaxed); };
+  const Truth truth(profile, q0, s.duration_s + 2.0, rate_hz, s.cancel);
+  if (cancelled()) return out.cancelled = true, out;
 
   // Rate sensors at 700 Hz.
   std::array<GyroNoiseChannel, 3> noise = {GyroNoiseChannel(s.noise, s.seed * 101 + 1),
@@ -113,6 +115,7 @@ ScenarioData generate(const ScenarioSpec& s) {
   std::array<double, 3> bias = b_true;
   const double walk_step = s.bias_walk_arcsec_s_per_sqrt_s * kRadPerArcsec * std::sqrt(1.0 / rate_hz);
   for (std::size_t n = 0; n < n_gyro; ++n) {
+    if (n % 4096 == 0 && cancelled()) return out.cancelled = true, out;
     const Timestamp t = Timestamp::from_ns(std::llround(static_cast<double>(n) * 1e9 / rate_hz));
     const double ts = t.to_seconds();
     // The conversion happens up to gyro_time_jitter_s off the stamp.

@@ -2,6 +2,7 @@
 // CSV rows, plus the estimator config (ground values, not the truth) the daemon can load.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -78,6 +79,9 @@ struct ScenarioSpec {
   // The estimator config the scenario starts from; the simulator then sets what it simulates
   // (ground Λ of its mounting, tracker accuracies) and keeps the rest (ground k, b, axes, filters).
   EstimatorConfig base_config{};
+  // Polled during generation (may be null, not owned): once true, generate() returns early with
+  // ScenarioData::cancelled set. The daemon sets it when SIGTERM arrives during start-up.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 struct ScenarioData {
@@ -91,6 +95,7 @@ struct ScenarioData {
   std::array<double, 3> true_offset_end{};   // offsets at the end of the run
   Quat true_lambda = quat_identity();
   std::vector<Phase> phases;            // named intervals for evaluation (slew phases, faults)
+  bool cancelled = false;               // spec.cancel was set: the data is incomplete
 };
 
 ScenarioData generate(const ScenarioSpec& spec);

@@ -28,13 +28,15 @@ Quat step(const RateProfile& p, Quat q, double t0, double dt) {
 }
 }  // namespace
 
-Truth::Truth(const RateProfile& profile, const Quat& q0, double duration_s, double store_rate_hz)
+Truth::Truth(const RateProfile& profile, const Quat& q0, double duration_s, double store_rate_hz,
+             const std::atomic<bool>* cancel)
     : profile_(profile), dt_s_(1.0 / store_rate_hz) {
   const auto n = static_cast<std::size_t>(std::ceil(duration_s * store_rate_hz)) + 2;
   q_.reserve(n);
   Quat q = q0.normalized();
   q_.push_back(q);
   for (std::size_t i = 1; i < n; ++i) {
+    if (cancel != nullptr && i % 4096 == 0 && cancel->load(std::memory_order_relaxed)) return;
     q = step(profile_, q, static_cast<double>(i - 1) * dt_s_, dt_s_);
     q_.push_back(q);
   }

@@ -6,6 +6,7 @@
 // rate is smooth within a step), so the truth is far more accurate than any sensor.
 #pragma once
 
+#include <atomic>
 #include <vector>
 
 #include "pipeline/quat.hpp"
@@ -38,7 +39,10 @@ struct RateProfile {
 // integrating from the stored point before t.
 class Truth {
  public:
-  Truth(const RateProfile& profile, const Quat& q0_inertial_from_body, double duration_s, double store_rate_hz);
+  // `cancel` (may be null) is polled while integrating; once it is true the table stops where it
+  // is (q_at then holds the last attitude) and the caller is expected to discard the result.
+  Truth(const RateProfile& profile, const Quat& q0_inertial_from_body, double duration_s, double store_rate_hz,
+        const std::atomic<bool>* cancel = nullptr);
   Quat q_at(double t_s) const;
   Vec3 omega_at(double t_s) const { return profile_.omega_body_rad_s(t_s); }
 

@@ -4,7 +4,8 @@
 #      can-decode` checks them, tells a capture cut mid-set from a lost frame, and decodes every
 #      set again with docs/orientd.dbc (a DBC with a wrong factor is caught);
 #   2. a recording replays (`orientd replay`) to the live output.csv byte for byte;
-#   3. SIGTERM during full operation: exit 0 within 1 s, with a final status line;
+#   3. SIGTERM during full operation: exit 0 within 1 s, with a final status line; SIGTERM and
+#      SIGINT while the simulator prepares the run: exit 0 within 1 s;
 #   4. `orientd status` (text and JSON) over the status socket; SIGHUP applies what may change
 #      and refuses the rest;
 #   5. persistent calibration: saved, restored at the next start, a corrupt file one warning;
@@ -103,6 +104,26 @@ ms=$(((t1 - t0) / 1000000))
 [ $ms -lt 1000 ] || fail "took $ms ms to exit after SIGTERM"
 grep -q "^# orientd final .*stopped by SIGTERM" "$work/term.log" || fail "no final status line"
 echo "exit 0 in $ms ms: $(grep '^# orientd final' "$work/term.log")"
+
+echo "--- 3b. SIGTERM and SIGINT during start-up (a 2 h run takes tens of seconds to simulate)"
+for sig in TERM INT; do
+  "$orientd" run --config "$cfg" --duration 7200 --no-frames > "$work/start-$sig.log" 2>&1 &
+  pid=$!
+  for _ in $(seq 100); do grep -q "simulating 7200 s" "$work/start-$sig.log" 2>/dev/null && break; sleep 0.05; done
+  grep -q "simulating 7200 s" "$work/start-$sig.log" || { kill -9 $pid; fail "no start-up line: $(cat "$work/start-$sig.log")"; }
+  sleep 0.3
+  t0=$(date +%s%N)
+  kill -$sig $pid
+  rc=0
+  wait_exit $pid 20 || rc=$?
+  t1=$(date +%s%N)
+  ms=$(((t1 - t0) / 1000000))
+  [ $rc = 0 ] || fail "exit code $rc after SIG$sig during start-up"
+  [ $ms -lt 1000 ] || fail "took $ms ms to exit after SIG$sig during start-up"
+  grep -q "SIG$sig during start-up: stopped before the run began" "$work/start-$sig.log" || fail "no start-up stop line: $(cat "$work/start-$sig.log")"
+  ! grep -q "sensor data simulated" "$work/start-$sig.log" || fail "the simulation finished before SIG$sig: the test did not test start-up"
+  echo "SIG$sig during start-up: exit 0 in $ms ms"
+done
 
 echo "--- 4. status socket and SIGHUP"
 "$orientd" run --config "$cfg" --duration 60 --no-frames --quiet > "$work/st.log" 2> "$work/st.err" &

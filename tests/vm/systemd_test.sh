@@ -33,9 +33,11 @@ cp "$deb" "$root/tmp/orientd.deb"
 chroot "$root" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends /tmp/orientd.deb \
   > "$work/dpkg.log" 2>&1 || { cat "$work/dpkg.log"; fail "apt install of the package in the root"; }
 chroot "$root" getent passwd orientd > /dev/null || fail "no orientd user in the root after dpkg -i"
-# Test configuration: output on vcan0, one CPU, calibration saved every 2 s, a 600 s simulated run
-# (the simulator pre-computes the whole run at start-up, which takes minutes for 2 h under TCG).
-sed -e 's/^output = "none"/output = "can"/' -e 's/^duration_s = 7200.0/duration_s = 600.0/' -e 's/^cpu = 1/cpu = 0/' -e 's/^interval_s = 10.0/interval_s = 2.0/' \
+# Test configuration: output on vcan0, one CPU, calibration saved every 2 s, a 240 s simulated run
+# (the simulator pre-computes the whole run at start-up: 600 s took over 90 s of guest CPU under
+# TCG on a loaded host; the daemon extends systemd's start timeout while it does, but the test's
+# waits are fixed).
+sed -e 's/^output = "none"/output = "can"/' -e 's/^duration_s = 7200.0/duration_s = 240.0/' -e 's/^cpu = 1/cpu = 0/' -e 's/^interval_s = 10.0/interval_s = 2.0/' \
   "$src/config/orientd.toml" > "$root/etc/orientd/orientd.toml"
 printf '\n[can]\ninterface = "vcan0"\n' >> "$root/etc/orientd/orientd.toml"
 chroot "$root" /usr/bin/orientd check-config /etc/orientd/orientd.toml > /dev/null || fail "test config"
