@@ -686,8 +686,9 @@ RunResult Runtime::run() {
   while (true) {
     poll(pfds, 3, 20);  // a negative fd is skipped
     if (pfds[2].revents & POLLIN) can_inputs.drain(monotonic_now());
-    if (pfds[1].revents & POLLIN)
-      status_server.serve_one([&](bool json) { return hk.render_status(json, monotonic_now()); });
+    // Every pass, not only when readable: clients past their time are dropped here.
+    status_server.serve(monotonic_now(), [&](bool json) { return hk.render_status(json, monotonic_now()); });
+    m.counters.status_clients_dropped.store(status_server.dropped(), std::memory_order_relaxed);
     if (pfd.revents & POLLIN) {
       signalfd_siginfo si{};
       if (read(sig_fd, &si, sizeof si) == static_cast<ssize_t>(sizeof si)) {

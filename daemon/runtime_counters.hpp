@@ -62,7 +62,9 @@ namespace orientd {
   X(can_rx_overflow)     /* frames the kernel dropped on a full receive queue (SO_RXQ_OVFL) */ \
   X(can_rx_errors)       /* receive socket errors */                                         \
   X(hk_sets_sent)        /* 1 Hz housekeeping sets sent on CAN */                             \
-  X(hk_send_failures)    /* housekeeping frames refused by the socket (queue full, error) */
+  X(hk_send_failures)    /* housekeeping frames refused by the socket (queue full, error) */ \
+  /* housekeeping thread: the status socket (daemon/status_socket) */                         \
+  X(status_clients_dropped) /* status clients closed unanswered: too slow, or a newer one needed the slot */
 
 struct RuntimeCounterValues {
 #define ORIENTD_RC_FIELD(name) std::uint64_t name = 0;

@@ -1,6 +1,7 @@
 #include "daemon/status_socket.hpp"
 
 #include <fcntl.h>
+#include <sys/epoll.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
@@ -12,6 +13,8 @@
 
 namespace orientd {
 namespace {
+
+constexpr std::uint64_t kListenTag = ~std::uint64_t{0};  // epoll data of the listening socket
 
 bool make_address(const std::string& path, sockaddr_un& a) {
   std::memset(&a, 0, sizeof a);
@@ -30,6 +33,9 @@ void set_timeouts(int fd, int ms) {
 }  // namespace
 
 StatusServer::~StatusServer() {
+  for (std::size_t i = 0; i < clients_.size(); ++i)
+    if (clients_[i].fd >= 0) close(clients_[i].fd);
+  if (epoll_fd_ >= 0) close(epoll_fd_);
   if (fd_ >= 0) {
     close(fd_);
     // Only the socket this server bound: if another process has replaced it since, it stays.
@@ -60,7 +66,7 @@ std::string StatusServer::open(const std::string& path) {
     }
     unlink(path.c_str());
   }
-  if (bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || listen(fd, 8) != 0) {
+  if (bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || listen(fd, SOMAXCONN) != 0) {
     const std::string e = std::strerror(errno);
     close(fd);
     return "cannot listen on " + path + ": " + e;
@@ -69,28 +75,103 @@ std::string StatusServer::open(const std::string& path) {
   if (lstat(path.c_str(), &st) == 0) dev_ = st.st_dev, ino_ = st.st_ino;
   fd_ = fd;
   path_ = path;
+  epoll_fd_ = epoll_create1(EPOLL_CLOEXEC);
+  epoll_event ev{};
+  ev.events = EPOLLIN;
+  ev.data.u64 = kListenTag;
+  if (epoll_fd_ < 0 || epoll_ctl(epoll_fd_, EPOLL_CTL_ADD, fd_, &ev) != 0)
+    return std::string("status socket: epoll: ") + std::strerror(errno);  // the destructor cleans up
   return {};
 }
 
-void StatusServer::serve_one(const std::function<std::string(bool json)>& render) {
-  const int c = accept4(fd_, nullptr, nullptr, SOCK_CLOEXEC);
-  if (c < 0) return;
-  set_timeouts(c, 200);
-  char req[64];
-  const ssize_t n = recv(c, req, sizeof req - 1, 0);
-  if (n > 0) {
-    req[n] = '\0';
-    const bool json = std::strncmp(req, "json", 4) == 0;
-    const std::string answer = render(json);
-    std::size_t done = 0;
-    while (done < answer.size()) {
-      const ssize_t w = send(c, answer.data() + done, answer.size() - done, MSG_NOSIGNAL);
-      if (w <= 0) break;
-      done += static_cast<std::size_t>(w);
-    }
-    ++served_;
+std::size_t StatusServer::clients() const {
+  std::size_t n = 0;
+  for (const auto& c : clients_) n += c.fd >= 0 ? 1 : 0;
+  return n;
+}
+
+void StatusServer::serve(Timestamp now, const std::function<std::string(bool json)>& render) {
+  if (epoll_fd_ < 0) return;
+  epoll_event ev[kMaxClients + 1];
+  const int n = epoll_wait(epoll_fd_, ev, static_cast<int>(kMaxClients + 1), 0);
+  for (int i = 0; i < n; ++i) {
+    if (ev[i].data.u64 == kListenTag) accept_pending(now);
+    else if (ev[i].data.u64 < clients_.size() && clients_[ev[i].data.u64].fd >= 0) on_ready(ev[i].data.u64, ev[i].events, render);
   }
-  close(c);
+  for (std::size_t i = 0; i < clients_.size(); ++i)
+    if (clients_[i].fd >= 0 && now >= clients_[i].deadline) finish(i, false);
+}
+
+void StatusServer::accept_pending(Timestamp now) {
+  // Bounded per call, so a flood of connections cannot hold housekeeping either.
+  for (std::size_t k = 0; k < 4 * kMaxClients; ++k) {
+    const int c = accept4(fd_, nullptr, nullptr, SOCK_CLOEXEC | SOCK_NONBLOCK);
+    if (c < 0) return;  // EAGAIN: none left (or a transient error: the next call retries)
+    std::size_t slot = clients_.size();
+    for (std::size_t i = 0; i < clients_.size(); ++i)
+      if (clients_[i].fd < 0) { slot = i; break; }
+    if (slot == clients_.size()) {  // all taken: the longest waiting client makes room
+      slot = 0;
+      for (std::size_t i = 1; i < clients_.size(); ++i)
+        if (clients_[i].order < clients_[slot].order) slot = i;
+      finish(slot, false);
+    }
+    Client& cl = clients_[slot];
+    cl.fd = c;
+    cl.deadline = now + kClientTime;
+    cl.order = ++accepted_;
+    cl.got = 0;
+    cl.answer.clear();
+    cl.sent = 0;
+    epoll_event ev{};
+    ev.events = EPOLLIN | EPOLLRDHUP;
+    ev.data.u64 = slot;
+    if (epoll_ctl(epoll_fd_, EPOLL_CTL_ADD, c, &ev) != 0) finish(slot, false);
+  }
+}
+
+void StatusServer::on_ready(std::size_t slot, std::uint32_t events, const std::function<std::string(bool json)>& render) {
+  Client& c = clients_[slot];
+  if (!c.answer.empty()) {  // answering: more room in the socket, or the client went away
+    if (events & (EPOLLERR | EPOLLHUP)) return finish(slot, false);
+    return send_some(slot);
+  }
+  const ssize_t n = recv(c.fd, c.request.data() + c.got, c.request.size() - 1 - c.got, 0);
+  if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) return;
+  if (n < 0 || (n == 0 && c.got == 0)) return finish(slot, false);  // error, or closed without asking
+  c.got += static_cast<std::size_t>(n);
+  const bool complete = n == 0 || c.got == c.request.size() - 1 || std::memchr(c.request.data(), '\n', c.got) != nullptr;
+  if (!complete) return;
+  const bool json = c.got >= 4 && std::memcmp(c.request.data(), "json", 4) == 0;
+  c.answer = render(json);
+  if (c.answer.empty()) c.answer = "\n";
+  c.sent = 0;
+  epoll_event ev{};
+  ev.events = EPOLLOUT;
+  ev.data.u64 = slot;
+  epoll_ctl(epoll_fd_, EPOLL_CTL_MOD, c.fd, &ev);
+  send_some(slot);
+}
+
+void StatusServer::send_some(std::size_t slot) {
+  Client& c = clients_[slot];
+  while (c.sent < c.answer.size()) {
+    const ssize_t w = send(c.fd, c.answer.data() + c.sent, c.answer.size() - c.sent, MSG_NOSIGNAL | MSG_DONTWAIT);
+    if (w < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) return;  // wait for EPOLLOUT
+    if (w <= 0) return finish(slot, false);
+    c.sent += static_cast<std::size_t>(w);
+  }
+  finish(slot, true);
+}
+
+void StatusServer::finish(std::size_t slot, bool answered) {
+  Client& c = clients_[slot];
+  if (c.fd < 0) return;
+  epoll_ctl(epoll_fd_, EPOLL_CTL_DEL, c.fd, nullptr);
+  close(c.fd);
+  c.fd = -1;
+  c.answer.clear();
+  ++(answered ? served_ : dropped_);
 }
 
 bool query_status(const std::string& path, bool json, std::string& answer, std::string& why) {

@@ -1,18 +1,28 @@
 // `orientd status`: the running daemon answers on a Unix stream socket, as chronyd does for
 // chronyc. The client sends one line ("text" or "json") and reads the answer until EOF.
-// The server side runs in housekeeping (never on a real-time thread); a client that does not
-// send its request within 200 ms is dropped.
+// The server side runs in housekeeping (never on a real-time thread) and never waits for a
+// client: every socket is non-blocking, up to kMaxClients are served at once, each must send its
+// request and take its answer within kClientTime, and when all slots are taken the longest
+// waiting client is dropped for the new one. So idle or slow clients cost a slot each, never
+// the thread's time.
 #pragma once
 
 #include <sys/types.h>
 
+#include <array>
+#include <cstdint>
 #include <functional>
 #include <string>
+
+#include "pipeline/time.hpp"
 
 namespace orientd {
 
 class StatusServer {
  public:
+  static constexpr std::size_t kMaxClients = 16;
+  static constexpr Duration kClientTime = Duration::from_ms(500);
+
   StatusServer() = default;
   ~StatusServer();
   StatusServer(const StatusServer&) = delete;
@@ -21,17 +31,40 @@ class StatusServer {
   // Binds and listens at `path`. A dead socket left there is replaced; a live one (another
   // orientd) or anything that is not a socket is refused. "" on success, else why.
   std::string open(const std::string& path);
-  int fd() const { return fd_; }
-  // Accepts one pending client and answers it with render(json).
-  void serve_one(const std::function<std::string(bool json)>& render);
+  // Readable (POLLIN) when a client connects or a client's socket is ready; -1 before open().
+  int fd() const { return epoll_fd_; }
+  // Accepts, reads, answers and times out whatever is ready at `now`; never blocks. Call it when
+  // fd() is readable and at least every few tens of ms, so late clients are dropped on time.
+  void serve(Timestamp now, const std::function<std::string(bool json)>& render);
   std::uint64_t served() const { return served_; }
+  // Clients closed without an answer: timed out, dropped for a newer one, or failed.
+  std::uint64_t dropped() const { return dropped_; }
+  std::size_t clients() const;
 
  private:
-  int fd_ = -1;
+  struct Client {
+    int fd = -1;
+    Timestamp deadline;
+    std::uint64_t order = 0;  // accept order: the lowest is the longest waiting
+    std::size_t got = 0;
+    std::array<char, 64> request{};
+    std::string answer;       // once the request is complete
+    std::size_t sent = 0;
+  };
+  void accept_pending(Timestamp now);
+  void on_ready(std::size_t slot, std::uint32_t events, const std::function<std::string(bool json)>& render);
+  void send_some(std::size_t slot);
+  void finish(std::size_t slot, bool answered);
+
+  int fd_ = -1;        // the listening socket
+  int epoll_fd_ = -1;  // the listening socket and every client
   std::string path_;
   dev_t dev_ = 0;  // the bound socket file: the destructor removes only this one
   ino_t ino_ = 0;
+  std::array<Client, kMaxClients> clients_{};
+  std::uint64_t accepted_ = 0;
   std::uint64_t served_ = 0;
+  std::uint64_t dropped_ = 0;
 };
 
 // Client: asks the daemon at `path`; true with its answer, or false with why.
