@@ -1,6 +1,9 @@
 // OrientdConfig → TOML (every key, file units) and the key documentation.
+#include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 
 #include "config/orientd_config.hpp"
 #include "config/schema.hpp"
@@ -11,12 +14,34 @@ namespace {
 using config_detail::Kind;
 using config_detail::KeySpec;
 
-std::string num(double v) {
+// The shortest decimal that the loader turns back into exactly `stored` (it multiplies what the
+// file says by `scale`), so 0.005 prints as 0.005 and not 0.0050000000000000001.
+std::string num(double stored, double scale = 1.0) {
+  double shown = stored / scale;
+  for (int digits = 1; digits <= 17; ++digits) {
+    char t[40];
+    std::snprintf(t, sizeof t, "%.*g", digits, stored / scale);
+    const double y = std::strtod(t, nullptr);
+    if (y * scale == stored) {
+      shown = y;
+      break;
+    }
+  }
   char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
+  const auto r = std::to_chars(b, b + sizeof b - 1, shown);  // shortest round trip; fixed when as short
+  *r.ptr = '\0';
   std::string s = b;
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
   return s;
+}
+
+// A duration is whole nanoseconds: written exactly, in seconds ("30.0", "0.0015").
+std::string seconds(Duration d) {
+  const std::int64_t ns = d.ns();
+  const std::uint64_t mag = ns < 0 ? 0 - static_cast<std::uint64_t>(ns) : static_cast<std::uint64_t>(ns);
+  std::string frac = std::to_string(1000000000 + mag % 1000000000).substr(1);
+  while (frac.size() > 1 && frac.back() == '0') frac.pop_back();
+  return (ns < 0 ? "-" : "") + std::to_string(mag / 1000000000) + "." + frac;
 }
 
 std::string value_text(const KeySpec& s, OrientdConfig& c) {
@@ -24,8 +49,8 @@ std::string value_text(const KeySpec& s, OrientdConfig& c) {
   switch (s.kind) {
     case Kind::kBool: return *static_cast<bool*>(f) ? "true" : "false";
     case Kind::kInt: return std::to_string(*static_cast<int*>(f));
-    case Kind::kDouble: return num(*static_cast<double*>(f) / s.scale);
-    case Kind::kDuration: return num(static_cast<Duration*>(f)->to_seconds());
+    case Kind::kDouble: return num(*static_cast<double*>(f), s.scale);
+    case Kind::kDuration: return seconds(*static_cast<Duration*>(f));
     case Kind::kIfName:
     case Kind::kPath: {
       std::string q = "\"";
@@ -42,8 +67,8 @@ std::string value_text(const KeySpec& s, OrientdConfig& c) {
     }
     case Kind::kVec3:
     case Kind::kUnitVec3: {
-      const Vec3 v = *static_cast<Vec3*>(f) / s.scale;
-      return "[" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + "]";
+      const Vec3& v = *static_cast<Vec3*>(f);
+      return "[" + num(v.x(), s.scale) + ", " + num(v.y(), s.scale) + ", " + num(v.z(), s.scale) + "]";
     }
     case Kind::kQuat: {
       const Quat& q = *static_cast<Quat*>(f);

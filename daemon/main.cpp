@@ -183,6 +183,9 @@ int main(int argc, char** argv) {
       return 1;
     }
     std::fputs(to_toml(r.config).c_str(), stdout);
+    std::fflush(stdout);
+    // On stderr, so the effective config on stdout stays a loadable file.
+    std::fprintf(stderr, "%s: valid (the effective configuration, every key, is above)\n", check_path.c_str());
     return 0;
   }
   return 0;

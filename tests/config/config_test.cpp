@@ -18,6 +18,21 @@ TEST(Config, DefaultsRoundTripThroughToml) {
   EXPECT_EQ(to_toml(r.config), text);
 }
 
+// The effective config is written with the shortest decimal that loads back to the same value
+// (check-config printed max_gap_s = 0.0050000000000000001 and duration_s = 30.000000000000004).
+TEST(Config, EffectiveValuesAreShortestDecimals) {
+  const auto r = load_config_text("[run]\nduration_s = 30.0\n[gyro]\nmax_gap_s = 0.005\n"
+                                  "[fusion]\nlambda_ground_sigma_arcsec = 10.1\n[gyro.filter]\nlsq_sigma_arcsec_s = 28.7\n", "short.toml");
+  ASSERT_TRUE(r.ok()) << r.errors.front().format();
+  const std::string text = to_toml(r.config);
+  EXPECT_NE(text.find("\nduration_s = 30.0 "), std::string::npos) << text;
+  EXPECT_NE(text.find("\nmax_gap_s = 0.005 "), std::string::npos) << text;
+  EXPECT_EQ(text.find("000000000"), std::string::npos) << "a value with float noise in:\n" << text;
+  const auto again = load_config_text(text, "effective.toml");
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(to_toml(again.config), text);
+}
+
 TEST(Config, ShippedConfigsLoad) {
   for (const char* f : {"/config/default.toml", "/config/replay-example.toml", "/config/orientd.toml", "/config/hardware-example.toml"}) {
     const auto r = load_config_file(std::string(ORIENTD_SOURCE_DIR) + f);
