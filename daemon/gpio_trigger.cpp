@@ -4,6 +4,8 @@
 
 #include <cerrno>
 
+#include "daemon/clock.hpp"
+
 namespace orientd {
 
 TriggerSource::Result GpioTrigger::wait(Timestamp& edge_time) {
@@ -23,6 +25,11 @@ TriggerSource::Result GpioTrigger::wait(Timestamp& edge_time) {
     if (fds[1].revents & (POLLERR | POLLHUP | POLLNVAL)) return Result::kError;
     const int got = line_.read(batch_, io::GpioEdgeLine::kMaxBatch);
     if (got <= 0) return Result::kError;
+    // Stamped on our clock, an edge is never later than the moment it is read. A later one is on
+    // another clock (CLOCK_REALTIME: a pre-5.7 kernel or a changed event clock): no sample time.
+    const Timestamp read_at = monotonic_now();
+    for (int i = 0; i < got; ++i)
+      if (Timestamp::from_ns(batch_[i].t_ns) > read_at + Duration::from_ms(1)) return batch_size_ = 0, Result::kError;
     batch_size_ = got;
     batch_next_ = 0;
   }

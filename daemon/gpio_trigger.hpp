@@ -2,6 +2,8 @@
 // Each edge's kernel timestamp is the sample time. Waits in ppoll on the line and the runtime's
 // stop eventfd, so shutdown never waits for an edge; no edge within gpio.timeout_s is a timeout
 // (trigger lost: counted, and the acquisition thread reports the fault until edges return).
+// An edge stamped after the moment it is read is not on CLOCK_MONOTONIC: the batch is a trigger
+// error (start-up already refuses kernels before 5.7, which stamp on CLOCK_REALTIME).
 #pragma once
 
 #include "daemon/sources.hpp"

@@ -8,6 +8,7 @@
 
 #include "config/orientd_config.hpp"
 #include "daemon/can_decode_command.hpp"
+#include "daemon/cli_suggest.hpp"
 #include "daemon/feed_command.hpp"
 #include "daemon/latency_command.hpp"
 #include "daemon/replay_command.hpp"
@@ -118,7 +119,13 @@ int main(int argc, char** argv) {
 
   auto* doc = app.add_subcommand("config-doc", "print the reference of every config key (docs/config.md)");
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);  // CLI11's message (or the help, rc 0)
+    if (rc != 0) std::fputs(command_line_hint(app, std::vector<std::string>(argv + 1, argv + argc)).c_str(), stderr);
+    return rc;
+  }
   if (*doc) {
     std::printf("# Configuration reference\n\nOne TOML file configures the daemon, `orientd replay` and the simulator's "
                 "scenarios. Every key is optional; unknown keys are errors. `orientd check-config FILE` validates a file "

@@ -4,6 +4,7 @@
 #include <pthread.h>
 #include <sys/eventfd.h>
 #include <sys/signalfd.h>
+#include <sys/utsname.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -505,9 +506,15 @@ RunResult Runtime::run() {
   if (m.cfg.io.output == OutputSinkKind::kCan)
     if (const std::string e = m.can_socket.open(m.cfg.can.interface, m.cfg.can.fd); !e.empty())
       return close(sig_fd), fail("io.output = \"can\": " + e);
-  if (m.cfg.io.trigger == TriggerKind::kGpio)
+  if (m.cfg.io.trigger == TriggerKind::kGpio) {
+    utsname un{};
+    if (uname(&un) == 0 && !io::gpio_events_on_monotonic(un.release))
+      return close(sig_fd), fail(std::string("io.trigger = \"gpio\": kernel ") + un.release +
+                                 " stamps GPIO edges on CLOCK_REALTIME (before 5.7), which steps with the wall clock; "
+                                 "the sample times need CLOCK_MONOTONIC: run a kernel 5.7 or later");
     if (const std::string e = m.gpio_line.open(m.cfg.gpio.chip, m.cfg.gpio.line, "orientd"); !e.empty())
       return close(sig_fd), fail("io.trigger = \"gpio\": " + e);
+  }
   m.tracker_intake = std::make_unique<TrackerIntake>(m.cfg.tracker_link, m.time_sync, m.counters);
   if (m.cfg.io.trackers == TrackerSourceKind::kCan) {
     auto src = std::make_unique<CanTrackerSource>(m.cfg.tracker_link, *m.tracker_intake, m.counters);

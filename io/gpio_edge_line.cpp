@@ -7,6 +7,20 @@
 
 namespace orientd::io {
 
+bool gpio_events_on_monotonic(std::string_view release) {
+  // "MAJOR.MINOR[.PATCH][-extra]"
+  auto number = [&](std::size_t& i, int& out) {
+    const std::size_t start = i;
+    out = 0;
+    while (i < release.size() && release[i] >= '0' && release[i] <= '9' && i - start < 6) out = out * 10 + (release[i++] - '0');
+    return i > start;
+  };
+  std::size_t i = 0;
+  int major = 0, minor = 0;
+  if (!number(i, major) || i >= release.size() || release[i++] != '.' || !number(i, minor)) return true;
+  return major > 5 || (major == 5 && minor >= 7);
+}
+
 GpioEdgeLine::~GpioEdgeLine() {
   if (line_) gpiod_line_release(line_);
   if (chip_) gpiod_chip_close(chip_);

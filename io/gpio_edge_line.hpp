@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 struct gpiod_chip;
 struct gpiod_line;
@@ -16,6 +17,12 @@ namespace orientd::io {
 struct GpioEdge {
   std::int64_t t_ns = 0;  // kernel timestamp, CLOCK_MONOTONIC
 };
+
+// Whether a kernel (its uname release, e.g. "6.1.0-28-amd64") stamps v1 GPIO line events on
+// CLOCK_MONOTONIC: from 5.7 on; before, on CLOCK_REALTIME, which steps with NTP and would put the
+// samples on another timeline. A release that does not parse is assumed new (the stamps are
+// still checked against the monotonic clock as they arrive).
+bool gpio_events_on_monotonic(std::string_view kernel_release);
 
 class GpioEdgeLine {
  public:

@@ -9,7 +9,8 @@
 #   4. `orientd status` (text and JSON) over the status socket; SIGHUP applies what may change
 #      and refuses the rest;
 #   5. persistent calibration: saved, restored at the next start, a corrupt file one warning;
-#   6. a GPIO trigger whose chip is missing refuses start-up with one line.
+#   6. a GPIO trigger whose chip is missing refuses start-up with one line;
+#   7. a mistyped flag or sub-command gets the nearest valid one; check-config says "valid".
 # Usage: live_cli_test.sh ORIENTD WORKDIR SOURCEDIR
 set -euo pipefail
 orientd=$1
@@ -173,3 +174,12 @@ if "$orientd" run --config "$gcfg" --duration 2 --no-frames --quiet > "$work/g.l
 grep -q 'io.trigger = "gpio": cannot open GPIO chip /dev/orientd-no-such-gpiochip: No such file or directory' "$work/g.err" ||
   fail "unclear GPIO error: $(cat "$work/g.err")"
 echo "gpio: $(cat "$work/g.err")"
+
+echo "--- 7. command-line typos: the nearest flag or sub-command, and the list of sub-commands"
+if "$orientd" run --duraton 5 > /dev/null 2> "$work/typo1.err"; then fail "a mistyped flag was accepted"; fi
+grep -q -- "--duraton: did you mean --duration?" "$work/typo1.err" || fail "no suggestion for --duraton: $(cat "$work/typo1.err")"
+if "$orientd" replya > /dev/null 2> "$work/typo2.err"; then fail "a mistyped sub-command was accepted"; fi
+grep -q "replya: did you mean replay?" "$work/typo2.err" || fail "no suggestion for replya: $(cat "$work/typo2.err")"
+grep -q "sub-commands: .*run.*check-config" "$work/typo2.err" || fail "no list of sub-commands: $(cat "$work/typo2.err")"
+"$orientd" check-config "$cfg" 2>&1 > /dev/null | grep -q "^$cfg: valid" || fail "check-config did not say the file is valid"
+echo "typos: $(head -1 "$work/typo1.err") / $(grep 'did you mean' "$work/typo2.err")"
