@@ -66,6 +66,10 @@ EvalResult evaluate(const std::vector<io::TruthSample>& truth, const std::vector
     }
     const auto& tr = truth[ti];
     ++r.matched;
+    if (o.source == OutputSource::kNone) {  // no estimate to judge; a flight computer drops it too
+      ++r.no_source;
+      continue;
+    }
     const bool ok = finite(o);
     if (!ok) ++r.non_finite;
     const Vec3 e_att = ok ? Vec3(error_rotvec(tr.q_inertial_from_body, o.q_inertial_from_body) * kArcsecPerRad)
@@ -112,16 +116,17 @@ std::string format_report(const EvalResult& r) {
   std::string s;
   char b[512];
   std::snprintf(b, sizeof b,
-                "outputs %zu  matched %zu of %zu expected  missing %zu  duplicate %zu  off-grid %zu  non-finite %zu\n",
-                r.outputs, r.matched, r.expected, r.missing, r.duplicate, r.off_grid, r.non_finite);
+                "outputs %zu  matched %zu of %zu expected  missing %zu  duplicate %zu  off-grid %zu  non-finite %zu  "
+                "no source %zu (not in the statistics)\n",
+                r.outputs, r.matched, r.expected, r.missing, r.duplicate, r.off_grid, r.non_finite, r.no_source);
   s += b;
   for (const auto& p : r.phases) {
     const double n = static_cast<double>(p.count ? p.count : 1);
     std::snprintf(b, sizeof b,
-                  "phase %-8s n=%-6zu source predict %.1f%% gyro %.1f%% single %.1f%% none %.1f%%  mean M %.1f\n",
+                  "phase %-8s n=%-6zu source predict %.1f%% gyro %.1f%% single %.1f%%  mean M %.1f\n",
                   p.name.c_str(), p.count, 100.0 * static_cast<double>(p.source_counts[1]) / n,
                   100.0 * static_cast<double>(p.source_counts[2]) / n, 100.0 * static_cast<double>(p.source_counts[3]) / n,
-                  100.0 * static_cast<double>(p.source_counts[0]) / n, p.mean_window);
+                  p.mean_window);
     s += b;
     auto row = [&](const char* what, const AxisStats& a, const char* unit) {
       std::snprintf(b, sizeof b,
@@ -174,6 +179,8 @@ std::string plot_series(const EvalResult& r, const std::string& png, const std::
   // The paths and title go inside single quotes of a gnuplot script and a shell command.
   for (const std::string* s : {&png, &title})
     if (s->find_first_of("'\n\\") != std::string::npos) return "plot path and title may not contain ', \\ or newlines";
+  if (r.series.empty())
+    return "nothing to plot: no output with a source matched a truth row (see the counts above); no plot written";
   const std::string dat = png + ".dat";
   std::FILE* f = std::fopen(dat.c_str(), "w");
   if (!f) return "cannot write " + dat;
@@ -196,7 +203,9 @@ std::string plot_series(const EvalResult& r, const std::string& png, const std::
   const int rc = std::system(cmd.c_str());
   std::remove(gp.c_str());
   std::remove(dat.c_str());
-  if (rc != 0) return "gnuplot failed or missing (install gnuplot-nox); no plot written";
+  if (rc != 0)
+    return std::system("command -v gnuplot > /dev/null 2>&1") == 0 ? "gnuplot failed on " + png + " (run it by hand to see why); no plot written"
+                                                                   : "gnuplot is not installed (apt install gnuplot-nox); no plot written";
   return {};
 }
 

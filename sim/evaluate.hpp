@@ -29,6 +29,9 @@ struct PhaseResult {
 struct EvalResult {
   std::vector<PhaseResult> phases;  // "all" first
   std::size_t outputs = 0, missing = 0, duplicate = 0, off_grid = 0, non_finite = 0;
+  // Matched outputs with source "none" (start-up before any estimate: an identity quaternion
+  // flagged as no solution): counted here, left out of every statistic and of the series.
+  std::size_t no_source = 0;
   // Truth rows within the outputs' span [first, last output] (what a run of that span should give)
   // and the outputs matched to one of them by time tag.
   std::size_t expected = 0, matched = 0;
@@ -40,7 +43,8 @@ struct EvalResult {
   std::vector<Point> series;
 };
 
-// Outputs before `skip_until` are excluded from the statistics (start-up), not from the counts.
+// Outputs before `skip_until`, and outputs without a source, are excluded from the statistics,
+// not from the counts.
 EvalResult evaluate(const std::vector<io::TruthSample>& truth, const std::vector<EstimatorOutput>& outputs,
                     const std::vector<Phase>& phases, Timestamp skip_until);
 
