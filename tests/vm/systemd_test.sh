@@ -40,6 +40,11 @@ chroot "$root" getent passwd orientd > /dev/null || fail "no orientd user in the
 sed -e 's/^output = "none"/output = "can"/' -e 's/^duration_s = 7200.0/duration_s = 240.0/' -e 's/^cpu = 1/cpu = 0/' -e 's/^interval_s = 10.0/interval_s = 2.0/' \
   "$src/config/orientd.toml" > "$root/etc/orientd/orientd.toml"
 printf '\n[can]\ninterface = "vcan0"\n' >> "$root/etc/orientd/orientd.toml"
+# The simulated rate sensors at 350 Hz, as in gpio_trigger_test: at 700 Hz the FIFO threads of
+# this one-CPU TCG guest overran every cycle and left systemd and housekeeping (SCHED_OTHER) so
+# little CPU that `systemctl stop` took 1977–2094 ms in two runs here. What this test checks is
+# the service protocol, not the rate; 700 Hz latency is measured natively (docs/benchmarks.md).
+printf '\n[gyro]\nnominal_rate_hz = 350.0\nmax_gap_s = %s\n' "$(awk 'BEGIN { print 1.5 / 350 }')" >> "$root/etc/orientd/orientd.toml"
 chroot "$root" /usr/bin/orientd check-config /etc/orientd/orientd.toml > /dev/null || fail "test config"
 cat > "$root/etc/systemd/system/vcan0.service" <<'UNIT'
 [Unit]
