@@ -26,8 +26,15 @@ journalctl -b -u orientd --no-pager 2>/dev/null | grep -E "Watchdog timeout|cali
 timeout 3 candump -L vcan0 > /tmp/c2.log
 log "frames on vcan0 in 3 s after the restart: $(wc -l < /tmp/c2.log)"
 t0=$(date +%s%N)
+u0=$(awk '{print $1}' /proc/uptime)
 systemctl stop orientd
 t1=$(date +%s%N)
 log "systemctl stop took $(( (t1 - t0) / 1000000 )) ms; result $(systemctl show orientd -p Result --value), exit status $(systemctl show orientd -p ExecMainStatus --value)"
+# The service's own stop time, from the request to systemd's "Deactivated", both on the guest's
+# monotonic clock: `systemctl stop` returning adds the client's D-Bus round trips, which took
+# about 1 s of TCG time on their own in one run (the service was gone 1.07 s before it returned).
+stopped=$(journalctl -b -u orientd -o short-monotonic --no-pager 2>/dev/null | grep "Deactivated successfully" | tail -1 | sed -nE 's/^\[ *([0-9.]+)\].*/\1/p')
+log "service stopped $(awk -v a="$u0" -v b="$stopped" 'BEGIN { if (b == "") print "?"; else printf "%d", (b - a) * 1000 }') ms after the stop request"
+journalctl -b -u orientd -o short-monotonic --no-pager 2>/dev/null | tail -4 | while read -r l; do log "journal: $l"; done
 log "VMS-END"
 systemctl poweroff --force
