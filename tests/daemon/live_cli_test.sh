@@ -41,6 +41,18 @@ wait_exit() {
   wait "$pid"
 }
 
+# Sends SIG$2 to daemon $1 and requires exit 0 within 1 s; the time is left in $ms.
+stop_within_1s() {
+  local pid=$1 sig=$2 when=$3 rc=0 t0 t1
+  t0=$(date +%s%N)
+  kill -"$sig" "$pid"
+  wait_exit "$pid" 20 || rc=$?
+  t1=$(date +%s%N)
+  ms=$(((t1 - t0) / 1000000))
+  [ $rc = 0 ] || fail "exit code $rc after SIG$sig $when"
+  [ $ms -lt 1000 ] || fail "took $ms ms to exit after SIG$sig $when"
+}
+
 echo "--- 1. frames on stdout"
 "$orientd" run --config "$cfg" --duration 5 --quiet > "$work/frames.log"
 cycles=$(counter output_cycles "$work/frames.log")
@@ -95,14 +107,7 @@ for _ in $(seq 600); do
   sleep 0.1
 done
 grep -q "^# orientd" "$work/term.log" || { kill -9 $pid; fail "daemon never reported status"; }
-t0=$(date +%s%N)
-kill -TERM $pid
-rc=0
-wait_exit $pid 20 || rc=$?
-t1=$(date +%s%N)
-ms=$(((t1 - t0) / 1000000))
-[ $rc = 0 ] || fail "exit code $rc after SIGTERM"
-[ $ms -lt 1000 ] || fail "took $ms ms to exit after SIGTERM"
+stop_within_1s $pid TERM "during operation"
 grep -q "^# orientd final .*stopped by SIGTERM" "$work/term.log" || fail "no final status line"
 echo "exit 0 in $ms ms: $(grep '^# orientd final' "$work/term.log")"
 
@@ -113,14 +118,7 @@ for sig in TERM INT; do
   for _ in $(seq 100); do grep -q "simulating 7200 s" "$work/start-$sig.log" 2>/dev/null && break; sleep 0.05; done
   grep -q "simulating 7200 s" "$work/start-$sig.log" || { kill -9 $pid; fail "no start-up line: $(cat "$work/start-$sig.log")"; }
   sleep 0.3
-  t0=$(date +%s%N)
-  kill -$sig $pid
-  rc=0
-  wait_exit $pid 20 || rc=$?
-  t1=$(date +%s%N)
-  ms=$(((t1 - t0) / 1000000))
-  [ $rc = 0 ] || fail "exit code $rc after SIG$sig during start-up"
-  [ $ms -lt 1000 ] || fail "took $ms ms to exit after SIG$sig during start-up"
+  stop_within_1s $pid $sig "during start-up"
   grep -q "SIG$sig during start-up: stopped before the run began" "$work/start-$sig.log" || fail "no start-up stop line: $(cat "$work/start-$sig.log")"
   ! grep -q "sensor data simulated" "$work/start-$sig.log" || fail "the simulation finished before SIG$sig: the test did not test start-up"
   echo "SIG$sig during start-up: exit 0 in $ms ms"
