@@ -7,6 +7,16 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(ORIENTD_WERROR "Treat warnings as errors" OFF)
+# Debian's ccache, when installed, so that builds of the same sources with the same flags are
+# compiled once: the .deb build (scripts/build-deb) then reuses the `ci` preset's objects. A build
+# without it (or with -DORIENTD_CCACHE=OFF) is the same build, only slower.
+option(ORIENTD_CCACHE "Compile through ccache when it is installed" ON)
+if(ORIENTD_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(ORIENTD_CCACHE_PROGRAM ccache)
+  if(ORIENTD_CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${ORIENTD_CCACHE_PROGRAM})
+  endif()
+endif()
 set(ORIENTD_SANITIZE "" CACHE STRING "Sanitizers: empty, 'address,undefined' or 'thread'")
 include(CTest)
 

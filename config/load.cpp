@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -23,6 +24,7 @@ using config_detail::Kind;
 using config_detail::KeySpec;
 
 std::string where(const std::string& name, const toml::source_region& r) {
+  if (r.path && !r.path->empty() && *r.path != name) return *r.path;  // a command-line --set
   if (r.begin.line == 0) return name;
   return name + ":" + std::to_string(r.begin.line) + ":" + std::to_string(r.begin.column);
 }
@@ -82,6 +84,18 @@ class Loader {
  public:
   Loader(const std::string& name, ConfigResult& r) : name_(name), r_(r) {}
 
+  static bool known_key(const std::string& key) { return find(key) != nullptr; }
+  static std::string suggestion(const std::string& key) {
+    const auto dot = key.rfind('.');
+    const std::string section = dot == std::string::npos ? "" : key.substr(0, dot);
+    std::string keys;
+    for (const auto& s : config_detail::key_specs()) {
+      const auto sd = s.key.rfind('.');
+      if (s.key.substr(0, sd) == section) keys += (keys.empty() ? "" : ", ") + std::string(s.key.substr(sd + 1));
+    }
+    return keys.empty() ? "" : " (keys of [" + section + "]: " + keys + ")";
+  }
+
   void walk(const toml::table& t, const std::string& prefix) {
     for (const auto& [k, node] : t) {
       const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
@@ -112,16 +126,6 @@ class Loader {
     for (const auto& s : config_detail::key_specs())
       if (s.key == key) return &s;
     return nullptr;
-  }
-  static std::string suggestion(const std::string& key) {
-    const auto dot = key.rfind('.');
-    const std::string section = dot == std::string::npos ? "" : key.substr(0, dot);
-    std::string keys;
-    for (const auto& s : config_detail::key_specs()) {
-      const auto sd = s.key.rfind('.');
-      if (s.key.substr(0, sd) == section) keys += (keys.empty() ? "" : ", ") + std::string(s.key.substr(sd + 1));
-    }
-    return keys.empty() ? "" : " (keys of [" + section + "]: " + keys + ")";
   }
   void error(const std::string& w, const std::string& key, const std::string& msg) {
     r_.errors.push_back({w, key, msg});
@@ -323,13 +327,48 @@ void check_consistency(const std::string& name, ConfigResult& r) {
   }
 }
 
+
+// `--set KEY=VALUE`: the key must be one of the registry's; VALUE is TOML, or a bare word taken as
+// a string (`io.trigger=gpio`). The value keeps the override as its source, so a range error
+// names the override rather than the file.
+bool apply_override(toml::table& doc, const std::string& spec, std::vector<ConfigError>& errors) {
+  const std::string origin = "--set " + spec;
+  const auto eq = spec.find('=');
+  auto fail = [&](const std::string& key, const std::string& why) {
+    errors.push_back({origin, key, why});
+    return false;
+  };
+  if (eq == std::string::npos || eq == 0) return fail("", "expected KEY=VALUE (for example run.duration_s=60)");
+  const std::string key = spec.substr(0, eq), value = spec.substr(eq + 1);
+  if (!Loader::known_key(key)) return fail(key, "unknown key" + Loader::suggestion(key));
+  const bool bare_word = !value.empty() && value.find_first_of("\"'[]{}=#\n") == std::string::npos &&
+                         (std::isalpha(static_cast<unsigned char>(value.front())) || value.front() == '/') &&
+                         value != "true" && value != "false" && value != "inf" && value != "nan";
+  toml::table parsed;
+  try {
+    parsed = toml::parse(bare_word ? "v = \"" + value + "\"" : "v = " + value, origin);
+  } catch (const toml::parse_error& e) {
+    return fail(key, "not a TOML value: " + value + " (" + std::string(e.description()) + ")");
+  }
+  toml::table* t = &doc;
+  std::size_t b = 0;
+  for (std::size_t dot = key.find('.'); dot != std::string::npos; b = dot + 1, dot = key.find('.', b)) {
+    const std::string part = key.substr(b, dot - b);
+    toml::node* n = t->get(part);
+    if (!n) n = &t->insert(part, toml::table{}).first->second;
+    if (!(t = n->as_table())) return fail(key, key.substr(0, dot) + " is not a table in the file");
+  }
+  parsed.get("v")->visit([&](auto&& v) { t->insert_or_assign(key.substr(b), std::move(v)); });
+  return true;
+}
+
 }  // namespace
 
 std::string ConfigError::format() const {
   return where + ": " + (key.empty() ? "" : key + ": ") + message;
 }
 
-ConfigResult load_config_text(std::string_view text, const std::string& name) {
+ConfigResult load_config_text(std::string_view text, const std::string& name, const std::vector<std::string>& overrides) {
   ConfigResult r;
   if (text.find('\0') != std::string_view::npos) {
     r.errors.push_back({name, "", "binary data (NUL byte) is not TOML"});
@@ -346,13 +385,15 @@ ConfigResult load_config_text(std::string_view text, const std::string& name) {
     r.errors.push_back({name, "", "empty configuration (write the keys you change; see docs/config.md)"});
     return r;
   }
+  for (const std::string& o : overrides) apply_override(doc, o, r.errors);
+  if (!r.ok()) return r;
   Loader(name, r).walk(doc, "");
   if (r.ok()) check_consistency(name, r);
   if (r.ok()) r.config.estimator = with_feed_rule(r.config.estimator, feed_rule(r.config));
   return r;
 }
 
-ConfigResult load_config_file(const std::string& path) {
+ConfigResult load_config_file(const std::string& path, const std::vector<std::string>& overrides) {
   ConfigResult r;
   auto fail = [&](const std::string& why) {
     r.errors.push_back({path, "", why});
@@ -386,7 +427,7 @@ ConfigResult load_config_file(const std::string& path) {
   }
   close(fd);
   text.resize(got);
-  return load_config_text(text, path);
+  return load_config_text(text, path, overrides);
 }
 
 }  // namespace orientd

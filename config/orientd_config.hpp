@@ -183,9 +183,11 @@ struct ConfigResult {
   bool ok() const { return errors.empty(); }
 };
 
-// Parse and validate TOML text; `name` is used in error positions.
-ConfigResult load_config_text(std::string_view text, const std::string& name);
-ConfigResult load_config_file(const std::string& path);
+// Parse and validate TOML text; `name` is used in error positions. `overrides` are KEY=VALUE
+// settings (the command line's --set) applied on top of the text before validation: KEY is a
+// registry key, VALUE is TOML or a bare word taken as a string; their errors name the override.
+ConfigResult load_config_text(std::string_view text, const std::string& name, const std::vector<std::string>& overrides = {});
+ConfigResult load_config_file(const std::string& path, const std::vector<std::string>& overrides = {});
 // config/default.toml as compiled in (the built-in simulated sensors); `orientd run` without
 // --config loads it under the name "<built-in default.toml>".
 std::string_view embedded_default_config();

@@ -64,6 +64,7 @@ void Housekeeping::set_world(const SimWorld* world, Timestamp t0) {
   t0_ = t0;
   next_status_ = t0 + opt_.config.run.status_interval;
   next_persist_ = t0 + opt_.config.persist.interval;
+  if (world_) phases_ = PhaseTable(world_->data.phases, t0, opt_.config.run.duration);
   if (!world_ || opt_.record_dir.empty()) return;
   if (std::FILE* f = std::fopen((opt_.record_dir + "/truth.csv").c_str(), "w")) {
     io::write_truth_header(f);
@@ -95,7 +96,9 @@ void Housekeeping::on_output(const OutputWire& w) {
   if (k < 0 || static_cast<std::size_t>(k) >= truth.size() || truth[static_cast<std::size_t>(k)].t != o.t) return;
   const auto& tr = truth[static_cast<std::size_t>(k)];
   const Vec3 att = log_rotvec(tr.q_inertial_from_body.conjugate() * o.q_inertial_from_body) / kRadPerArcsec;
-  const double rate = (o.omega_body_rad_s - tr.omega_body_rad_s).norm() / kRadPerArcsec;
+  const Vec3 rate_axes = (o.omega_body_rad_s - tr.omega_body_rad_s) / kRadPerArcsec;
+  const double rate = rate_axes.norm();
+  phases_.add(o.t, att, rate_axes);
   for (ErrorSums* e : {&interval_, &total_}) {
     e->att_sq += att.cwiseProduct(att);
     e->rate_sq += rate * rate;
@@ -189,8 +192,15 @@ std::string Housekeeping::status_line(Timestamp now, bool final_line) const {
                 static_cast<unsigned long long>(c.compute_overruns), send.p999_us, send.max_us,
                 final_line ? "" : (healthy(now) ? "healthy" : "UNHEALTHY: "));
   std::string line = b;
-  if (!final_line)
-    if (const char* why = unhealthy_reason(now)) line += why;
+  if (final_line) return line;
+  if (const char* why = unhealthy_reason(now)) return line + why;
+  // Healthy for the watchdog, but output sets went out late since the last line: say so, so a
+  // late set is never reported as plain "healthy".
+  if (const std::uint64_t late = c.deadline_misses - misses_at_last_status_; late > 0) {
+    std::snprintf(b, sizeof b, ", but %llu set%s sent > %.0f us after t_j since the last line", static_cast<unsigned long long>(late),
+                  late == 1 ? "" : "s", opt_.config.run.send_deadline.to_seconds() * 1e6);
+    line += b;
+  }
   return line;
 }
 
@@ -202,6 +212,7 @@ void Housekeeping::maybe_status(Timestamp now) {
   systemd_.status(line.substr(line.find("orientd") + 8));
   std::fflush(stdout);
   interval_ = {};
+  misses_at_last_status_ = counters_.load().deadline_misses;
 }
 
 std::string Housekeeping::render_status(bool json, Timestamp now) const {
@@ -353,6 +364,7 @@ void Housekeeping::finish(RunResult& r) {
     r.rate_rms_arcsec_s = std::sqrt(total_.rate_sq / static_cast<double>(total_.n));
   }
   r.truth_compared = total_.n;
+  r.phase_table = phases_.render();
   for (std::FILE** f : {&output_csv_, &rec_output_, &rec_gyro_csv_, &rec_trackers_csv_}) {
     if (*f && std::fclose(*f) != 0) write_error_ = true;
     *f = nullptr;

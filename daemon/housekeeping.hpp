@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <string>
 
+#include "daemon/phase_table.hpp"
 #include "daemon/rings.hpp"
 #include "daemon/runtime.hpp"
 #include "daemon/sd_notify.hpp"
@@ -91,6 +92,8 @@ class Housekeeping {
   std::FILE* rec_trackers_csv_ = nullptr;
   std::array<std::int64_t, 256> sent_by_counter_{};
   ErrorSums interval_{}, total_{};
+  PhaseTable phases_;
+  std::uint64_t misses_at_last_status_ = 0;  // deadline_misses at the last status line
   OutputWire last_{};
   std::uint64_t outputs_seen_ = 0;
   bool write_error_ = false;

@@ -20,6 +20,7 @@ namespace {
 struct Named {
   const char* name;
   const char* what;
+  const char* from_to;  // the plot's legend: from where to where
   const LatencyHistogram* h;
 };
 
@@ -71,21 +72,21 @@ void write_plot(const std::string& png, const std::vector<Named>& hs,
     d << "# " << n.name << "\n";
     for (const auto& [edge, count] : n.h->nonempty_bins()) d << edge << " " << count << "\n";
     d << "\n\n";
-    titles.push_back(n.name);
+    titles.push_back(std::string(n.name) + ": " + n.from_to);
     ++blocks;
   }
   if (cyclic_bins) {
     d << "# cyclictest\n";
     for (const auto& [edge, count] : *cyclic_bins) d << edge << " " << count << "\n";
     d << "\n\n";
-    titles.push_back("cyclictest");
+    titles.push_back("cyclictest: timer -> awake (same CPU, priority)");
     ++blocks;
   }
   d.close();
   std::ostringstream g;
   g << "set terminal pngcairo size 1100,650 noenhanced\nset output '" << png << "'\n"
-    << "set logscale y\nset logscale x\nset xlabel 'latency (us, 1 us bins)'\nset ylabel 'count'\n"
-    << "set title 'orientd latency histograms'\nset key outside right\nplot ";
+    << "set logscale y\nset logscale x\nset xlabel 'latency (us, 1 us bins), each from -> to on CLOCK_MONOTONIC'\nset ylabel 'count'\n"
+    << "set title 'orientd latency histograms (ring_transit, up to one 100 ms period by design, is in the report only)'\nset key outside right\nplot ";
   for (int i = 0; i < blocks; ++i)
     g << (i ? ", " : "") << "'" << dat << "' index " << i << " using ($1 > 0 ? $1 : 0.5):2 with steps title '"
       << titles[static_cast<std::size_t>(i)] << "'";
@@ -122,7 +123,7 @@ bool parse_cyclictest_histogram(const std::string& text, LatencySummary& out,
 int run_latency_command(LatencyOptions o) {
   if (o.run.duration_s < 0) o.run.duration_s = 60;
   RuntimeOptions ro;
-  if (!load_run_config(o.run.config_path, o.run.duration_s, ro.config)) return 1;
+  if (!load_run_config(o.run.config_path, o.run.overrides, o.run.duration_s, ro.config)) return 1;
   ro.require_rt = o.run.require_rt;
   ro.print_frames = false;
   ro.print_status = true;
@@ -153,18 +154,22 @@ int run_latency_command(LatencyOptions o) {
 
   const RuntimeHistograms& h = rt.histograms();
   const std::vector<Named> hs = {
-      {"trigger_wake", "acquisition wake-up minus edge time", &h.trigger_wake},
-      {"acquisition_exec", "acquisition: wake-up to sample pushed", &h.acquisition_exec},
-      {"ring_transit", "gyro sample: pushed to taken by the output thread", &h.ring_transit},
-      {"output_wake", "output wake-up minus (t_j - compute_lead)", &h.output_wake},
-      {"feed", "output: feeding the cycle's inputs (filters, calibration, fusion)", &h.feed},
-      {"predict", "output: estimate for t_j (predictor or integration)", &h.predict},
-      {"encode", "output: CAN encoding", &h.encode},
-      {"send_minus_tj", "measured send time minus t_j", &h.send_minus_tj},
+      {"trigger_wake", "acquisition thread's wake-up minus the trigger edge's time (what cyclictest measures)", "edge -> acquisition awake", &h.trigger_wake},
+      {"acquisition_exec", "acquisition: from its wake-up to the sample pushed into the gyro ring", "acquisition awake -> sample pushed", &h.acquisition_exec},
+      {"ring_transit", "a gyro sample from its push to the output thread taking it; the output thread drains the ring "
+                       "once per 100 ms cycle, so up to one period by design (median about half); not plotted", "sample pushed -> taken", &h.ring_transit},
+      {"output_wake", "output thread's wake-up minus its deadline t_j - run.compute_lead_s", "t_j - lead -> output awake", &h.output_wake},
+      {"feed", "output: feeding the cycle's inputs to the estimator (filters, calibration, fusion)", "feeding the inputs", &h.feed},
+      {"predict", "output: the estimate for t_j (predictor or integration)", "estimate for t_j", &h.predict},
+      {"encode", "output: encoding the six CAN frames", "CAN encoding", &h.encode},
+      {"send_minus_tj", "the moment the set was sent minus t_j, its time tag (the lag the flight computer sees)", "t_j -> set sent", &h.send_minus_tj},
   };
   std::printf("\n%-22s %9s %9s %9s %9s %9s %9s   (us)\n", "histogram", "count", "min", "median", "p99", "p99.9", "max");
   for (const auto& n : hs) print_row(n.name, n.h->summary());
   if (have_cyc) print_row("cyclictest", cyc);
+  std::printf("\nwhat each histogram measures (all on CLOCK_MONOTONIC, so none can be negative):\n");
+  for (const auto& n : hs) std::printf("  %-20s %s\n", n.name, n.what);
+  if (have_cyc) std::printf("  %-20s %s\n", "cyclictest", "cyclictest's own wake-up lateness, same CPU and priority as acquisition");
   const LatencySummary wake = h.trigger_wake.summary();
   if (have_cyc)
     std::printf("trigger_wake / cyclictest: median %.2fx, p99 %.2fx, p99.9 %.2fx, max %.2fx\n", ratio(wake.median_us, cyc.median_us),

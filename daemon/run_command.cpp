@@ -1,14 +1,18 @@
 #include "daemon/run_command.hpp"
 
+#include <cstdint>
 #include <cstdio>
+#include <utility>
+#include <vector>
 
 #include "daemon/counters_text.hpp"
 
 namespace orientd {
 
-bool load_run_config(const std::string& path, double duration_s, OrientdConfig& out) {
-  ConfigResult r = path.empty() ? load_config_text(embedded_default_config(), "<built-in default.toml>")
-                                : load_config_file(path);
+bool load_run_config(const std::string& path, const std::vector<std::string>& overrides, double duration_s,
+                     OrientdConfig& out) {
+  ConfigResult r = path.empty() ? load_config_text(embedded_default_config(), "<built-in default.toml>", overrides)
+                                : load_config_file(path, overrides);
   if (!r.ok()) {
     for (const auto& e : r.errors) std::fprintf(stderr, "%s\n", e.format().c_str());
     return false;
@@ -28,13 +32,41 @@ bool load_run_config(const std::string& path, double duration_s, OrientdConfig& 
   return true;
 }
 
+namespace {
+
+// --counters nonzero: the runtime's and the estimator's counters that are not zero, three to a
+// line, so that a run's summary fits on a screen; a zero counter is a loss that did not happen.
+void print_nonzero_counters(const RunResult& r) {
+  std::vector<std::pair<std::string, std::uint64_t>> nonzero;
+#define ORIENTD_RC_TAKE(name) \
+  if (r.counters.name != 0) nonzero.emplace_back(#name, r.counters.name);
+  ORIENTD_RUNTIME_COUNTERS(ORIENTD_RC_TAKE)
+#undef ORIENTD_RC_TAKE
+#define ORIENTD_EST_TAKE(name) \
+  if (r.estimator.counters.name != 0) nonzero.emplace_back(#name, r.estimator.counters.name);
+  ORIENTD_ESTIMATOR_COUNTERS(ORIENTD_EST_TAKE)
+#undef ORIENTD_EST_TAKE
+  std::size_t total = 0;
+#define ORIENTD_COUNT_ONE(name) ++total;
+  ORIENTD_RUNTIME_COUNTERS(ORIENTD_COUNT_ONE)
+  ORIENTD_ESTIMATOR_COUNTERS(ORIENTD_COUNT_ONE)
+#undef ORIENTD_COUNT_ONE
+  std::printf("# counters: %zu of %zu nonzero (all of them: --counters all)\n", nonzero.size(), total);
+  for (std::size_t i = 0; i < nonzero.size(); ++i)
+    std::printf("%s%-22s %9llu%s", i % 3 == 0 ? "#   " : "  ", nonzero[i].first.c_str(),
+                static_cast<unsigned long long>(nonzero[i].second), i % 3 == 2 || i + 1 == nonzero.size() ? "\n" : "");
+}
+
+}  // namespace
+
 int run_run_command(const RunOptions& o) {
   // SIGTERM/SIGINT/SIGHUP are blocked from here on and read by the runtime from a signalfd, so a
   // stop that arrives while the config loads is seen at the first check, never lost or fatal.
   if (!block_stop_signals()) return std::fprintf(stderr, "orientd: cannot block SIGTERM/SIGINT\n"), 1;
   RuntimeOptions ro;
-  if (!load_run_config(o.config_path, o.duration_s, ro.config)) return 1;
+  if (!load_run_config(o.config_path, o.overrides, o.duration_s, ro.config)) return 1;
   ro.config_path = o.config_path;
+  ro.config_overrides = o.overrides;
   ro.require_rt = o.require_rt;
   ro.record_dir = o.record_dir;
   ro.output_csv = o.output_csv;
@@ -43,13 +75,17 @@ int run_run_command(const RunOptions& o) {
   Runtime rt(std::move(ro));
   const RunResult r = rt.run();
   if (r.exit_code != 0 || !r.started) return r.exit_code;
-  std::printf("# counters:\n");
+  if (o.all_counters) {
+    std::printf("# counters:\n");
 #define ORIENTD_RC_PRINT(name) std::printf("#   %-26s %llu\n", #name, static_cast<unsigned long long>(r.counters.name));
-  ORIENTD_RUNTIME_COUNTERS(ORIENTD_RC_PRINT)
+    ORIENTD_RUNTIME_COUNTERS(ORIENTD_RC_PRINT)
 #undef ORIENTD_RC_PRINT
+  } else {
+    print_nonzero_counters(r);
+  }
   std::printf("#   worst cycle (us)           acquisition %.1f, trackers %.1f, output %.1f (output includes its spin)\n",
               r.worst_cycle_us_acquisition, r.worst_cycle_us_trackers, r.worst_cycle_us_output);
-  if (!o.quiet) {
+  if (!o.quiet && o.all_counters) {
     const std::string est = format_counters(r.estimator.counters);
     std::size_t b = 0;
     while (b < est.size()) {
@@ -62,6 +98,7 @@ int run_run_command(const RunOptions& o) {
     std::printf("# error against the simulated truth over %llu outputs: attitude RMS %.2f %.2f %.2f arcsec, rate RMS %.2f arcsec/s\n",
                 static_cast<unsigned long long>(r.truth_compared), r.att_rms_arcsec.x(), r.att_rms_arcsec.y(),
                 r.att_rms_arcsec.z(), r.rate_rms_arcsec_s);
+  std::fputs(r.phase_table.c_str(), stdout);
   return 0;
 }
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "daemon/runtime.hpp"
 
@@ -13,12 +14,15 @@ struct RunOptions {
   bool require_rt = false;
   std::string record_dir;
   std::string output_csv;
+  std::vector<std::string> overrides;  // --set KEY=VALUE, on top of the config (also on SIGHUP)
   bool no_frames = false;
   bool quiet = false;
+  bool all_counters = true;  // --counters all (default) or nonzero
 };
 
 // Loads and validates the config with the command-line overrides; prints errors. False on error.
-bool load_run_config(const std::string& path, double duration_s, OrientdConfig& out);
+bool load_run_config(const std::string& path, const std::vector<std::string>& overrides, double duration_s,
+                     OrientdConfig& out);
 int run_run_command(const RunOptions& o);
 
 }  // namespace orientd

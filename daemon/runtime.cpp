@@ -91,9 +91,9 @@ bool reloadable(const std::string& key) {
 }
 
 // SIGHUP: re-reads the config file; applies the reloadable keys that changed, refuses the rest.
-void reload_config(const std::string& path, OrientdConfig& live) {
-  const ConfigResult r = path.empty() ? load_config_text(embedded_default_config(), "<built-in default.toml>")
-                                      : load_config_file(path);
+void reload_config(const std::string& path, const std::vector<std::string>& overrides, OrientdConfig& live) {
+  const ConfigResult r = path.empty() ? load_config_text(embedded_default_config(), "<built-in default.toml>", overrides)
+                                      : load_config_file(path, overrides);
   if (!r.ok()) {
     std::fprintf(stderr, "orientd: SIGHUP: %s not reloaded (%zu error(s)); first: %s\n", path.c_str(), r.errors.size(),
                  r.errors.front().format().c_str());
@@ -291,7 +291,7 @@ struct Runtime::Impl {
 
   // Feeds every input the output at t_j may use, by the feed rule (pipeline/feed_rule.hpp), so a
   // recording replays to the same outputs; an input the previous cycle should have had is late.
-  void feed(Timestamp tj, Timestamp now) {
+  void feed(Timestamp tj) {
     while (true) {
       const GyroEntry* g = gyro_ring->front();
       const TrackerEntry* t = tracker_ring->front();
@@ -300,7 +300,9 @@ struct Runtime::Impl {
       if (!g_ok && !t_ok) break;
       if (g_ok && (!t_ok || FeedRule::gyro_first(g->sample.t, Timestamp::from_ns(t->sample.t_arrival_ns)))) {
         const GyroSample s = g->sample;
-        hist.ring_transit.record(now - g->pushed);
+        // Timed when taken, not at the cycle's wake-up: a sample pushed while this cycle feeds
+        // would otherwise show a negative transit.
+        hist.ring_transit.record(monotonic_now() - g->pushed);
         gyro_ring->pop();
         if (rule.late_for(s.t, tj)) bump(counters.late_inputs);
         est->on_gyro(s);
@@ -361,7 +363,7 @@ struct Runtime::Impl {
       const Timestamp woke = monotonic_now();
       hist.output_wake.record(woke - wake);
       apply_commands();
-      feed(tj, woke);
+      feed(tj);
       const Timestamp fed = monotonic_now();
       hist.feed.record(fed - woke);
       const EstimatorOutput out = est->output_at(tj);
@@ -700,7 +702,7 @@ RunResult Runtime::run() {
       signalfd_siginfo si{};
       if (read(sig_fd, &si, sizeof si) == static_cast<ssize_t>(sizeof si)) {
         if (si.ssi_signo == SIGHUP) {
-          reload_config(m.opt.config_path, m.cfg);
+          reload_config(m.opt.config_path, m.opt.config_overrides, m.cfg);
         } else {
           result.stop_reason = signal_name(static_cast<int>(si.ssi_signo));
           break;

@@ -33,6 +33,7 @@ namespace orientd {
 struct RuntimeOptions {
   OrientdConfig config{};
   std::string config_path;        // re-read on SIGHUP ("" = the built-in default)
+  std::vector<std::string> config_overrides;  // --set KEY=VALUE, applied again on SIGHUP
   bool require_rt = false;        // missing real-time privileges refuse start-up
   std::string record_dir;         // record inputs, truth, config and output here ("" = no)
   std::string output_csv;         // write the outputs here too ("" = no)
@@ -71,6 +72,7 @@ struct RunResult {
   Vec3 att_rms_arcsec = Vec3::Zero();
   double rate_rms_arcsec_s = 0;
   std::uint64_t truth_compared = 0;
+  std::string phase_table;        // the same per phase of the simulated motion (PhaseTable), "# " lines
 };
 
 // Blocks SIGTERM, SIGINT and SIGHUP in the calling thread (and every thread it starts later);

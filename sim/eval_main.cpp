@@ -16,7 +16,8 @@ int main(int argc, char** argv) {
   app.add_option("--output", output_path, "output.csv")->required();
   app.add_option("--phases", phases_path, "phases.csv (name,start_s,end_s)");
   app.add_option("--plot", plot_path, "write a PNG: rate profile, window M, errors");
-  app.add_option("--skip", skip_s, "exclude the first seconds (start-up) from the statistics");
+  app.add_option("--skip", skip_s, "exclude the first seconds from the statistics (start-up), counted from the first truth row: "
+                 "a live recording's times are on the monotonic clock, not from 0");
   CLI11_PARSE(app, argc, argv);
   const auto truth = io::read_truth_csv(truth_path);
   if (!truth.ok()) return std::fprintf(stderr, "orientd-eval: %s\n", truth.error.c_str()), 1;
@@ -28,7 +29,8 @@ int main(int argc, char** argv) {
     if (!p.ok()) return std::fprintf(stderr, "orientd-eval: %s\n", p.error.c_str()), 1;
     phases = p.value;
   }
-  const auto r = sim::evaluate(truth.value, out.value, phases, Timestamp{} + Duration::from_seconds(skip_s));
+  const Timestamp first = truth.value.empty() ? Timestamp{} : truth.value.front().t;
+  const auto r = sim::evaluate(truth.value, out.value, phases, first + Duration::from_seconds(skip_s));
   std::fputs(sim::format_report(r).c_str(), stdout);
   if (!plot_path.empty()) {
     const auto err = sim::plot_series(r, plot_path, output_path);

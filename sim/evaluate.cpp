@@ -121,7 +121,12 @@ std::string format_report(const EvalResult& r) {
                 r.outputs, r.matched, r.expected, r.missing, r.duplicate, r.off_grid, r.non_finite, r.no_source);
   s += b;
   for (const auto& p : r.phases) {
-    const double n = static_cast<double>(p.count ? p.count : 1);
+    if (p.count == 0) {  // zeros would read as a perfect estimate
+      std::snprintf(b, sizeof b, "phase %-8s n=0      no output with a source after --skip in this phase\n", p.name.c_str());
+      s += b;
+      continue;
+    }
+    const double n = static_cast<double>(p.count);
     std::snprintf(b, sizeof b,
                   "phase %-8s n=%-6zu source predict %.1f%% gyro %.1f%% single %.1f%%  mean M %.1f\n",
                   p.name.c_str(), p.count, 100.0 * static_cast<double>(p.source_counts[1]) / n,

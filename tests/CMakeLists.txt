@@ -11,7 +11,7 @@ endfunction()
 # One executable per test file; the test is named after the file.
 foreach(src pipeline/quat_test pipeline/rate_filters_test pipeline/pair_fusion_test pipeline/predictor_test
             pipeline/calibration_test pipeline/gyro_history_test pipeline/estimator_input_test pipeline/spsc_ring_test sim/gyro_noise_test sim/evaluate_test sim/paper_tables_test
-            io/output_codec_test io/dbc_decode_test io/tracker_protocol_test io/ads8688_test io/gpio_event_clock_test io/command_codec_test io/tracker_can_test io/housekeeping_codec_test daemon/histogram_test daemon/clock_test daemon/tracker_intake_test daemon/state_file_test daemon/status_socket_test daemon/cli_suggest_test daemon/serial_trackers_test
+            io/output_codec_test io/dbc_decode_test io/dbc_second_reader_test io/tracker_protocol_test io/ads8688_test io/gpio_event_clock_test io/command_codec_test io/tracker_can_test io/housekeeping_codec_test daemon/histogram_test daemon/clock_test daemon/tracker_intake_test daemon/state_file_test daemon/status_socket_test daemon/cli_suggest_test daemon/phase_table_test daemon/serial_trackers_test
             io/csv_test config/config_test replay/accuracy_orbital_test replay/accuracy_slew_test replay/accuracy_gap_test
             replay/accuracy_bad_input_test replay/lambda_startup_test replay/golden_test)
   get_filename_component(name ${src} NAME)
@@ -43,3 +43,23 @@ set_tests_properties(replay_streaming_cli PROPERTIES LABELS long TIMEOUT 600)
 add_test(NAME live_cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon/live_cli_test.sh $<TARGET_FILE:orientd>
          ${CMAKE_CURRENT_BINARY_DIR}/live_cli ${PROJECT_SOURCE_DIR})
 set_tests_properties(live_cli_test PROPERTIES TIMEOUT 300)
+
+# CTest starts the most expensive tests first using its cost data (Testing/Temporary/
+# CTestCostData.txt), which a clean clone does not have; it would then start the 300 s orbital
+# suite wherever it comes in the list and leave one core idle at the end. These costs are the
+# seconds one Release run measured; CTest replaces them with its own data once it has some.
+set(long_tests accuracy_orbital_test 300 accuracy_gap_test 120 accuracy_bad_input_test 85 live_cli_test 55
+               estimator_input_test 45 paper_tables_test 39 lambda_startup_test 35 golden_test 30)
+if(NOT ORIENTD_SANITIZE)
+  list(APPEND long_tests rt_alloc_test 63)
+endif()
+while(long_tests)
+  list(POP_FRONT long_tests test_name test_cost)
+  set_tests_properties(${test_name} PROPERTIES COST ${test_cost})
+endwhile()
+
+# Every command in README.md and docs/quickstart.md, as written, on this build tree (live runs
+# shortened to 40 s). Not under the sanitizers: it runs the tools, which the other tests cover.
+add_test(NAME docs_commands_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs/commands_test.sh ${CMAKE_BINARY_DIR}
+         ${CMAKE_CURRENT_BINARY_DIR}/docs_commands ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs_commands_test PROPERTIES LABELS long TIMEOUT 900 COST 200)

@@ -153,3 +153,38 @@ TEST(Config, NonRegularConfigPathsAreRefusedAtOnce) {
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.errors.front().format().find("larger than a config file"), std::string::npos) << r.errors.front().format();
 }
+
+// `orientd run --set KEY=VALUE`: applied on top of the file, validated by the same registry, and
+// every error names the override rather than a line of the file.
+TEST(Config, CommandLineOverridesApplyOnTopAndNameThemselves) {
+  const std::string text = "[run]\nduration_s = 30.0\n[sim]\nseed = 1\n";
+  const auto r = load_config_text(text, "f.toml",
+                                  {"run.duration_s=180", "sim.slew_start_s=60", "sim.motion=orbital", "run.status_interval_s=5"});
+  ASSERT_TRUE(r.ok()) << r.errors.front().format();
+  EXPECT_EQ(r.config.run.duration, Duration::from_s(180));
+  EXPECT_EQ(r.config.sim.slew_start_s, 60.0);
+  EXPECT_EQ(r.config.sim.seed, 1);  // the file's keys stay
+  EXPECT_EQ(r.config.run.status_interval, Duration::from_s(5));
+  EXPECT_EQ(r.config.sim.motion, SimMotion::kOrbital);  // a bare word is a string
+
+  // Later overrides win, as on a command line.
+  EXPECT_EQ(load_config_text(text, "f.toml", {"sim.seed=2", "sim.seed=3"}).config.sim.seed, 3);
+
+  auto first_error = [&](std::vector<std::string> o) {
+    const auto e = load_config_text(text, "f.toml", o);
+    return e.ok() ? std::string("accepted") : e.errors.front().format();
+  };
+  EXPECT_EQ(first_error({"sim.slew_strat_s=60"}),
+            "--set sim.slew_strat_s=60: sim.slew_strat_s: unknown key (keys of [sim]: motion, seed, max_rate_deg_s, "
+            "slew_start_s, outlier_probability)");
+  EXPECT_EQ(first_error({"run.status_interval_s=1000"}).rfind("--set run.status_interval_s=1000: run.status_interval_s: ", 0), 0u)
+      << first_error({"run.status_interval_s=1000"});
+  EXPECT_NE(first_error({"run.status_interval_s=1000"}).find("0.1"), std::string::npos);  // the allowed range
+  EXPECT_EQ(first_error({"run.duration_s"}), "--set run.duration_s: expected KEY=VALUE (for example run.duration_s=60)");
+  EXPECT_EQ(first_error({"=5"}), "--set =5: expected KEY=VALUE (for example run.duration_s=60)");
+  EXPECT_NE(first_error({"run.duration_s=[1,"}).find("--set run.duration_s=[1,: run.duration_s: not a TOML value"), std::string::npos);
+  EXPECT_NE(first_error({"run.duration_s=nan"}).find("--set run.duration_s=nan"), std::string::npos);
+  // A key whose table the file wrote as a value.
+  EXPECT_NE(load_config_text("run = 5\n", "f.toml", {"run.duration_s=10"}).errors.front().format().find("run is not a table"),
+            std::string::npos);
+}

@@ -73,7 +73,7 @@ TEST(RtAllocations, TheCounterSeesAnAllocationOnAMarkedThread) {
 
 TEST(RtAllocations, NoneInRealTimeThreadsOver60SecondsOfOperation) {
   RuntimeOptions o;
-  ASSERT_TRUE(load_run_config("", 62.0, o.config));
+  ASSERT_TRUE(load_run_config("", {}, 62.0, o.config));
   o.print_frames = false;
   o.print_status = false;
   o.config.status.enabled = false;  // no shared socket path between parallel tests

@@ -10,6 +10,7 @@
 
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "io/can_frame.hpp"
@@ -18,6 +19,7 @@
 #include "io/housekeeping_codec.hpp"
 #include "io/output_codec.hpp"
 #include "io/tracker_can.hpp"
+#include "tests/io/sample_tracker_message.hpp"
 
 using namespace orientd;
 using namespace orientd::io;
@@ -200,14 +202,8 @@ TEST(Dbc, DecodesTheHousekeepingSet) {
 TEST(Dbc, DecodesTrackerFrames) {
   const auto dbc = load_dbc(std::string(ORIENTD_SOURCE_DIR) + "/docs/orientd.dbc");
   for (int t = 1; t <= 2; ++t) {
-    TrackerMessage m;
-    m.tracker_id = static_cast<std::uint8_t>(t);
-    m.sequence = 200;
-    m.status = kTrackerStatusValid;
-    m.stars = 31;
-    m.t_exposure_tracker_ns = 1234567890123456789ull & ((std::uint64_t{1} << 56) - 1);
-    const Quat q = exp_rotvec(Vec3(0.3, -1.1, 0.4));
-    m.q = {q.w(), q.x(), q.y(), q.z()};
+    const TrackerMessage m = sample_tracker_message(t);
+    const Quat q(m.q[0], m.q[1], m.q[2], m.q[3]);
     const auto fr = encode_tracker_can(m, t == 1 ? 0x1A0 : 0x1A4);
     auto v = decode_all(dbc, {fr.begin(), fr.end()});
     const std::string p = "TRK" + std::to_string(t) + "_";
@@ -275,27 +271,52 @@ TEST(Dbc, DecodesFreshEncodingsThroughTheTextFormat) {
   }
 }
 
-// tests/io/vectors/output_set_classic.log: a captured set (candump -L lines) of make_output(3)
-// with counter 42. A layout change shows here as a failure and as a reviewable diff.
-TEST(Dbc, DecodesTheCommittedCapture) {
-  const auto dbc = load_dbc(std::string(ORIENTD_SOURCE_DIR) + "/docs/orientd.dbc");
-  const std::string path = std::string(ORIENTD_SOURCE_DIR) + "/tests/io/vectors/output_set_classic.log";
-  const OutputFrames fr = encode_output(make_output(3), 42, OutputCodecConfig{0x180, false});
-  if (const char* upd = std::getenv("ORIENTD_UPDATE_GOLDEN"); upd && std::string(upd) == "1") {
-    std::ofstream out(path);
-    for (std::size_t i = 0; i < fr.count; ++i) out << "(7829.802000) vcan0 " << to_can_text(fr.frames[i]) << "\n";
-    GTEST_SKIP() << "capture rewritten: " << path;
-  }
+// The frames of a capture in candump -L text ("(time) iface ID#DATA"), in order.
+std::vector<CanFrame> read_capture(const std::string& path) {
   std::ifstream in(path);
-  ASSERT_TRUE(in) << path;
+  EXPECT_TRUE(in) << path;
   std::vector<CanFrame> frames;
   std::string ts, iface, text;
   while (in >> ts >> iface >> text) {
     CanFrame f;
-    ASSERT_TRUE(parse_can_text(text, f)) << text;
+    EXPECT_TRUE(parse_can_text(text, f)) << text;
     frames.push_back(f);
   }
-  ASSERT_EQ(frames.size(), 6u);
-  for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(to_can_text(frames[i]), to_can_text(fr.frames[i])) << "frame " << i;
-  check_set(dbc, frames, make_output(3));
+  return frames;
+}
+
+// tests/io/vectors/output_sets_vcan0.log: twelve consecutive output sets, and the housekeeping
+// sets between them, that the daemon sent on a real vcan0 (Debian's kernel under QEMU:
+// tests/vm/can_output_test.sh prints them from its candump capture), not frames this test's
+// encoder wrote. Each output set decodes with the codec (counter, CRC, layout) and, signal by
+// signal, to the same values with the DBC; every other frame is one the DBC describes.
+TEST(Dbc, DecodesACaptureFromARealVcan0) {
+  const auto dbc = load_dbc(std::string(ORIENTD_SOURCE_DIR) + "/docs/orientd.dbc");
+  std::vector<CanFrame> frames, others;
+  for (const CanFrame& f : read_capture(std::string(ORIENTD_SOURCE_DIR) + "/tests/io/vectors/output_sets_vcan0.log"))
+    (f.id >= 0x180 && f.id < 0x186 ? frames : others).push_back(f);
+  ASSERT_EQ(frames.size(), 72u);
+  EXPECT_FALSE(others.empty()) << "no housekeeping set in the capture";
+  std::map<std::string, double> hk;
+  for (const CanFrame& f : others) {
+    ASSERT_TRUE(dbc.count(f.id)) << "frame 0x" << std::hex << f.id << " of the capture is not in the DBC";
+    decode_frame(dbc, f, hk);
+  }
+  EXPECT_EQ(hk["ORIENTD_HK_STATUS.Health"], 1);  // healthy, on the simulated sensors
+  int sources = 0;
+  std::optional<DecodedOutput> prev;
+  for (std::size_t k = 0; k < 12; ++k) {
+    const std::vector<CanFrame> set(frames.begin() + static_cast<std::ptrdiff_t>(6 * k),
+                                    frames.begin() + static_cast<std::ptrdiff_t>(6 * k + 6));
+    const auto d = decode_output(set, OutputCodecConfig{0x180, false});
+    ASSERT_TRUE(d) << "set " << k << " of the capture does not decode";
+    if (prev) {
+      EXPECT_EQ(static_cast<std::uint8_t>(prev->counter + 1), d->counter) << "set " << k;
+      EXPECT_EQ((d->output.t - prev->output.t).ns(), 100000000) << "set " << k;
+    }
+    prev = d;
+    sources += d->output.source != OutputSource::kNone;
+    check_set(dbc, set, d->output);
+  }
+  EXPECT_EQ(sources, 12) << "the capture should hold sets with an estimate, not start-up ones";
 }

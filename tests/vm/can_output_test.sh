@@ -14,7 +14,7 @@ printf '\n[can]\ninterface = "vcan0"\n' >> "$cfg"
 "$orientd" check-config "$cfg" > /dev/null
 "$src/scripts/vm/boot-initramfs" "$work" "$src/tests/vm/can_output_init.sh" "$orientd:/usr/bin/orientd" "$cfg:/etc/orientd/vm.toml" \
   > "$work/console.log" 2>&1 || true
-grep "^VM" "$work/console.log" || true
+grep "^VM" "$work/console.log" | grep -v "^VM: capture: " || true
 fail() { echo "FAIL: $*" >&2; exit 1; }
 grep -q "^VM-TEST-END" "$work/console.log" || fail "the guest did not finish (console in $work/console.log)"
 grep -q "^VM: orientd exit 0" "$work/console.log" || fail "orientd did not exit 0 in the guest"
@@ -28,4 +28,6 @@ echo "sets: $valid valid, $invalid invalid, $gaps gaps, $cycles cycles sent"
 [ "$invalid" = 0 ] || fail "$invalid damaged or incomplete sets"
 [ "$gaps" = 0 ] || fail "$gaps counter gaps (lost sets)"
 [ "$valid" = "$cycles" ] || fail "$cycles sets sent but $valid received"
-echo "can_output_test: $valid output sets on vcan0 at 10 Hz, every one valid"
+grep "^VM: capture: " "$work/console.log" | sed 's/^VM: capture: //' | tr -d '\r' > "$work/capture_vcan0.log"
+[ "$(grep -c ' 18[0-5]#' "$work/capture_vcan0.log")" = 72 ] || fail "the guest did not print twelve whole sets of its capture"
+echo "can_output_test: $valid output sets on vcan0 at 10 Hz, every one valid; 12 of them in $work/capture_vcan0.log"
