@@ -71,11 +71,27 @@ void CanHousekeeping::send(const HousekeepingInputs& in) {
                               static_cast<std::uint32_t>(cfg_.housekeeping_base_id), cfg_.fd);
   bool all = true;
   for (std::size_t i = 0; i < f.count; ++i)
-    if (sock_.write(f.frames[i]) != io::CanSocket::Write::kOk) {
+    if (const auto r = sock_.write(f.frames[i]); r != io::CanSocket::Write::kOk) {
       bump(c_.hk_send_failures);
+      if (r == io::CanSocket::Write::kError) reopen_.failed(in.now);
       all = false;
     }
   if (all) bump(c_.hk_sets_sent);
+}
+
+void CanHousekeeping::maintain(Timestamp now) {
+  reopen_.maybe_settled(now);
+  if (!reopen_.due(now)) return;
+  reopen_.attempted();
+  if (const std::string e = sock_.open(cfg_.interface, cfg_.fd); !e.empty()) {
+    bump(c_.can_reopen_failures);
+    reopen_.failed(now);
+    std::fprintf(stderr, "orientd: CAN housekeeping set: re-open failed: %s (next try in %.1f s)\n", e.c_str(),
+                 reopen_.delay().to_seconds());
+    return;
+  }
+  bump(c_.can_reopens);
+  std::fprintf(stderr, "orientd: CAN housekeeping set: writes on %s failed; socket re-opened\n", cfg_.interface.c_str());
 }
 
 }  // namespace orientd

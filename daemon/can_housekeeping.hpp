@@ -10,6 +10,7 @@
 #include "daemon/rings.hpp"
 #include "daemon/runtime_counters.hpp"
 #include "io/housekeeping_codec.hpp"
+#include "daemon/can_reopen.hpp"
 #include "io/socketcan.hpp"
 #include "pipeline/calibration.hpp"
 
@@ -36,6 +37,8 @@ class CanHousekeeping {
   // Sends a set when one is due (every second from `first`).
   bool due(Timestamp now) const { return now >= next_; }
   void send(const HousekeepingInputs& in);
+  // Re-opens the socket, with back-off, after a write failed (daemon/can_reopen.hpp).
+  void maintain(Timestamp now);
   void start(Timestamp first) { next_ = first; }
 
  private:
@@ -44,6 +47,7 @@ class CanHousekeeping {
   CalibrationState ground_cal_;
   Quat ground_lambda_;
   io::CanSocket sock_;
+  ReopenBackoff reopen_;
   Timestamp next_;
   std::uint8_t counter_ = 0;
 };

@@ -34,11 +34,19 @@ void CanInputs::drain(Timestamp now) {
     if (r == io::CanReceiver::Read::kNone) break;
     if (r == io::CanReceiver::Read::kError) {
       bump(c_.can_rx_errors);
+      reopen_.failed(now);
       break;
     }
     if (r == io::CanReceiver::Read::kErrorFrame) {
       bump(c_.can_error_frames);
       if (err & CAN_ERR_BUSOFF) bump(c_.can_bus_off);
+      if (const auto s = io::bus_state_from_error_frame(err, f.data[1]); s && *s != bus_state_) {
+        if (*s == io::CanBusState::kErrorPassive) bump(c_.can_error_passive);
+        std::fprintf(stderr, "orientd: CAN %s: controller %s (was %s)\n", cfg_.can.interface.c_str(), io::to_string(*s),
+                     io::to_string(bus_state_));
+        bus_state_ = *s;
+        bus_state_since_ = now;
+      }
       continue;
     }
     // A time sync is placed at the frame's kernel receive time: this (not real-time) thread may
@@ -49,6 +57,21 @@ void CanInputs::drain(Timestamp now) {
     bump(c_.can_rx_overflow, static_cast<std::uint32_t>(drops - kernel_drops_seen_));
     kernel_drops_seen_ = drops;
   }
+}
+
+void CanInputs::maintain(Timestamp now) {
+  reopen_.maybe_settled(now);
+  if (!reopen_.due(now)) return;
+  reopen_.attempted();
+  if (const std::string e = rx_.open(cfg_.can.interface); !e.empty()) {
+    bump(c_.can_reopen_failures);
+    reopen_.failed(now);
+    std::fprintf(stderr, "orientd: CAN inputs: re-open failed: %s (next try in %.1f s)\n", e.c_str(), reopen_.delay().to_seconds());
+    return;
+  }
+  bump(c_.can_reopens);
+  kernel_drops_seen_ = 0;  // a new socket counts its drops from zero
+  std::fprintf(stderr, "orientd: CAN inputs: reading %s failed; socket re-opened\n", cfg_.can.interface.c_str());
 }
 
 void CanInputs::on_frame(const io::CanFrame& f, ReceiveTime rx) {
@@ -118,7 +141,16 @@ std::string CanInputs::status(bool json, Timestamp now) const {
                   offset_s, (now - last_sync_).to_seconds());
   else
     std::snprintf(b, sizeof b, "  time sync  none received\n");
-  return b;
+  std::string s = b;
+  const bool reported = bus_state_since_.ns() != 0;
+  const double since_s = reported ? (now - bus_state_since_).to_seconds() : -1.0;
+  if (json)
+    std::snprintf(b, sizeof b, ", \"can_bus\": {\"state\": \"%s\", \"since_s\": %.1f}", io::to_string(bus_state_), since_s);
+  else if (reported)
+    std::snprintf(b, sizeof b, "  CAN bus    %s (reported %.1f s ago)\n", io::to_string(bus_state_), since_s);
+  else
+    std::snprintf(b, sizeof b, "  CAN bus    %s (no controller state reported)\n", io::to_string(bus_state_));
+  return s + b;
 }
 
 }  // namespace orientd

@@ -7,9 +7,11 @@
 #include <string>
 
 #include "config/orientd_config.hpp"
+#include "daemon/can_reopen.hpp"
 #include "daemon/clock.hpp"
 #include "daemon/rings.hpp"
 #include "daemon/runtime_counters.hpp"
+#include "io/can_bus_state.hpp"
 #include "io/command_codec.hpp"
 #include "io/socketcan.hpp"
 
@@ -22,8 +24,14 @@ class CanInputs {
   int fd() const { return rx_.fd(); }
   // Reads everything waiting (bounded per call) and handles it.
   void drain(Timestamp now);
-  // "time sync: ..." for the status, text or a JSON object.
+  // Re-opens the socket, with back-off, after a read failed (daemon/can_reopen.hpp); fd() may
+  // change. Call it every housekeeping pass.
+  void maintain(Timestamp now);
+  // "time sync: ..." and the CAN bus state for the status, text or a JSON object (JSON: the
+  // time sync object, then `, "can_bus": {...}`).
   std::string status(bool json, Timestamp now) const;
+  // The controller state its last error frame reported (error-active until one says otherwise).
+  io::CanBusState bus_state() const { return bus_state_; }
 
  private:
   void on_frame(const io::CanFrame& f, ReceiveTime rx);
@@ -43,6 +51,9 @@ class CanInputs {
   std::uint8_t lambda_xy_counter_ = 0;
   std::int16_t lambda_x_ = 0, lambda_y_ = 0;
   Timestamp last_sync_;  // the offset itself lives in sync_slot_ (this thread writes it)
+  io::CanBusState bus_state_ = io::CanBusState::kErrorActive;
+  ReopenBackoff reopen_;
+  Timestamp bus_state_since_;
 };
 
 }  // namespace orientd

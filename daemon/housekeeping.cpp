@@ -159,6 +159,8 @@ HousekeepingInputs Housekeeping::housekeeping_inputs(Timestamp now) const {
     case Health::Fault::kThreadSilent: in.health |= io::kHealthThreadSilent; break;
   }
   if (sync_ && sync_->synced.load(std::memory_order_acquire)) in.health |= io::kHealthTimeSynced;
+  if (inputs_ && inputs_->bus_state() >= io::CanBusState::kErrorPassive) in.health |= io::kHealthCanErrorPassive;
+  if (inputs_ && inputs_->bus_state() == io::CanBusState::kBusOff) in.health |= io::kHealthCanBusOff;
   if (last_persist_failed_) in.health |= io::kHealthPersistFailing;
   if (trackers_)
     for (int i = 0; i < 2; ++i) {

@@ -20,6 +20,7 @@
 #include "daemon/adc_gyro_source.hpp"
 #include "daemon/can_housekeeping.hpp"
 #include "daemon/can_inputs.hpp"
+#include "daemon/can_reopen.hpp"
 #include "daemon/can_trackers.hpp"
 #include "daemon/clock.hpp"
 #include "daemon/gpio_trigger.hpp"
@@ -60,8 +61,11 @@ class FrameRingSink final : public OutputSink {
 // rest of the set is still tried (a receiver drops an incomplete set by its counter and CRC).
 class CanSink final : public OutputSink {
  public:
-  CanSink(io::CanSocket& sock, RuntimeCounters& c) : sock_(sock), c_(c) {}
+  CanSink(io::CanSocket& sock, CanSocketHandoff& handoff, RuntimeCounters& c) : sock_(sock), handoff_(handoff), c_(c) {}
   bool send(const io::OutputFrames& f) noexcept override {
+    // A socket housekeeping re-opened after the interface failed: adopt it (daemon/can_reopen.hpp).
+    if (const int fresh = handoff_.fresh.exchange(-1, std::memory_order_acq_rel); fresh >= 0)
+      handoff_.retired.store(sock_.exchange(fresh), std::memory_order_release);
     bool all = true;
     for (std::size_t i = 0; i < f.count; ++i) {
       const auto r = sock_.write(f.frames[i]);
@@ -74,6 +78,7 @@ class CanSink final : public OutputSink {
 
  private:
   io::CanSocket& sock_;
+  CanSocketHandoff& handoff_;
   RuntimeCounters& c_;
 };
 
@@ -178,6 +183,7 @@ struct Runtime::Impl {
   std::unique_ptr<TrackerSource> tracker_src;
   std::unique_ptr<OutputSink> sink;
   io::CanSocket can_socket;
+  CanSocketHandoff can_handoff;  // re-opened output sockets, housekeeping → output thread
   io::GpioEdgeLine gpio_line;
   io::SerialPort tracker_ports[2];
   io::SpidevTransport spi;
@@ -411,6 +417,29 @@ struct Runtime::Impl {
     if (stop_fd >= 0 && write(stop_fd, &one, sizeof one) < 0) {
       // The eventfd counter cannot overflow with one write; nothing else can fail here.
     }
+  }
+
+  // Housekeeping, each pass with io.output = "can": write errors from the output thread are a
+  // failed socket (a queue full is not); a new one is opened with back-off and handed over
+  // (daemon/can_reopen.hpp), and the one it replaced is closed here, off the real-time thread.
+  void maintain_output_socket(ReopenBackoff& backoff, std::uint64_t& errors_seen, Timestamp now) {
+    if (const int old = can_handoff.retired.exchange(-1, std::memory_order_acq_rel); old >= 0) close(old);
+    const std::uint64_t errors = counters.can_write_errors.load(std::memory_order_relaxed);
+    if (errors != errors_seen) errors_seen = errors, backoff.failed(now);
+    else backoff.maybe_settled(now);
+    if (!backoff.due(now) || can_handoff.fresh.load(std::memory_order_acquire) >= 0 ||
+        can_handoff.retired.load(std::memory_order_acquire) >= 0)
+      return;
+    backoff.attempted();
+    io::CanSocket s;
+    if (const std::string e = s.open(cfg.can.interface, cfg.can.fd); !e.empty()) {
+      bump(counters.can_reopen_failures);
+      std::fprintf(stderr, "orientd: CAN output: re-open failed: %s (next try in %.1f s)\n", e.c_str(), backoff.delay().to_seconds());
+      return;
+    }
+    bump(counters.can_reopens);
+    std::fprintf(stderr, "orientd: CAN output: writes on %s failed; socket re-opened\n", cfg.can.interface.c_str());
+    can_handoff.fresh.store(s.release(), std::memory_order_release);
   }
 };
 
@@ -660,7 +689,7 @@ RunResult Runtime::run() {
     m.tracker_src = std::make_unique<SimTrackerSource>(*m.world);
   }
   if (m.cfg.io.output == OutputSinkKind::kStdout) m.sink = std::make_unique<FrameRingSink>(*m.frame_ring, m.counters.frame_ring_drops);
-  else if (m.cfg.io.output == OutputSinkKind::kCan) m.sink = std::make_unique<CanSink>(m.can_socket, m.counters);
+  else if (m.cfg.io.output == OutputSinkKind::kCan) m.sink = std::make_unique<CanSink>(m.can_socket, m.can_handoff, m.counters);
   else m.sink = std::make_unique<NullSink>();
   hk.set_world(m.world.get(), t_first);
   hk.set_links(&m.tracker_link_state, &m.time_sync);
@@ -692,9 +721,15 @@ RunResult Runtime::run() {
   pollfd pfds[3] = {{sig_fd, POLLIN, 0}, {status_server.fd(), POLLIN, 0}, {inputs ? can_inputs.fd() : -1, POLLIN, 0}};
   pollfd& pfd = pfds[0];
   std::size_t next_scripted = 0;
+  const bool can_out = m.cfg.io.output == OutputSinkKind::kCan;
+  ReopenBackoff out_reopen;
+  std::uint64_t out_errors_seen = 0;
   while (true) {
+    pfds[2].fd = inputs ? can_inputs.fd() : -1;  // it changes when the inputs' socket is re-opened
     poll(pfds, 3, 20);  // a negative fd is skipped
-    if (pfds[2].revents & POLLIN) can_inputs.drain(monotonic_now());
+    // POLLERR too: a failed interface reports its error once, and a socket left unread would
+    // make every poll return at once.
+    if (pfds[2].revents & (POLLIN | POLLERR)) can_inputs.drain(monotonic_now());
     // Every pass, not only when readable: clients past their time are dropped here.
     status_server.serve(monotonic_now(), [&](bool json) { return hk.render_status(json, monotonic_now()); });
     m.counters.status_clients_dropped.store(status_server.dropped(), std::memory_order_relaxed);
@@ -722,11 +757,16 @@ RunResult Runtime::run() {
     hk.maybe_status(t);
     hk.maybe_persist(t);
     if (hk_frames && can_hk.due(t)) can_hk.send(hk.housekeeping_inputs(t));
+    if (inputs) can_inputs.maintain(t);
+    if (hk_frames) can_hk.maintain(t);
+    if (can_out) m.maintain_output_socket(out_reopen, out_errors_seen, t);
   }
   m.request_stop();
   join_all();
   hk.drain();
   close(sig_fd);
+  for (std::atomic<int>* left : {&m.can_handoff.fresh, &m.can_handoff.retired})
+    if (const int fd = left->exchange(-1); fd >= 0) close(fd);
   result.counters = m.counters.load();
   auto worst_us = [](const ThreadHealth& h) { return static_cast<double>(h.worst_cycle_ns.load(std::memory_order_relaxed)) * 1e-3; };
   result.worst_cycle_us_acquisition = worst_us(m.acq_health);

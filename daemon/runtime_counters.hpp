@@ -59,6 +59,9 @@ namespace orientd {
   X(control_ring_drops)  /* housekeeping → output command ring full */                        \
   X(can_error_frames)    /* CAN error frames (controller, protocol, bus errors) */            \
   X(can_bus_off)         /* error frames reporting bus-off */                                 \
+  X(can_error_passive)   /* changes into error-passive reported by error frames */          \
+  X(can_reopens)         /* CAN sockets re-opened after their interface failed */           \
+  X(can_reopen_failures) /* re-open attempts that could not open the interface */           \
   X(can_rx_overflow)     /* frames the kernel dropped on a full receive queue (SO_RXQ_OVFL) */ \
   X(can_rx_errors)       /* receive socket errors */                                         \
   X(hk_sets_sent)        /* 1 Hz housekeeping sets sent on CAN */                             \

@@ -35,6 +35,8 @@ enum HealthBit : std::uint8_t {
   kHealthThreadSilent = 1u << 2, // a real-time thread stopped or missed its heartbeat
   kHealthTimeSynced = 1u << 3,   // a time sync was received: output time tags on the FC's clock
   kHealthPersistFailing = 1u << 4,  // the last calibration save failed
+  kHealthCanErrorPassive = 1u << 5, // the CAN controller reported error-passive (or worse) and not yet recovery
+  kHealthCanBusOff = 1u << 6,       // the CAN controller reported bus-off and not yet a restart
 };
 
 enum class TrackerState : std::uint8_t { kNone = 0, kValid = 1, kFlaggedInvalid = 2, kSilent = 3 };

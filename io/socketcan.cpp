@@ -50,6 +50,7 @@ int open_bound(const std::string& ifname, std::string& err, Setup&& setup) {
 
 std::string CanSocket::open(const std::string& ifname, bool fd) {
   std::string err;
+  if (fd_ >= 0) close(fd_), fd_ = -1;
   fd_ = open_bound(ifname, err, [&](int s) -> std::string {
     const int on = 1;
     if (fd && setsockopt(s, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof on) != 0)
@@ -94,6 +95,7 @@ CanReceiver::~CanReceiver() {
 
 std::string CanReceiver::open(const std::string& ifname, std::span<const std::uint32_t> only_ids) {
   std::string err;
+  if (fd_ >= 0) close(fd_), fd_ = -1;
   constexpr std::size_t kMaxIds = 16;
   if (only_ids.size() > kMaxIds) return "at most 16 receive IDs";
   fd_ = open_bound(ifname, err, [&](int s) -> std::string {
@@ -141,6 +143,9 @@ CanReceiver::Read CanReceiver::read(CanFrame& out, std::uint32_t& error_class, s
   if (n != static_cast<ssize_t>(sizeof cf)) return Read::kError;  // not a classic frame (FD is not enabled here)
   if (cf.can_id & CAN_ERR_FLAG) {
     error_class = cf.can_id & CAN_ERR_MASK;
+    out = CanFrame{};  // the error's details (controller status in data[1], ...)
+    out.len = cf.len > 8 ? 8 : cf.len;
+    std::memcpy(out.data.data(), cf.data, out.len);
     return Read::kErrorFrame;
   }
   out = CanFrame{};

@@ -19,8 +19,14 @@ class CanSocket {
   CanSocket& operator=(const CanSocket&) = delete;
 
   // Opens `ifname` (e.g. "vcan0"), FD frames enabled when `fd`. "" on success, else one line why.
+  // A socket already open is closed first (a re-open after the interface failed).
   std::string open(const std::string& ifname, bool fd);
   int fd() const { return fd_; }
+  // Gives up the descriptor without closing it (-1 after), to hand it to another socket object.
+  int release() noexcept { const int f = fd_; fd_ = -1; return f; }
+  // Takes `fd` (same interface and FD setting) and returns the old descriptor, not closed: the
+  // output thread adopts a re-opened socket this way and leaves the close to housekeeping.
+  int exchange(int fd) noexcept { const int old = fd_; fd_ = fd; return old; }
 
   enum class Write { kOk, kQueueFull, kError };
   // One frame; never blocks. kQueueFull: ENOBUFS/EAGAIN (count and go on); kError: anything else
@@ -48,11 +54,13 @@ class CanReceiver {
   CanReceiver(const CanReceiver&) = delete;
   CanReceiver& operator=(const CanReceiver&) = delete;
 
+  // A socket already open is closed first (a re-open after the interface failed).
   std::string open(const std::string& ifname, std::span<const std::uint32_t> only_ids = {});
   int fd() const { return fd_; }
 
   enum class Read { kFrame, kErrorFrame, kNone, kError };
-  // kFrame: `out` holds it. kErrorFrame: `error_class` holds the CAN_ERR_* bits of its ID.
+  // kFrame: `out` holds it. kErrorFrame: `error_class` holds the CAN_ERR_* bits of its ID and
+  // `out.data` the error's details (io/can_bus_state.hpp reads the controller state from them).
   // `kernel_drops` is the kernel's cumulative drop count, updated with every read;
   // `rx_realtime_ns` the frame's kernel receive time on CLOCK_REALTIME, 0 when it has none.
   Read read(CanFrame& out, std::uint32_t& error_class, std::uint32_t& kernel_drops, std::int64_t& rx_realtime_ns) noexcept;

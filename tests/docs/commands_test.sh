@@ -10,8 +10,8 @@
 #     latency) instead of the pages' 60–180 s: their per-second figures do not depend on length,
 #     and the CI budget does;
 #   - `scripts/demo` runs the tree's daemon (ORIENTD_DEMO_BUILD) instead of installing and building.
-# Commands that are not run say why (the suite itself, the package build, a benchmark, a query to
-# a running daemon that tests/daemon/live_cli_test.sh makes).
+# Commands that are not run say why (the suite itself, the package build, a benchmark).
+# `orientd status --json` is asked of a daemon this test starts on the default socket.
 set -euo pipefail
 build=$(cd "$1" && pwd) work=$2 src=$(cd "$3" && pwd)
 rm -rf "$work" && mkdir -p "$work/tmp"
@@ -60,7 +60,11 @@ check() {
     "scripts/bench-ring"*)
       echo "    not run: a benchmark (docs/benchmarks.md); its figures are measured, not asserted"; skipped=$((skipped + 1)); return ;;
     *" status --json")
-      echo "    not run: it asks a running daemon; tests/daemon/live_cli_test.sh step 4 does so"; skipped=$((skipped + 1)); return ;;
+      # It asks a running daemon on the built-in default's socket: start one, as a user would
+      # in another terminal (no other test uses that socket).
+      "$build/daemon/orientd" run --duration 15 --no-frames --quiet > "$work/status-daemon.log" 2>&1 &
+      daemon_pid=$!
+      for _ in $(seq 100); do "$build/daemon/orientd" status > /dev/null 2>&1 && break; sleep 0.1; done ;;
     "scripts/demo")
       run="ORIENTD_DEMO_BUILD=$build scripts/demo --duration 40" ;;
   esac
@@ -122,6 +126,11 @@ check() {
     *"can-decode"*"--print")
       grep -qE "^set +[0-9]+ t_j [0-9.]+ flags 0x[0-9a-f]+ source (predict|gyro|single) M [0-9]+ q \[" <<< "$out" ||
         fail "can-decode --print: no decoded set with a source"$'\n'"$(head -5 <<< "$out")" ;;
+    *" status --json")
+      grep -qE '^\{"healthy": true, "unhealthy_reason": "", "uptime_s": [0-9.]+, "cycles": [0-9]+, "source": "' <<< "$out" ||
+        fail "status --json: $out"
+      grep -q '"calibration": {"sensor1": {"scale_per_rad_s": ' <<< "$out" || fail "status --json: no calibration"
+      wait "$daemon_pid" || fail "the daemon asked for its status exited non-zero" ;;
     *)
       fail "no check for this command: add one to tests/docs/commands_test.sh" ;;
   esac

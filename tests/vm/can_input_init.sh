@@ -1,13 +1,7 @@
 #!/bin/busybox sh
 # Guest /init for tests/vm/can_input_test.sh: orientd sending on vcan0 while the flight
 # computer's side (cansend, cangen) injects time sync, each command, and hostile frames.
-/bin/busybox --install -s /bin
-mount -t proc none /proc
-mount -t sysfs none /sys
-mount -t devtmpfs none /dev
-mount -t tmpfs none /tmp
-for m in can can-dev can-raw vcan; do insmod /mods/$m.ko || echo "VM: insmod $m failed"; done
-ip link add dev vcan0 type vcan && ip link set up vcan0
+. /lib/can_guest.sh
 O=/usr/bin/orientd
 candump -L vcan0,180:7F8 > /tmp/capture.log &   # the output sets only
 dump=$!

@@ -7,21 +7,10 @@
 # the time sync shows in status, and the output keeps 10 Hz with every set valid throughout.
 #   tests/vm/can_input_test.sh ORIENTD WORKDIR SOURCEDIR
 set -euo pipefail
-orientd=$1; work=$2; src=$3
-mkdir -p "$work"; work=$(realpath "$work")
-fail() { echo "FAIL: $*" >&2; exit 1; }
-cfg=$work/vm.toml
-sed -e 's/^output = "stdout".*/output = "can"/' -e 's/^cpu = 1/cpu = 0/' -e 's|^socket = .*|socket = "/tmp/orientd.sock"|' \
-  "$src/config/default.toml" > "$cfg"
-printf '\n[can]\ninterface = "vcan0"\ninputs = true\n' >> "$cfg"
-"$orientd" check-config "$cfg" > /dev/null
-"$src/scripts/vm/boot-initramfs" "$work" "$src/tests/vm/can_input_init.sh" "$orientd:/usr/bin/orientd" "$cfg:/etc/orientd/vm.toml" \
-  > "$work/console.log" 2>&1 || true
-c=$(tr -d '\r' < "$work/console.log" | grep -ao 'VM.*' || true)
-echo "$c"
-grep -q "^VM-TEST-END" <<< "$c" || fail "the guest did not finish (console in $work/console.log)"
-grep -q "^VM: orientd exit 0" <<< "$c" || fail "orientd did not exit 0 in the guest"
-counter() { sed -nE "s/^VM: #   $1 +([0-9]+).*/\1/p" <<< "$c" | head -1; }
+. "$(dirname "$0")/can_vm_lib.sh"
+can_vm_args "$@"
+can_vm_config yes
+can_vm_boot "$src/tests/vm/can_input_init.sh"
 expect() { local v; v=$(counter "$1"); [ "$v" = "$2" ] || fail "$1 = ${v:-?}, want $2"; echo "ok: $1 = $v"; }
 expect time_syncs 2
 expect commands_accepted 4           # reset, Λ X/Y, Λ Z, and the Z half out of sequence

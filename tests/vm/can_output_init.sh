@@ -1,15 +1,7 @@
 #!/bin/busybox sh
 # Guest /init for tests/vm/can_output_test.sh: real kernel SocketCAN (vcan0), orientd sending its
 # output sets there for 12 s, candump capturing them, then the capture decoded in the guest.
-/bin/busybox --install -s /bin
-mount -t proc none /proc
-mount -t sysfs none /sys
-mount -t devtmpfs none /dev
-mount -t tmpfs none /tmp
-for m in can can-dev can-raw vcan; do insmod /mods/$m.ko || echo "VM: insmod $m failed"; done
-ip link add dev vcan0 type vcan
-ip link set vcan0 mtu 72
-ip link set up vcan0
+. /lib/can_guest.sh
 echo "VM: kernel $(uname -r), vcan0 up"
 candump -L vcan0 > /tmp/capture.log &
 dump=$!

@@ -5,19 +5,10 @@
 # Emulated timing jitter is milliseconds: this checks function and counts, not latency.
 #   tests/vm/can_output_test.sh ORIENTD WORKDIR SOURCEDIR
 set -euo pipefail
-orientd=$1; work=$2; src=$3
-mkdir -p "$work"
-cfg=$work/vm.toml
-sed -e 's/^output = "stdout".*/output = "can"/' -e 's/^cpu = 1/cpu = 0/' -e 's|^socket = .*|socket = "/tmp/orientd.sock"|' \
-  "$src/config/default.toml" > "$cfg"
-printf '\n[can]\ninterface = "vcan0"\n' >> "$cfg"
-"$orientd" check-config "$cfg" > /dev/null
-"$src/scripts/vm/boot-initramfs" "$work" "$src/tests/vm/can_output_init.sh" "$orientd:/usr/bin/orientd" "$cfg:/etc/orientd/vm.toml" \
-  > "$work/console.log" 2>&1 || true
-grep "^VM" "$work/console.log" | grep -v "^VM: capture: " || true
-fail() { echo "FAIL: $*" >&2; exit 1; }
-grep -q "^VM-TEST-END" "$work/console.log" || fail "the guest did not finish (console in $work/console.log)"
-grep -q "^VM: orientd exit 0" "$work/console.log" || fail "orientd did not exit 0 in the guest"
+. "$(dirname "$0")/can_vm_lib.sh"
+can_vm_args "$@"
+can_vm_config
+can_vm_boot "$src/tests/vm/can_output_init.sh"
 line=$(grep -m1 "^VM: can-decode:" "$work/console.log" | tr -d "\r")
 valid=$(echo "$line" | sed -E 's/.* ([0-9]+) output sets valid.*/\1/')
 invalid=$(echo "$line" | sed -E 's/.* ([0-9]+) invalid or incomplete.*/\1/')

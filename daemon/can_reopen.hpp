@@ -1,0 +1,55 @@
+// Re-opening the CAN sockets when their interface fails: a USB adapter unplugged and plugged
+// back, a driver reset, `ip link delete`/`add`. A socket bound to an interface that went away
+// stays bound to its dead index and fails every write (ENXIO, ENODEV) or reads nothing; a new
+// socket on the same name binds to the new one. Attempts back off from 0.1 s to 10 s, doubling
+// while the failures go on, and start again at 0.1 s once the sockets work for a second.
+// (A controller that went bus-off is restarted by the kernel, `restart-ms`, not by a new socket:
+// docs/systemd.md says how to set it.)
+#pragma once
+
+#include <algorithm>
+#include <atomic>
+
+#include "pipeline/time.hpp"
+
+namespace orientd {
+
+class ReopenBackoff {
+ public:
+  static constexpr Duration kFirst = Duration::from_ms(100);
+  static constexpr Duration kMax = Duration::from_s(10);
+
+  // The socket failed at `now`: an attempt is scheduled, unless one already is.
+  void failed(Timestamp now) {
+    if (!pending_) next_ = now + delay_, pending_ = true;
+    last_failure_ = now;
+  }
+  bool due(Timestamp now) const { return pending_ && now >= next_; }
+  // An attempt was made (whatever came of it): the next one, if failures go on, waits twice as long.
+  void attempted() {
+    pending_ = false;
+    delay_ = Duration::from_ns(std::min(2 * delay_.ns(), kMax.ns()));
+  }
+  // No failure for a second: the next failure is retried quickly again.
+  void maybe_settled(Timestamp now) {
+    if (!pending_ && now - last_failure_ > Duration::from_s(1)) delay_ = kFirst;
+  }
+  Duration delay() const { return delay_; }
+  bool pending() const { return pending_; }
+
+ private:
+  Duration delay_ = kFirst;
+  Timestamp next_, last_failure_;
+  bool pending_ = false;
+};
+
+// The output socket belongs to the output thread. Housekeeping opens its replacement and leaves
+// the descriptor in `fresh`; the output thread adopts it before its next send (one exchange, no
+// syscall, no lock) and leaves the old one in `retired` for housekeeping to close. Housekeeping
+// hands over a new one only when both slots are empty again.
+struct CanSocketHandoff {
+  std::atomic<int> fresh{-1};
+  std::atomic<int> retired{-1};
+};
+
+}  // namespace orientd
