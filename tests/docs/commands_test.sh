@@ -21,6 +21,8 @@ work=$(cd "$work" && pwd)
 for d in docs config scripts; do ln -s "$src/$d" "$work/$d"; done
 cd "$work"
 fail() { echo "FAIL: $*" >&2; exit 1; }
+daemon_pid=""
+trap '[ -z "$daemon_pid" ] || kill "$daemon_pid" 2> /dev/null || true' EXIT  # never leave a daemon behind
 
 # The ```sh blocks of a page, one command per line (continuations joined, trailing comments cut).
 commands_of() {
@@ -64,7 +66,8 @@ check() {
       # in another terminal (no other test uses that socket).
       "$build/daemon/orientd" run --duration 15 --no-frames --quiet > "$work/status-daemon.log" 2>&1 &
       daemon_pid=$!
-      for _ in $(seq 100); do "$build/daemon/orientd" status > /dev/null 2>&1 && break; sleep 0.1; done ;;
+      # Until it answers and its threads run (before the first cycle it says "starting").
+      for _ in $(seq 100); do "$build/daemon/orientd" status 2> /dev/null | grep -q "^orientd: healthy" && break; sleep 0.1; done ;;
     "scripts/demo")
       run="ORIENTD_DEMO_BUILD=$build scripts/demo --duration 40" ;;
   esac
@@ -130,7 +133,8 @@ check() {
       grep -qE '^\{"healthy": true, "unhealthy_reason": "", "uptime_s": [0-9.]+, "cycles": [0-9]+, "source": "' <<< "$out" ||
         fail "status --json: $out"
       grep -q '"calibration": {"sensor1": {"scale_per_rad_s": ' <<< "$out" || fail "status --json: no calibration"
-      wait "$daemon_pid" || fail "the daemon asked for its status exited non-zero" ;;
+      wait "$daemon_pid" || fail "the daemon asked for its status exited non-zero"
+      daemon_pid="" ;;
     *)
       fail "no check for this command: add one to tests/docs/commands_test.sh" ;;
   esac
