@@ -680,7 +680,7 @@ RunResult Runtime::run() {
   const bool gpio = m.cfg.io.trigger == TriggerKind::kGpio;
   if (gpio) m.trigger = std::make_unique<GpioTrigger>(m.gpio_line, m.stop_fd, m.cfg.gpio.timeout, monotonic_now());
   else m.trigger = std::make_unique<TimerTrigger>(t0, m.estimator_cfg.gyro.nominal_rate_hz, m.stop);
-  if (m.adc) m.gyro_src = std::make_unique<AdcGyroSource>(*m.adc);
+  if (m.adc) m.gyro_src = std::make_unique<AdcGyroSource>(*m.adc, static_cast<std::uint32_t>(m.cfg.adc.speed_hz));
   else m.gyro_src = std::make_unique<SimGyroSource>(*m.world, gpio);
   if (m.cfg.io.trackers == TrackerSourceKind::kSerial) {
     io::SerialPort* ports[2] = {&m.tracker_ports[0], &m.tracker_ports[1]};

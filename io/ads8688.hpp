@@ -33,6 +33,21 @@ constexpr std::uint16_t read_register(int addr) { return static_cast<std::uint16
 constexpr int range_register(int ch) { return 0x05 + ch; }
 // Code (straight binary) to millivolts for a range with Vref = 4.096 V.
 double code_to_mv(std::uint16_t code, Ads8688Range r);
+
+// The timing model of one sample (docs/adc-ads8688.md). The part has no conversion-start pin:
+// each frame samples, as its chip select falls, the channel the previous frame selected, so the
+// three channels are converted at the starts of the three frames of one SPI message, one frame
+// period P apart, whenever the acquisition thread gets round to sending it after the trigger
+// edge (its wake-up is tens of µs late at the median and milliseconds in the worst case). The
+// thread reads the clock just before and just after the transfer; with the message taking
+// [s, s + 3P] inside that window, the middle channel's conversion s + P is half a frame before
+// the window's middle. The error is half the difference between the driver's set-up time before
+// the first frame and its return time after the last, plus half any chip-select gap missing
+// from P: microseconds, against the wake-up latency the edge's time would carry.
+constexpr std::int64_t frame_ns(std::uint32_t speed_hz) { return (32 * 1000000000LL + speed_hz / 2) / speed_hz; }
+constexpr std::int64_t sample_time_ns(std::int64_t before_ns, std::int64_t after_ns, std::uint32_t speed_hz) {
+  return before_ns + (after_ns - before_ns) / 2 - frame_ns(speed_hz) / 2;
+}
 }  // namespace ads8688
 
 class Ads8688 {

@@ -45,9 +45,10 @@ counter() { sed -nE "s/^#   $1 +([0-9]+).*/\1/p" <<< "$2" | head -1; }
 
 check() {
   local page=$1 cmd=$2 run out
-  run=${cmd//build\/release\//$build/}
+  # /tmp/ first: the build tree's own path may contain it (a clone under /tmp).
+  run=${cmd//\/tmp\//$work/tmp/}
+  run=${run//build\/release\//$build/}
   run=${run//--preset release/$build}
-  run=${run//\/tmp\//$work/tmp/}
   # Live runs: at most 40 s (latency 15 s).
   if [[ $run == *" run "* || $run == *" latency "* ]]; then
     local cap=40; [[ $run == *" latency "* ]] && cap=15
