@@ -221,6 +221,12 @@ int main(int argc, char** argv) {
     o.tracker2_dead_after_s = 200;
     return o;
   }, "— (Z: one tracker's 20″ boresight)");
+  pooled_row("tracker 2 out 60 s, the 30 s after it is back", "back2", 120, [&](std::uint64_t s) {
+    auto o = orbital(s, 400);
+    o.tracker2_dead_after_s = 200;
+    o.tracker2_back_after_s = 260;
+    return o;
+  }, "— (Z: the minute's single epochs still in the window)");
   {
     sim::ScenarioSpec s = orbital(1, 400);
     s.motion = "slew";

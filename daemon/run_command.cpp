@@ -80,12 +80,8 @@ int run_run_command(const RunOptions& o) {
 #define ORIENTD_RC_PRINT(name) std::printf("#   %-26s %llu\n", #name, static_cast<unsigned long long>(r.counters.name));
     ORIENTD_RUNTIME_COUNTERS(ORIENTD_RC_PRINT)
 #undef ORIENTD_RC_PRINT
-  } else {
-    print_nonzero_counters(r);
-  }
-  std::printf("#   worst cycle (us)           acquisition %.1f, trackers %.1f, output %.1f (output includes its spin)\n",
-              r.worst_cycle_us_acquisition, r.worst_cycle_us_trackers, r.worst_cycle_us_output);
-  if (!o.quiet && o.all_counters) {
+    // The estimator's own (rejections, condition (4)/(6) cuts, output sources), in the same
+    // form, so a script reading one counter reads any.
     const std::string est = format_counters(r.estimator.counters);
     std::size_t b = 0;
     while (b < est.size()) {
@@ -93,7 +89,11 @@ int run_run_command(const RunOptions& o) {
       std::printf("# %s\n", est.substr(b, e - b).c_str());
       b = e == std::string::npos ? est.size() : e + 1;
     }
+  } else {
+    print_nonzero_counters(r);
   }
+  std::printf("#   worst cycle (us)           acquisition %.1f, trackers %.1f, output %.1f (output includes its spin)\n",
+              r.worst_cycle_us_acquisition, r.worst_cycle_us_trackers, r.worst_cycle_us_output);
   if (r.truth_compared > 0)
     std::printf("# error against the simulated truth over %llu outputs: attitude RMS %.2f %.2f %.2f arcsec, rate RMS %.2f arcsec/s\n",
                 static_cast<unsigned long long>(r.truth_compared), r.att_rms_arcsec.x(), r.att_rms_arcsec.y(),

@@ -160,7 +160,9 @@ ScenarioData generate(const ScenarioSpec& s) {
       const double te = k * 1.0 + (id == 2 ? s.tracker2_offset_s : 0.0);
       const double ta = te + s.tracker_delay_s + s.tracker_delay_jitter_s * trk.uniform(-1.0, 1.0);
       if (ta > s.duration_s || te < 0.0) continue;
-      if (id == 2 && s.tracker2_dead_after_s >= 0.0 && te >= s.tracker2_dead_after_s) continue;
+      if (id == 2 && s.tracker2_dead_after_s >= 0.0 && te >= s.tracker2_dead_after_s &&
+          !(s.tracker2_back_after_s >= 0.0 && te >= s.tracker2_back_after_s))
+        continue;
       TrackerSample ts;
       ts.t_exposure = at_seconds(te);
       ts.t_arrival = at_seconds(ta);
@@ -200,7 +202,10 @@ ScenarioData generate(const ScenarioSpec& s) {
     phase("dropout", s.dropout_start_s, s.dropout_start_s + s.dropout_length_s);
     phase("recover", s.dropout_start_s + s.dropout_length_s + 30.0, s.duration_s + 1.0);
   }
-  if (s.tracker2_dead_after_s >= 0.0) {
+  if (s.tracker2_dead_after_s >= 0.0 && s.tracker2_back_after_s >= 0.0) {
+    phase("dead2", s.tracker2_dead_after_s, s.tracker2_back_after_s);
+    phase("back2", s.tracker2_back_after_s, s.tracker2_back_after_s + 30.0);
+  } else if (s.tracker2_dead_after_s >= 0.0) {
     phase("dead2", s.tracker2_dead_after_s + 30.0, s.duration_s + 1.0);
   }
   for (const auto& st : s.gyro_steps) phase("gyrostep", st.t_s + 30.0, s.duration_s + 1.0);

@@ -57,6 +57,7 @@ struct ScenarioSpec {
   double dropout_start_s = -1.0;     // both trackers invalid over [start, start + length)
   double dropout_length_s = 0.0;
   double tracker2_dead_after_s = -1.0;  // tracker 2 silent from then on
+  double tracker2_back_after_s = -1.0;  // ... and back from then (≥ 0: an outage, not a death)
   std::vector<GyroStep> gyro_steps;
   std::vector<GyroGap> gyro_gaps;
   double gyro_time_jitter_s = 20e-6;        // each sample taken up to ± this off its stamp

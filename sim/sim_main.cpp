@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   app.add_option("--dropout-start", s.dropout_start_s, "s, both trackers invalid from");
   app.add_option("--dropout-length", s.dropout_length_s, "s");
   app.add_option("--tracker2-dead-after", s.tracker2_dead_after_s, "s, tracker 2 silent from");
+  app.add_option("--tracker2-back-after", s.tracker2_back_after_s, "s, tracker 2 back from (with --tracker2-dead-after: an outage)");
   app.add_option("--gyro-step", steps, "T:SENSOR:ARCSEC_S offset step of a sensor (1..3)");
   app.add_option("--scale-error", s.scale_error_rel, "1 sigma relative scale error vs ground");
   app.add_option("--offset-error", s.offset_error_arcsec_s, "1 sigma offset error vs ground, arcsec/s");

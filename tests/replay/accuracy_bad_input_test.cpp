@@ -1,5 +1,5 @@
 // Recovery from bad input on the daemon's feed rule: outliers flagged valid, both trackers out
-// for 30 s, an offset step, one tracker dead. Each is held to 2× the nominal figure of the same
+// for 30 s, an offset step, one tracker dead, or out for a minute and back. Each is held to 2× the nominal figure of the same
 // seeds (5 seeds pooled), except where the physics sets another bound (said at the bound).
 #include "accuracy_common.hpp"
 
@@ -57,6 +57,26 @@ TEST_F(BadInput, GyroOffsetStep) {
     return spec;
   }, "gyrostep", 120, [](const sim::ScenarioRun& r) { EXPECT_GT(r.counters.offset_steps_detected, 0u); });
   expect_recovered(p, "offset step");
+}
+
+// Tracker 2 silent for a minute, then back: the minute's single-tracker epochs are in the
+// window when the pairs return, and the pairs must take over at once (the outputs "predict"
+// again), not be cut as departures from a fit that knows tracker 1's boresight only to 20″.
+TEST_F(BadInput, TrackerTwoBackAfterAMinute) {
+  const auto p = pooled("30 s after tracker 2 is back from 60 s out", [](std::uint64_t s) {
+    auto spec = orbital(s, 400);
+    spec.tracker2_dead_after_s = 200;
+    spec.tracker2_back_after_s = 260;
+    return spec;
+  }, "back2", 120, [](const sim::ScenarioRun& r) {
+    EXPECT_GT(r.counters.epochs_single1, 50u);
+    const auto& d = sim::find_phase(r.eval, "dead2");
+    EXPECT_GT(d.source_counts[3], d.count * 9 / 10);  // reported as "single" while out
+    const auto& back = sim::find_phase(r.eval, "back2");
+    // The first result of tracker 2 arrives 1 s after its exposure: ≤ 1.5 s of "single" before.
+    EXPECT_GE(back.source_counts[1], back.count - 15);
+  });
+  expect_recovered(p, "tracker 2 back");
 }
 
 TEST_F(BadInput, OneTrackerDead) {

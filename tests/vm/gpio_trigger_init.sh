@@ -30,6 +30,11 @@ st() {
   echo "(no status answer)"
 }
 uptime_s() { cut -d' ' -f1 /proc/uptime; }
+# Sleeps until the guest's clock reaches $1 + $2 s, however long the work in between took.
+sleep_until() { while awk -v a="$1" -v d="$2" -v n="$(uptime_s)" 'BEGIN { exit !(n < a + d) }'; do sleep 0.1; done; }
+# The select-mode commands are made now, on an idle guest: an orientd process start under
+# emulation takes seconds while the edges run, and must not stretch the mode period below.
+mode1=$(/usr/bin/orientd can-command mode 1 --counter 1); mode0=$(/usr/bin/orientd can-command mode 0 --counter 2)
 candump -L vcan0 > /tmp/capture.log &
 dump=$!
 # The run outlasts the stimulus however slow the guest is; SIGTERM ends it after the last edge.
@@ -55,7 +60,7 @@ t_edges=$(uptime_s)
 chrt -f 10 /usr/bin/gpio_stimulus $pull $rate 5 | sed 's/^/VM: phase 1: /'
 sleep 1.5
 echo "VM: paused: $(st | head -1)"
-chrt -f 10 /usr/bin/gpio_stimulus $pull $rate 36 > /tmp/phase2.log &
+chrt -f 10 /usr/bin/gpio_stimulus $pull $rate 40 > /tmp/phase2.log &
 stim=$!
 sleep 1.5
 echo "VM: edges back: $(st | head -1)"
@@ -65,12 +70,18 @@ cansend vcan0 1A0#EE00000000000000; cansend vcan0 1A1#EE00000000000000; cansend 
 cansend vcan0 1A3#EE01140100000000; cansend vcan0 1A1#00
 cansend vcan0 1A5#0102; cansend vcan0 1A4#7700000000000000; cansend vcan0 1A5#7700000000000000
 echo "VM: hostile tracker frames sent"
-# Select mode 1 (tracker 1 only) for 4 s, then both again.
-cansend vcan0 $(/usr/bin/orientd can-command mode 1 --counter 1)
-sleep 4
-echo "VM: mode 1: $(st | grep 'trackers   mode')"
+# Select mode 1 (tracker 1 only) for 4 s by the guest's clock, then both again. A status answer
+# can take seconds under emulation, so the one asked during the period does not time it.
+cansend vcan0 "$mode1"
+t_mode1=$(uptime_s)
+sleep 1
+mode_line=$(st | grep 'trackers   mode')
+sleep_until "$t_mode1" 4
+cansend vcan0 "$mode0"
+t_mode0=$(uptime_s)
+echo "VM: mode 1: $mode_line"
+echo "VM: mode 1 for $(awk -v a="$t_mode1" -v b="$t_mode0" 'BEGIN { printf "%.1f", b - a }') s"
 echo "VM: time sync: $(st | grep 'time sync')"
-cansend vcan0 $(/usr/bin/orientd can-command mode 0 --counter 2)
 wait $stim
 t_end=$(uptime_s)
 sed 's/^/VM: phase 2: /' /tmp/phase2.log
@@ -83,12 +94,14 @@ kill -TERM $feed
 wait $feed
 sleep 0.5
 kill $dump
-grep -E "^# orientd final|gyro_edges|trigger_gaps|missed_edges|trigger_timeouts|trigger_errors|gyro_read_failures|gyro_ring_drops|output_cycles|missed_ticks|can_queue_full|can_write_errors|tracker_|time_syncs|time_sync_untimed|hk_|commands_" /tmp/run.log | sed 's/^/VM: /'
+grep -E "^# orientd final|gyro_edges|trigger_gaps|missed_edges|trigger_timeouts|trigger_errors|gyro_read_failures|gyro_ring_drops|output_cycles|missed_ticks|can_queue_full|can_write_errors|tracker_|time_syncs|time_sync_untimed|hk_|commands_|gyro_gaps|gyro_missing|pairs_|epochs_|cond[46]_fail|window_|outputs" /tmp/run.log | sed 's/^/VM: /'
 sed 's/^/VM: stderr: /' /tmp/run.err | head -5
 sed 's/^/VM: feed: /' /tmp/feed.log
 # Against truth: from 25 s after the first edge (the in-flight calibration of the rate sensors'
-# offset and scale converges in about that) to 1 s before the last, in seconds from the first set.
-skip=$(awk -v a="$t_daemon" -v b="$t_edges" 'BEGIN { printf "%.1f", b - a + 25 }')
+# offset and scale converges in about that), and not before 3 s after both trackers were selected
+# again (the outputs of the select period are "single"; a slow guest moves the window, it does not
+# fill it with them), to 1 s before the last edge, in seconds from the first set.
+skip=$(awk -v a="$t_daemon" -v b="$t_edges" -v m="$t_mode0" 'BEGIN { s = b + 25; if (m + 3 > s) s = m + 3; printf "%.1f", s - a }')
 until=$(awk -v a="$t_daemon" -v e="$t_end" 'BEGIN { printf "%.1f", e - a - 1 }')
 echo "VM: truth window: $skip to $until s"
 /usr/bin/orientd can-decode /tmp/capture.log --housekeeping-id 0x1B0 --truth /tmp/rec/truth.csv --fc-offset 1000 --skip $skip --until $until --dbc /etc/orientd/orientd.dbc --print | sed 's/^/VM: /'

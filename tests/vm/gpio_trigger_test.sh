@@ -83,6 +83,7 @@ echo "trackers: $fed results fed, $samples read, $bad bad frames, $incomplete in
 [ "$bad" -ge 2 ] && [ $((bad + incomplete)) -ge 4 ] || fail "the hostile tracker frames were not all counted"
 [ "$mode_dropped" -ge 3 ] || fail "select mode (tracker 1 only) left out $mode_dropped results of tracker 2"
 grep -q "^VM: mode 1: .*mode tracker1" <<< "$c" || fail "status did not show the selected mode"
+sed -nE 's/^VM: (mode 1 for .*)/\1/p' <<< "$c"
 # Time syncs are placed at their kernel receive time (SO_TIMESTAMPNS), not when housekeeping reads
 # them: none untimed, and the offset the daemon holds is the feed's 1000 s to within the feed's own
 # clock-read-to-write time (10 ms allows for emulation).
@@ -93,10 +94,14 @@ echo "time sync: flight computer - daemon ${off:-?} s (fed 1000 s)"
 awk -v o="${off:-0}" 'BEGIN { d = o - 1000; exit !(d > -0.010 && d < 0.010) }' || fail "time-sync offset ${off:-missing}, fed 1000 s"
 # Values: the decoded output sets against the simulated truth, from 25 s after the first edge (the
 # trackers are already on CAN then; the in-flight calibration of the rate sensors' offset and scale
-# takes about 25 s) to 1 s before the last (the guest works the window out from its clock).
+# takes about 25 s) and 3 s after the select period ended, to 1 s before the last (the guest works
+# the window out from its clock). A CI run once stretched the select period to 17 s (status
+# answers timed it then) and its single-tracker outputs filled the window.
 tl=$(grep -m1 "^VM: can-decode: truth:" <<< "$c") || fail "no truth comparison"
 read -r ax ay az rate np px py pz < <(sed -E 's/.*attitude RMS ([0-9.]+) ([0-9.]+) ([0-9.]+) arcsec.*rate RMS ([0-9.]+) .*; ([0-9]+) predicted sets: attitude RMS ([0-9.]+) ([0-9.]+) ([0-9.]+) .*/\1 \2 \3 \4 \5 \6 \7 \8/' <<< "$tl")
 echo "against truth: attitude RMS $ax $ay $az arcsec, rate RMS $rate arcsec/s; $np predicted sets: $px $py $pz arcsec"
+compared=$(sed -E 's/.*truth: ([0-9]+) sets compared.*/\1/' <<< "$tl")
+[ "$compared" -ge 100 ] || fail "only $compared sets in the truth window ($(grep -m1 '^VM: truth window' <<< "$c")): the guest was too slow for the run's plan"
 # Missed edges and emulated jitter no longer cost accuracy: across a gap the gyro path is trusted
 # by nothing and the prediction carries the output (flagged), so the whole window is held near the
 # predicted sets' own accuracy (3x + 5": the cuts at a condition-(4) failure still give a second
