@@ -81,17 +81,8 @@ void CanHousekeeping::send(const HousekeepingInputs& in) {
 
 void CanHousekeeping::maintain(Timestamp now) {
   reopen_.maybe_settled(now);
-  if (!reopen_.due(now)) return;
-  reopen_.attempted();
-  if (const std::string e = sock_.open(cfg_.interface, cfg_.fd); !e.empty()) {
-    bump(c_.can_reopen_failures);
-    reopen_.failed(now);
-    std::fprintf(stderr, "orientd: CAN housekeeping set: re-open failed: %s (next try in %.1f s)\n", e.c_str(),
-                 reopen_.delay().to_seconds());
-    return;
-  }
-  bump(c_.can_reopens);
-  std::fprintf(stderr, "orientd: CAN housekeeping set: writes on %s failed; socket re-opened\n", cfg_.interface.c_str());
+  reopen_if_due(reopen_, now, "CAN housekeeping set", c_.can_reopens, c_.can_reopen_failures,
+                [&] { return sock_.open(cfg_.interface, cfg_.fd); });
 }
 
 }  // namespace orientd

@@ -61,17 +61,9 @@ void CanInputs::drain(Timestamp now) {
 
 void CanInputs::maintain(Timestamp now) {
   reopen_.maybe_settled(now);
-  if (!reopen_.due(now)) return;
-  reopen_.attempted();
-  if (const std::string e = rx_.open(cfg_.can.interface); !e.empty()) {
-    bump(c_.can_reopen_failures);
-    reopen_.failed(now);
-    std::fprintf(stderr, "orientd: CAN inputs: re-open failed: %s (next try in %.1f s)\n", e.c_str(), reopen_.delay().to_seconds());
-    return;
-  }
-  bump(c_.can_reopens);
-  kernel_drops_seen_ = 0;  // a new socket counts its drops from zero
-  std::fprintf(stderr, "orientd: CAN inputs: reading %s failed; socket re-opened\n", cfg_.can.interface.c_str());
+  if (reopen_if_due(reopen_, now, "CAN inputs", c_.can_reopens, c_.can_reopen_failures,
+                    [&] { return rx_.open(cfg_.can.interface); }))
+    kernel_drops_seen_ = 0;  // a new socket counts its drops from zero
 }
 
 void CanInputs::on_frame(const io::CanFrame& f, ReceiveTime rx) {

@@ -9,7 +9,10 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdio>
+#include <string>
 
+#include "daemon/runtime_counters.hpp"
 #include "pipeline/time.hpp"
 
 namespace orientd {
@@ -42,6 +45,25 @@ class ReopenBackoff {
   Timestamp next_, last_failure_;
   bool pending_ = false;
 };
+
+// One re-open attempt by `open()` (which returns "" or why it failed), if the back-off says one
+// is due: counted as a re-open or a failure and said on stderr (`what` names the socket). The
+// three CAN sockets (inputs, housekeeping set, output) re-open through this. True when re-opened.
+template <class Open>
+bool reopen_if_due(ReopenBackoff& backoff, Timestamp now, const char* what, std::atomic<std::uint64_t>& reopens,
+                   std::atomic<std::uint64_t>& failures, Open&& open) {
+  if (!backoff.due(now)) return false;
+  backoff.attempted();
+  if (const std::string e = open(); !e.empty()) {
+    bump(failures);
+    backoff.failed(now);
+    std::fprintf(stderr, "orientd: %s: re-open failed: %s (next try in %.1f s)\n", what, e.c_str(), backoff.delay().to_seconds());
+    return false;
+  }
+  bump(reopens);
+  std::fprintf(stderr, "orientd: %s: socket re-opened after a failure\n", what);
+  return true;
+}
 
 // The output socket belongs to the output thread. Housekeeping opens its replacement and leaves
 // the descriptor in `fresh`; the output thread adopts it before its next send (one exchange, no

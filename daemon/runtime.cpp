@@ -427,19 +427,12 @@ struct Runtime::Impl {
     const std::uint64_t errors = counters.can_write_errors.load(std::memory_order_relaxed);
     if (errors != errors_seen) errors_seen = errors, backoff.failed(now);
     else backoff.maybe_settled(now);
-    if (!backoff.due(now) || can_handoff.fresh.load(std::memory_order_acquire) >= 0 ||
-        can_handoff.retired.load(std::memory_order_acquire) >= 0)
+    if (can_handoff.fresh.load(std::memory_order_acquire) >= 0 || can_handoff.retired.load(std::memory_order_acquire) >= 0)
       return;
-    backoff.attempted();
     io::CanSocket s;
-    if (const std::string e = s.open(cfg.can.interface, cfg.can.fd); !e.empty()) {
-      bump(counters.can_reopen_failures);
-      std::fprintf(stderr, "orientd: CAN output: re-open failed: %s (next try in %.1f s)\n", e.c_str(), backoff.delay().to_seconds());
-      return;
-    }
-    bump(counters.can_reopens);
-    std::fprintf(stderr, "orientd: CAN output: writes on %s failed; socket re-opened\n", cfg.can.interface.c_str());
-    can_handoff.fresh.store(s.release(), std::memory_order_release);
+    if (reopen_if_due(backoff, now, "CAN output", counters.can_reopens, counters.can_reopen_failures,
+                      [&] { return s.open(cfg.can.interface, cfg.can.fd); }))
+      can_handoff.fresh.store(s.release(), std::memory_order_release);
   }
 };
 

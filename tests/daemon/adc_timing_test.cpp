@@ -42,8 +42,8 @@ TEST(AdcTiming, StampIsTheMiddleChannelsConversionNotTheEdge) {
     // The model's error bound: half the set-up/return asymmetry plus the chip-select gaps.
     const std::int64_t bound = std::llabs(c.setup_ns - c.return_ns) / 2 + c.gap_ns + 1;
     EXPECT_LE(std::llabs(s.t.ns() - truth), bound) << "wake " << c.wake_late_ns << " ns";
-    // The edge's time, as stamped before, was off by the whole wake-up and set-up.
-    EXPECT_GE(truth - edge.ns(), c.wake_late_ns + c.setup_ns);
+    // Not the edge's time (as stamped before): the stamp is after the whole wake-up.
+    EXPECT_GT(s.t.ns() - edge.ns(), c.wake_late_ns);
     // Channels 0 and 2 one frame either side.
     EXPECT_EQ(truth - dev.converted_at_ns[0].back(), io::ads8688::frame_ns(c.speed_hz) + c.gap_ns);
     FakeAds8688::now_ns += 1000000;

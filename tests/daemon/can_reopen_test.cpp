@@ -47,3 +47,28 @@ TEST(ReopenBackoff, QuickAgainAfterASecondWithoutFailure) {
   b.failed(at_ms(5000));
   EXPECT_TRUE(b.due(at_ms(5100)));
 }
+
+TEST(ReopenIfDue, TriesOnlyWhenDueAndCountsWhatCameOfIt) {
+  ReopenBackoff b;
+  std::atomic<std::uint64_t> reopens{0}, failures{0};
+  int opens = 0;
+  std::string result = "No such device";
+  auto open = [&] { return ++opens, result; };
+  EXPECT_FALSE(reopen_if_due(b, at_ms(0), "test", reopens, failures, open));  // nothing failed
+  EXPECT_EQ(opens, 0);
+  b.failed(at_ms(0));
+  EXPECT_FALSE(reopen_if_due(b, at_ms(99), "test", reopens, failures, open));  // not due yet
+  EXPECT_EQ(opens, 0);
+  EXPECT_FALSE(reopen_if_due(b, at_ms(100), "test", reopens, failures, open));  // due; the open fails
+  EXPECT_EQ(opens, 1);
+  EXPECT_EQ(failures.load(), 1u);
+  EXPECT_TRUE(b.pending());  // a failed open schedules the next attempt, twice as far off
+  EXPECT_FALSE(reopen_if_due(b, at_ms(299), "test", reopens, failures, open));
+  EXPECT_EQ(opens, 1);
+  result.clear();
+  EXPECT_TRUE(reopen_if_due(b, at_ms(300), "test", reopens, failures, open));
+  EXPECT_EQ(opens, 2);
+  EXPECT_EQ(reopens.load(), 1u);
+  EXPECT_EQ(failures.load(), 1u);
+  EXPECT_FALSE(b.pending());
+}

@@ -29,7 +29,8 @@ wait $daemon
 echo "VM: orientd exit $?"
 kill $dump $dump2 2> /dev/null
 grep -E "^# orientd final|output_cycles|can_write_errors|can_queue_full|can_rx_errors|can_error|can_bus_off|can_reopen|hk_sets_sent|hk_send_failures" /tmp/run.log | sed 's/^/VM: /'
-grep -E "CAN" /tmp/run.err | head -12 | sed 's/^/VM: stderr: /'
+grep -E "CAN .*controller|re-opened" /tmp/run.err | head -12 | sed 's/^/VM: stderr: /'
+echo "VM: re-open attempts that failed while vcan0 was away: $(grep -c 're-open failed' /tmp/run.err)"
 # The housekeeping set's Health byte (0x1B0, data byte 1) as it changed on the bus.
 echo "VM: health before: $(grep ' 1B0#' /tmp/before.log | cut -d'#' -f2 | cut -c3-4 | uniq | tr '\n' ' ')"
 echo "VM: health after: $(grep ' 1B0#' /tmp/after.log | cut -d'#' -f2 | cut -c3-4 | uniq | tr '\n' ' ')"

@@ -21,8 +21,12 @@ state "after restart" error-active
 health=$(sed -nE 's/^VM: health before: //p' <<< "$c")
 grep -qE "^01 21 61 01" <<< "$health" || fail "the housekeeping set's Health went $health, want 01 21 61 01"
 echo "ok: Health on the bus: $health"
+# Each of the three sockets (inputs, output, housekeeping set) re-opened once on the new vcan0.
 reopens=$(counter can_reopens)
-[ "${reopens:-0}" -ge 2 ] || fail "can_reopens = ${reopens:-?}: the output and housekeeping sockets were not both re-opened"
+[ "${reopens:-0}" = 3 ] || fail "can_reopens = ${reopens:-?}, want 3 (inputs, output, housekeeping set)"
+for s in "CAN inputs" "CAN output" "CAN housekeeping set"; do
+  grep -q "^VM: stderr: orientd: $s: socket re-opened" <<< "$c" || fail "$s: no re-open on stderr"
+done
 after=$(grep -m1 "^VM: after: can-decode:" <<< "$c")
 valid=$(sed -E 's/.* ([0-9]+) output sets valid.*/\1/' <<< "$after")
 [ "${valid:-0}" -ge 40 ] || fail "only ${valid:-0} output sets on the new vcan0 in 6 s: $after"
