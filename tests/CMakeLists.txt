@@ -62,4 +62,4 @@ endwhile()
 # shortened to 40 s). Not under the sanitizers: it runs the tools, which the other tests cover.
 add_test(NAME docs_commands_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs/commands_test.sh ${CMAKE_BINARY_DIR}
          ${CMAKE_CURRENT_BINARY_DIR}/docs_commands ${PROJECT_SOURCE_DIR})
-set_tests_properties(docs_commands_test PROPERTIES LABELS long TIMEOUT 900 COST 200)
+set_tests_properties(docs_commands_test PROPERTIES LABELS long TIMEOUT 900 COST 380)

@@ -3,12 +3,9 @@
 # tree, with its output checked against the figures those pages promise. A command the pages
 # gain without a check here fails the test, so the pages and this test cannot drift apart.
 #   tests/docs/commands_test.sh BUILD_DIR WORK_DIR SOURCE_DIR
-# "As written" with three substitutions, each for a stated reason:
+# "As written", durations included, with two substitutions, each for a stated reason:
 #   - `build/release/` (and `--preset release`) is the build tree under test, and `/tmp/` is
 #     WORK_DIR/tmp/, so parallel test runs do not share files (the commands run in WORK_DIR);
-#   - live runs (`orientd run`, `orientd latency`, `scripts/demo`) last at most 40 s (15 s for
-#     latency) instead of the pages' 60–180 s: their per-second figures do not depend on length,
-#     and the CI budget does;
 #   - `scripts/demo` runs the tree's daemon (ORIENTD_DEMO_BUILD) instead of installing and building.
 # Commands that are not run say why (the suite itself, the package build, a benchmark).
 # `orientd status --json` is asked of a daemon this test starts on the default socket.
@@ -33,6 +30,7 @@ commands_of() {
 }
 
 ran=0 skipped=0
+demo_checked=""
 rms_axes() {  # rms_axes REPORT PHASE KIND -> "x y z" of that phase's attitude or rate row
   awk -v p="$2" -v k="$3" '$1 == "phase" {cur = $2} cur == p && $1 == k {print $5, $7, $9; exit}' <<< "$1"
 }
@@ -49,12 +47,11 @@ check() {
   run=${cmd//\/tmp\//$work/tmp/}
   run=${run//build\/release\//$build/}
   run=${run//--preset release/$build}
-  # Live runs: at most 40 s (latency 15 s).
-  if [[ $run == *" run "* || $run == *" latency "* ]]; then
-    local cap=40; [[ $run == *" latency "* ]] && cap=15
-    run=$(awk -v cap="$cap" '{for (i = 1; i < NF; ++i) if ($i == "--duration" && $(i + 1) > cap) $(i + 1) = cap; print}' <<< "$run")
-  fi
   echo "--- $page: $cmd"
+  # The demo on a second page (the README's first line) is the same 180 s run: once. (Other
+  # repeated commands run again: they act on what the page's commands before them wrote.)
+  if [ "$cmd" = scripts/demo ] && [ -n "$demo_checked" ]; then echo "    the same demo as on $demo_checked: checked there"; return; fi
+  [ "$cmd" != scripts/demo ] || demo_checked=$page
   case "$cmd" in
     "scripts/test")
       echo "    not run: it is the suite this test is part of"; skipped=$((skipped + 1)); return ;;
@@ -70,29 +67,42 @@ check() {
       # Until it answers and its threads run (before the first cycle it says "starting").
       for _ in $(seq 100); do "$build/daemon/orientd" status 2> /dev/null | grep -q "^orientd: healthy" && break; sleep 0.1; done ;;
     "scripts/demo")
-      run="ORIENTD_DEMO_BUILD=$build scripts/demo --duration 40" ;;
+      run="ORIENTD_DEMO_BUILD=$build scripts/demo" ;;
   esac
   ran=$((ran + 1))
+  local t0=$SECONDS
   out=$(bash -c "$run" 2>&1) || fail "exit $? from: $run"$'\n'"$out"
+  local took=$((SECONDS - t0))
   case "$cmd" in
     "scripts/demo")
       grep -q "^# orientd final .*stopped by duration; healthy throughout" <<< "$out" || fail "demo: no healthy final line"$'\n'"$out"
-      [ "$(grep -c '^# orientd ' <<< "$out")" -le 12 ] || fail "demo: a status line more often than every 5 s"
+      # 180 s, a status line every 5 s, and the final one
+      [ "$(grep -c '^# orientd ' <<< "$out")" -le 38 ] || fail "demo: a status line more often than every 5 s"
       grep -q "^# counters: [0-9]* of [0-9]* nonzero" <<< "$out" || fail "demo: no nonzero-counter summary"
-      local startup steady
-      startup=$(grep "^#   start-up " <<< "$out") || fail "demo: no start-up row in the phase table"$'\n'"$out"
-      steady=$(grep "^#   steady pointing " <<< "$out") || fail "demo: no steady-pointing row (30-40 s)"$'\n'"$out"
-      # steady pointing from 30 s: attitude per axis within 0.2-15", rate 5-25 "/s per axis
-      within "$(awk '{print $6, $8, $10}' <<< "$steady")" 0.2 15 "demo steady attitude"
-      within "$(awk '{print $11, $13, $15}' <<< "$steady")" 5 25 "demo steady rate"
+      local row
+      grep -q "^#   start-up " <<< "$out" || fail "demo: no start-up row in the phase table"$'\n'"$out"
+      # The README's good figures: pointing near the paper's 2" and 12 "/s (up to 3x: Lambda
+      # about tracker 1's boresight is still converging in the first minute; 3.6" seen), the
+      # manoeuvre within its 20" and 18 "/s (rate up to 25 "/s per axis: the coast's filter).
+      row=$(grep "^#   steady pointing " <<< "$out") || fail "demo: no steady-pointing row (30-60 s)"$'\n'"$out"
+      within "$(awk '{print $6, $8, $10}' <<< "$row")" 0.2 6 "demo steady attitude"
+      within "$(awk '{print $11, $13, $15}' <<< "$row")" 5 20 "demo steady rate"
+      row=$(grep "^#   manoeuvre " <<< "$out") || fail "demo: no manoeuvre row (60-140 s)"$'\n'"$out"
+      within "$(awk '{print $5, $7, $9}' <<< "$row")" 1 20 "demo manoeuvre attitude"
+      within "$(awk '{print $10, $12, $14}' <<< "$row")" 5 25 "demo manoeuvre rate"
+      row=$(grep "^#   after it " <<< "$out") || fail "demo: no after-it row (140-180 s)"$'\n'"$out"
+      within "$(awk '{print $6, $8, $10}' <<< "$row")" 0.2 15 "demo attitude after the manoeuvre"
       [ "$(grep -vc '^(' <<< "$out")" -le 100 ] || fail "demo: more than two screens of output without --frames" ;;
     "cmake --build"*)
       [ -x "$build/sim/orientd-sim" ] && [ -x "$build/sim/orientd-eval" ] || fail "the tools were not built" ;;
     *orientd-sim*)
       grep -qE "^orientd-sim: slew 400 s seed 1 -> .* \(279984 gyro, [0-9]+ tracker rows\)" <<< "$out" || fail "orientd-sim: $out" ;;
+    *" replay "*"/tmp/rec/"*)
+      grep -qE "orientd replay: 601 outputs \(predict [0-9]+, gyro [0-9]+, single 0, none 10\)" <<< "$out" ||
+        fail "replay of the 60 s recording: $out" ;;
     *" replay "*)
-      grep -qE "orientd replay: [0-9]+ outputs \(predict [0-9]+, gyro [0-9]+, single [0-9]+, none [0-9]+\)" <<< "$out" ||
-        fail "replay: $out" ;;
+      grep -qE "orientd replay: 4002 outputs \(predict [0-9]+, gyro [0-9]+, single 0, none [0-9]+\)" <<< "$out" ||
+        fail "replay of the simulated 400 s: $out" ;;
     "cmp "*)
       grep -q "^replay identical$" <<< "$out" || fail "replay differs from the live run: $out" ;;
     *"orientd-eval"*"/tmp/s/"*)
@@ -103,12 +113,14 @@ check() {
       grep -q "^phase before .*no output with a source after --skip" <<< "$out" || fail "the skipped phase is not said to be empty"
       ! command -v gnuplot >/dev/null || [ -s "$work/tmp/s/fig.png" ] || fail "no plot written" ;;
     *"orientd-eval"*"/tmp/rec/"*)
-      grep -qE "^outputs 401 +matched 401 of 401 expected .* no source [0-9]+ \(not in the statistics\)" <<< "$out" ||
+      # quickstart: "matched 601 of 601 expected ... no source 10"; from 30 s, the manoeuvre:
+      # attitude about 5-25" per axis, rate 12-20 "/s per axis
+      grep -qE "^outputs 601 +matched 601 of 601 expected .* no source 10 \(not in the statistics\)" <<< "$out" ||
         fail "eval (recording): $out"
       local n; n=$(awk '$1 == "phase" && $2 == "all" {sub("n=", "", $3); print $3}' <<< "$out")
-      [ "$n" -ge 95 ] && [ "$n" -le 101 ] || fail "eval --skip 30 of a 40 s recording left $n outputs, not the last 10 s"
-      within "$(rms_axes "$out" all attitude)" 1 40 "recording attitude during the manoeuvre"
-      within "$(rms_axes "$out" all rate)" 5 35 "recording rate during the manoeuvre" ;;
+      [ "$n" -ge 295 ] && [ "$n" -le 301 ] || fail "eval --skip 30 of a 60 s recording left $n outputs, not the last 30 s"
+      within "$(rms_axes "$out" all attitude)" 3 25 "recording attitude during the manoeuvre"
+      within "$(rms_axes "$out" all rate)" 10 20 "recording rate during the manoeuvre" ;;
     *"check-config"*)
       grep -q "config/default.toml: valid" <<< "$out" || fail "check-config: $out" ;;
     *" run "*"--record"*)
@@ -139,7 +151,7 @@ check() {
     *)
       fail "no check for this command: add one to tests/docs/commands_test.sh" ;;
   esac
-  echo "    ok"
+  echo "    ok ($took s)"
 }
 
 for page in docs/quickstart.md README.md; do

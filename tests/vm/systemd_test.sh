@@ -2,7 +2,8 @@
 # The .deb under systemd as PID 1: a Debian 12 root (debootstrap, cached), the package installed
 # with dpkg in it, Debian's kernel under QEMU with that root over 9p. Checks: the service becomes
 # active through READY=1 and sends on vcan0; a hang (SIGSTOP) is caught by the watchdog and the
-# service restarts with its calibration restored; `systemctl stop` returns within 2 s.
+# service restarts with its calibration restored; `systemctl stop` stops it cleanly, well inside
+# the unit's TimeoutStopSec (the 1 s stop rule itself is timed natively by live_cli_test.sh).
 #   tests/vm/systemd_test.sh DEB WORKDIR SOURCEDIR
 set -euo pipefail
 deb=$(realpath "$1"); work=$2; src=$(realpath "$3")
@@ -101,8 +102,12 @@ grep -Eq "^VMS: restarts 0 -> [1-9]" <<< "$c" || fail "the watchdog did not rest
 grep -q "^VMS: journal: .*calibration restored from /var/lib/orientd/calibration.state" <<< "$c" || fail "calibration not restored after the restart"
 # The limit is on the service: from the stop request to systemd's "Deactivated" (guest monotonic
 # clock). `systemctl stop` returning is reported too; under TCG its own D-Bus work adds up to ~1 s.
+# Under TCG the stop took 993-1937 ms over six runs here, and a CI guest ran about twice as slow
+# as this one: a 2 s limit made the verdict depend on the machine. A stop that hangs meets the
+# unit's TimeoutStopSec (5 s) and SIGKILL, which "result success, exit status 0" already refuses;
+# the limit below catches one that takes most of that time.
 ms=$(sed -nE 's/^VMS: systemctl stop took ([0-9]+) ms.*/\1/p' <<< "$c")
 svc=$(sed -nE 's/^VMS: service stopped ([0-9]+) ms after the stop request.*/\1/p' <<< "$c")
 grep -q "^VMS: systemctl stop took .*result success, exit status 0" <<< "$c" || fail "the stop did not end in success with exit 0"
-[ -n "$svc" ] && [ "$svc" -lt 2000 ] || fail "the service took ${svc:-?} ms to stop (limit 2000; systemctl returned after ${ms:-?} ms)"
+[ -n "$svc" ] && [ "$svc" -lt 4000 ] || fail "the service took ${svc:-?} ms to stop (limit 4000 under emulation; systemctl returned after ${ms:-?} ms)"
 echo "systemd_test: active via READY=1, frames on vcan0, watchdog restart with calibration restored, service stopped in $svc ms (systemctl returned after $ms ms)"
