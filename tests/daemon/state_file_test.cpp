@@ -8,6 +8,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -95,16 +98,21 @@ TEST(StateFile, MissingFileIsNotAnError) {
 }
 
 // A child saves states with increasing counters as fast as it can; once its first save is done
-// it tells the parent, which kills it at a random moment 0–3 ms later (in the middle of a later
-// save, or between two), 200 times. After each kill the file must load and hold a state this
-// child wrote completely: the last one it finished (old) or the one it was writing (new), never a
-// torn or empty file.
+// it tells the parent, which kills it at a random moment up to three saves' time later (in the
+// middle of a later save, or between two), 200 times. After each kill the file must load and
+// hold a state this child wrote completely: the last one it finished (old) or the one it was
+// writing (new), never a torn or empty file. The kill window is measured here, not fixed: under
+// ASan on a loaded machine a save took over 3 ms and a fixed 0–3 ms window missed the later saves.
 TEST(StateFile, KilledWriterLeavesOldOrNewState) {
   const EstimatorConfig cfg;
   const std::uint32_t ground = ground_fingerprint(cfg);
   const std::string path = temp_dir("state_kill") + "/calibration.state";
   std::string err;
   ASSERT_TRUE(save_state_atomic(path, sample_state(0), ground, err)) << err;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < 20; ++i) ASSERT_TRUE(save_state_atomic(path, sample_state(0), ground, err)) << err;
+  const auto save_us = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0).count() / 20;
+  const int window_us = static_cast<int>(std::max<long long>(3000, 3 * save_us));
   std::mt19937 rng(12345);
   std::uint64_t saves_seen = 0;
   for (std::uint32_t round = 1; round <= 200; ++round) {
@@ -124,7 +132,7 @@ TEST(StateFile, KilledWriterLeavesOldOrNewState) {
     char x = 0;
     ASSERT_EQ(read(ready[0], &x, 1), 1);
     close(ready[0]);
-    usleep(static_cast<useconds_t>(std::uniform_int_distribution<int>(0, 3000)(rng)));
+    usleep(static_cast<useconds_t>(std::uniform_int_distribution<int>(0, window_us)(rng)));
     kill(pid, SIGKILL);
     int status = 0;
     waitpid(pid, &status, 0);
@@ -134,7 +142,11 @@ TEST(StateFile, KilledWriterLeavesOldOrNewState) {
     ASSERT_EQ(n / 100000, round) << "round " << round << ": counter " << n << " is not this writer's";
     saves_seen += n % 100000;
   }
-  EXPECT_GT(saves_seen, 200u);  // the kills landed while the child was busy writing, not only after its first save
+  // The kills landed while the child was busy writing, not only after its first save (about 1.5
+  // later saves per round are expected; a machine that slows down fivefold mid-test still gives 60).
+  std::printf("one save %lld us, kill window %d us: %llu later saves finished over 200 kills\n", static_cast<long long>(save_us),
+              window_us, static_cast<unsigned long long>(saves_seen));
+  EXPECT_GT(saves_seen, 40u) << "one save took " << save_us << " us; kill window " << window_us << " us";
 }
 
 // Hostile paths (issue: no file clobbered, no hang): what is at the state path and its temporary
