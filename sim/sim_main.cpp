@@ -28,8 +28,10 @@ int main(int argc, char** argv) {
   app.add_option("--outlier-prob", s.outlier_probability, "per tracker sample, flagged valid")->check(CLI::Range(0.0, 1.0));
   app.add_option("--dropout-start", s.dropout_start_s, "s, both trackers invalid from");
   app.add_option("--dropout-length", s.dropout_length_s, "s");
-  app.add_option("--tracker2-dead-after", s.tracker2_dead_after_s, "s, tracker 2 silent from");
-  app.add_option("--tracker2-back-after", s.tracker2_back_after_s, "s, tracker 2 back from (with --tracker2-dead-after: an outage)");
+  auto* dead2 = app.add_option("--tracker2-dead-after", s.tracker2_dead_after_s, "s, tracker 2 silent from")->check(CLI::Range(0.0, 86400.0));
+  app.add_option("--tracker2-back-after", s.tracker2_back_after_s, "s, tracker 2 back from (with --tracker2-dead-after: an outage)")
+      ->check(CLI::Range(0.0, 86400.0))
+      ->needs(dead2);
   app.add_option("--gyro-step", steps, "T:SENSOR:ARCSEC_S offset step of a sensor (1..3)");
   app.add_option("--scale-error", s.scale_error_rel, "1 sigma relative scale error vs ground");
   app.add_option("--offset-error", s.offset_error_arcsec_s, "1 sigma offset error vs ground, arcsec/s");
@@ -46,6 +48,11 @@ int main(int argc, char** argv) {
   app.add_option("--gyro-gap", gaps, "START:LENGTH seconds without rate-sensor samples");
   app.add_option("--out", out_dir, "output directory")->required();
   CLI11_PARSE(app, argc, argv);
+  if (s.tracker2_back_after_s >= 0.0 && !(s.tracker2_back_after_s > s.tracker2_dead_after_s)) {
+    std::fprintf(stderr, "orientd-sim: --tracker2-back-after (%g s) must be after --tracker2-dead-after (%g s)\n",
+                 s.tracker2_back_after_s, s.tracker2_dead_after_s);
+    return 2;
+  }
   for (const auto& st : steps) {
     double t = 0, a = 0;
     int sensor = 0;
