@@ -5,8 +5,8 @@
 namespace orientd::config_detail {
 namespace {
 
-void set_kind(void* f, int) { *static_cast<std::string*>(f) = "joint"; }
-int get_kind(const void*) { return 0; }
+void set_kind(void* f, int i) { *static_cast<std::string*>(f) = i == 0 ? "joint" : "kalman"; }
+int get_kind(const void* f) { return *static_cast<const std::string*>(f) == "kalman" ? 1 : 0; }
 void set_switch(void* f, int i) {
   *static_cast<RateFilterConfig::Switch*>(f) = i == 0 ? RateFilterConfig::Switch::kVector : RateFilterConfig::Switch::kPerAxis;
 }
@@ -51,7 +51,7 @@ constexpr double kAs = kRadPerArcsec;
 
 const std::vector<KeySpec>& key_specs() {
   static const std::vector<KeySpec> specs = {
-      {"estimator.kind", Kind::kEnum, "-", 0, 0, 1, "estimator algorithm", FIELD(estimator.kind), "joint", set_kind, get_kind},
+      {"estimator.kind", Kind::kEnum, "-", 0, 0, 1, "estimator algorithm (joint: the paper's; kalman: the delayed-horizon filter)", FIELD(estimator.kind), "joint|kalman", set_kind, get_kind},
       {"estimator.q_ref_from_body", Kind::kQuat, "-", -1, 1, 1,
        "output (body) frame in the reference frame, [q0, q1, q2, q3] Hamilton scalar first", FIELD(estimator.q_ref_from_body)},
       {"estimator.gyro_history_s", Kind::kDuration, "s", 2.0, 30.0, 1, "rate history kept for pairing and propagation",
@@ -108,6 +108,49 @@ const std::vector<KeySpec>& key_specs() {
        FIELD(estimator.fusion.pair_wait)},
       {"fusion.max_propagation_s", Kind::kDuration, "s", 0.0, 2.0, 1, "longest gyro propagation to form a pair",
        FIELD(estimator.fusion.max_propagation)},
+
+      {"kalman.block_s", Kind::kDuration, "s", 0.005, 0.5, 1, "kalman: rate-sensor samples are fused as block means of this length",
+       FIELD(estimator.kalman.block)},
+      {"kalman.horizon_s", Kind::kDuration, "s", 0.1, 5.0, 1,
+       "kalman: the fusion horizon trails the output by this (longer than the trackers' delivery delay plus one period)",
+       FIELD(estimator.kalman.horizon)},
+      {"kalman.rate_noise_1s_arcsec_s", Kind::kDouble, "arcsec/s", 0.01, 36000.0, kAs,
+       "kalman: 1 sigma of the 1 s mean of one rate sensor's noise, its Gauss-Markov part left out", FIELD(estimator.kalman.rate_noise_1s_rad_s)},
+      {"kalman.gm_sigma_arcsec_s", Kind::kDouble, "arcsec/s", 0.0, 36000.0, kAs,
+       "kalman: 1 sigma of the correlated (Gauss-Markov) part of each rate sensor's noise", FIELD(estimator.kalman.gm_sigma_rad_s)},
+      {"kalman.gm_tau_s", Kind::kDouble, "s", 0.01, 1000.0, 1, "kalman: its correlation time", FIELD(estimator.kalman.gm_tau_s)},
+      {"kalman.offset_walk_arcsec_s_sqrt_s", Kind::kDouble, "arcsec/s/sqrt(s)", 0.0, 1000.0, kAs,
+       "kalman: random walk of the rate sensors' zero offsets", FIELD(estimator.kalman.bias_walk_rad_s_sqrt_s)},
+      {"kalman.accel_sigma_quiet_arcsec_s2", Kind::kDouble, "arcsec/s^2", 0.0001, 36000.0, kAs,
+       "kalman: RMS angular acceleration of quiet flight at start (then matched to the tracker innovations)",
+       FIELD(estimator.kalman.accel_sigma_quiet_rad_s2)},
+      {"kalman.accel_sigma_min_arcsec_s2", Kind::kDouble, "arcsec/s^2", 0.0001, 36000.0, kAs,
+       "kalman: the matched quiet-flight RMS acceleration stays at or above this", FIELD(estimator.kalman.accel_sigma_min_rad_s2)},
+      {"kalman.accel_sigma_max_arcsec_s2", Kind::kDouble, "arcsec/s^2", 0.0001, 36000.0, kAs,
+       "kalman: ... and at or below this", FIELD(estimator.kalman.accel_sigma_max_rad_s2)},
+      {"kalman.accel_tau_s", Kind::kDouble, "s", 0.05, 1000.0, 1, "kalman: correlation time of quiet flight's angular acceleration",
+       FIELD(estimator.kalman.accel_tau_s)},
+      {"kalman.adapt_updates", Kind::kInt, "results", 1, 100000, 1,
+       "kalman: tracker results the innovation matching averages over", FIELD(estimator.kalman.adapt_updates)},
+      {"kalman.jerk_manoeuvre_arcsec_s3_sqrt_hz", Kind::kDouble, "arcsec/s^3/sqrt(Hz)", 0.0, 1e6, kAs,
+       "kalman: white jerk driving the angular acceleration during a manoeuvre", FIELD(estimator.kalman.jerk_manoeuvre_rad_s3_sqrt_hz)},
+      {"kalman.accel_noise_arcsec_s2_sqrt_hz", Kind::kDouble, "arcsec/s^2/sqrt(Hz)", 0.0, 1e6, kAs,
+       "kalman: white angular acceleration on top of the motion model", FIELD(estimator.kalman.accel_noise_rad_s2_sqrt_hz)},
+      {"kalman.gate_nis", Kind::kDouble, "-", 1.0, 1e6, 1,
+       "kalman: a tracker result whose normalised innovation (3 dof) exceeds this is refused", FIELD(estimator.kalman.gate_nis)},
+      {"kalman.restart_after_refusals", Kind::kInt, "results", 2, 1000, 1,
+       "kalman: this many tracker results refused in a row, from both trackers, restart the filter",
+       FIELD(estimator.kalman.restart_after_refusals)},
+      {"kalman.detect_window_s", Kind::kDuration, "s", 0.1, 3.0, 1,
+       "kalman: manoeuvre detector: rate-sensor innovations averaged over this", FIELD(estimator.kalman.detector_window)},
+      {"kalman.detect_nis", Kind::kDouble, "-", 1.0, 1e6, 1,
+       "kalman: manoeuvre detector threshold on that average (chi-square, 3 dof)", FIELD(estimator.kalman.detect_nis)},
+      {"kalman.manoeuvre_hold_s", Kind::kDuration, "s", 0.0, 60.0, 1,
+       "kalman: a manoeuvre ends this long after the detector last fired ...", FIELD(estimator.kalman.manoeuvre_hold)},
+      {"kalman.manoeuvre_end_accel_arcsec_s2", Kind::kDouble, "arcsec/s^2", 0.0, 1e6, kAs,
+       "kalman: ... and once the estimated angular acceleration is below this", FIELD(estimator.kalman.manoeuvre_end_accel_rad_s2)},
+      {"kalman.manoeuvre_accel_sigma_deg_s2", Kind::kDouble, "deg/s^2", 0.0, 100.0, kRadPerDeg,
+       "kalman: 1 sigma of angular acceleration a manoeuvre seen ahead starts with", FIELD(estimator.kalman.manoeuvre_accel_sigma_rad_s2)},
 
       {"calibration.enabled", Kind::kBool, "-", 0, 1, 1, "in-flight calibration of k and b", FIELD(estimator.calibration.enabled)},
       {"calibration.offset_max_rate_arcmin_s", Kind::kDouble, "arcmin/s", 0.0, 600.0, kRadPerDeg / 60.0,

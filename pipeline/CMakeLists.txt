@@ -10,6 +10,8 @@ add_library(orientd_pipeline STATIC
   predictor.cpp
   polyfit.cpp
   joint_estimator.cpp
+  kalman_filter.cpp
+  kalman_estimator.cpp
   estimator.cpp
 )
 target_include_directories(orientd_pipeline PUBLIC ${PROJECT_SOURCE_DIR})

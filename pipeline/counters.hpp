@@ -6,6 +6,8 @@
 
 #include <cstdint>
 
+#include "pipeline/samples.hpp"
+
 namespace orientd {
 
 #define ORIENTD_ESTIMATOR_COUNTERS(X) \
@@ -54,12 +56,37 @@ namespace orientd {
   X(outputs_gyro) \
   X(outputs_single) \
   X(outputs_none) \
-  X(outputs_gyro_degraded) /* outputs flagged gyro-degraded (a gap in their gyro path, samples stopped) */
+  X(outputs_gyro_degraded) /* outputs flagged gyro-degraded (a gap in their gyro path, samples stopped) */ \
+  /* kalman estimator */ \
+  X(kalman_gyro_blocks) /* rate-sensor block means fused at the horizon */ \
+  X(kalman_gyro_late) /* blocks that closed after the horizon had passed them */ \
+  X(kalman_tracker_updates) /* tracker results applied at the horizon */ \
+  X(kalman_tracker_gated) /* tracker results refused by the chi-square gate */ \
+  X(kalman_tracker_late) /* tracker results exposed before the horizon (arrived too late) */ \
+  X(kalman_resets) /* the filter restarted from a tracker (start, or persistent gate refusals) */ \
+  X(kalman_manoeuvre_starts) \
+  X(kalman_motion_changes) /* the motion changed again within a manoeuvre (model re-opened) */ \
+  X(kalman_manoeuvre_ends)
 
 struct EstimatorCounters {
 #define ORIENTD_COUNTER_FIELD(name) std::uint64_t name = 0;
   ORIENTD_ESTIMATOR_COUNTERS(ORIENTD_COUNTER_FIELD)
 #undef ORIENTD_COUNTER_FIELD
 };
+
+// Counts one output by source, and flags and counts it gyro-degraded if so.
+inline void count_output(EstimatorOutput& out, bool gyro_degraded, EstimatorCounters& c) {
+  if (gyro_degraded) {
+    out.flags |= kFlagGyroDegraded;
+    ++c.outputs_gyro_degraded;
+  }
+  ++c.outputs;
+  switch (out.source) {
+    case OutputSource::kPredict: ++c.outputs_predict; break;
+    case OutputSource::kGyro: ++c.outputs_gyro; break;
+    case OutputSource::kSingle: ++c.outputs_single; break;
+    case OutputSource::kNone: ++c.outputs_none; break;
+  }
+}
 
 }  // namespace orientd

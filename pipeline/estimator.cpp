@@ -1,6 +1,7 @@
 #include "pipeline/estimator.hpp"
 
 #include "pipeline/joint_estimator.hpp"
+#include "pipeline/kalman_estimator.hpp"
 
 namespace orientd {
 
@@ -16,6 +17,7 @@ const char* to_string(OutputSource s) {
 
 std::unique_ptr<Estimator> make_estimator(const EstimatorConfig& cfg) {
   if (cfg.kind == "joint") return std::make_unique<JointEstimator>(cfg);
+  if (cfg.kind == "kalman") return std::make_unique<KalmanEstimator>(cfg);
   return nullptr;
 }
 

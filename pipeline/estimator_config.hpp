@@ -98,8 +98,61 @@ struct InputLimits {
   Duration max_tracker_delay_error = Duration::from_ms(1);  // exposure after arrival: invalid
 };
 
+// `estimator.kind = "kalman"` (pipeline/kalman_estimator.hpp, docs/estimator.md).
+struct KalmanConfig {
+  // Rate-sensor samples are fused as block means of this length (on a fixed grid).
+  Duration block = Duration::from_ms(50);
+  // The fusion horizon trails the output instant by this much: tracker results exposed after it
+  // are applied in time order; older ones are late (counted). Longer than the trackers' delivery
+  // delay plus one output period.
+  Duration horizon = Duration::from_ms(1250);
+  // Rate-sensor noise, per sensor, from Table 1's fitted model: the correlated part as a
+  // Gauss–Markov state (8.1 ″/s, τ 1 s), the rest as white at the 1 s scale (its mean over 1 s:
+  // √(11.6² − 6.95²) ≈ 9.3 ″/s, where 6.95 is the Gauss–Markov part's 1 s mean).
+  double rate_noise_1s_rad_s = 9.3 * kRadPerArcsec;
+  double gm_sigma_rad_s = 8.1 * kRadPerArcsec;
+  double gm_tau_s = 1.0;
+  double bias_walk_rad_s_sqrt_s = 0.1 * kRadPerArcsec;  // offsets' random walk per √s
+  // Motion model in quiet flight: α a Gauss–Markov process of this RMS and time constant (the
+  // attitude-control residual); during a manoeuvre, α a random walk driven by white jerk.
+  // The RMS starts at `accel_sigma_quiet` and is then matched to the data: the trackers'
+  // normalised innovations, averaged over about `adapt_updates` results, should average 3 (their
+  // degrees of freedom); above, the model is too quiet for this spacecraft, below, too loose. It
+  // stays within [accel_sigma_min, accel_sigma_max].
+  double accel_sigma_quiet_rad_s2 = 1.0 * kRadPerArcsec;
+  double accel_sigma_min_rad_s2 = 0.01 * kRadPerArcsec;
+  double accel_sigma_max_rad_s2 = 10.0 * kRadPerArcsec;
+  double accel_tau_s = 1.0;
+  int adapt_updates = 100;
+  double jerk_manoeuvre_rad_s3_sqrt_hz = 8.0 * kRadPerArcsec;
+  double accel_noise_rad_s2_sqrt_hz = 0.01 * kRadPerArcsec;
+  // 1σ at start (or for a state not restored).
+  double rate_sigma0_rad_s = 3.0 * kRadPerDeg;
+  double accel_sigma0_rad_s2 = 0.2 * kRadPerDeg;
+  double offset_sigma0_rad_s = 60.0 * kRadPerArcsec;
+  double scale_sigma0_rel = 0.005;
+  // Tracker χ² gate (3 degrees of freedom; 16.27 is p = 0.001).
+  double gate_nis = 16.27;
+  // This many results refused in a row, from both trackers, restart the filter.
+  int restart_after_refusals = 4;
+  // Manoeuvre detector: the rate-sensor innovations averaged over `detector_window`, as a χ²
+  // with 3 degrees of freedom against their expected spread; above `detect_nis` the manoeuvre
+  // model is used until it has stayed below for `manoeuvre_hold`.
+  Duration detector_window = Duration::from_s(1);
+  double detect_nis = 40.0;
+  Duration manoeuvre_hold = Duration::from_s(3);
+  // ... and the estimated angular acceleration is below this (a slew's uniform acceleration
+  // raises no innovations once followed, but is no quiet flight).
+  double manoeuvre_end_accel_rad_s2 = 10.0 * kRadPerArcsec;
+  // A manoeuvre seen ahead (by the output pass) starts with this 1σ of angular acceleration.
+  double manoeuvre_accel_sigma_rad_s2 = 0.1 * kRadPerDeg;
+  // Restored calibration is trusted to this 1σ.
+  double restored_offset_sigma_rad_s = 3.0 * kRadPerArcsec;
+  double restored_scale_sigma_rel = 0.001;
+};
+
 struct EstimatorConfig {
-  std::string kind = "joint";                     // estimator selection ("joint")
+  std::string kind = "joint";                     // estimator selection ("joint" | "kalman")
   Quat q_ref_from_body = quat_identity();          // output (body) frame in the reference frame
   GyroConfig gyro{};
   TrackerConfig tracker{};
@@ -107,6 +160,7 @@ struct EstimatorConfig {
   CalibrationConfig calibration{};
   PredictorConfig predictor{};
   InputLimits limits{};
+  KalmanConfig kalman{};
   Duration gyro_history = Duration::from_s(4);     // kept for pairing and propagation
 };
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pipeline/input_checks.hpp"
+
 namespace orientd {
 namespace {
 
@@ -25,23 +27,13 @@ JointEstimator::JointEstimator(const EstimatorConfig& cfg)
 // Rate sensors
 
 void JointEstimator::on_gyro(const GyroSample& s) {
-  if (last_gyro_t_ && s.t <= *last_gyro_t_) {
-    ++counters_.gyro_rejected_time;
-    return;
-  }
-  if (!triad_.in_range(s.u)) {
-    ++counters_.gyro_rejected_value;
-    return;
-  }
-  bool gap = false;
+  const GyroCheck check = gyro_acceptable(s, last_gyro_t_, triad_, cfg_.gyro, counters_);
+  if (check == GyroCheck::kRefused) return;
+  const bool gap = check == GyroCheck::kAfterGap;
   Vec3 bridge = Vec3::Zero();
-  if (last_gyro_t_ && s.t - *last_gyro_t_ > cfg_.gyro.max_gap) {
+  if (gap) {
     // Missed edges or a stalled ADC: bridge the history at the filtered rate where the samples
     // stopped; nothing trusts a path across it (gyro_history.hpp).
-    gap = true;
-    ++counters_.gyro_gaps;
-    const double missing = (s.t - *last_gyro_t_).to_seconds() * cfg_.gyro.nominal_rate_hz - 1.0;
-    counters_.gyro_missing_samples += static_cast<std::uint64_t>(std::max(1.0, std::round(missing)));
     // The latest output's filtered rate (at most a period old): evaluating the filters here would
     // cost O(window) per gap on the real-time path, and under load gaps come by the thousand.
     bridge = filtered_rate_ref_;
@@ -81,37 +73,9 @@ std::optional<JointEstimator::GyroAttitude> JointEstimator::gyro_attitude(Timest
 void JointEstimator::on_tracker(const TrackerSample& s_in) {
   ++counters_.tracker_received;
   resolve_pending(s_in.t_arrival);
-  if (s_in.tracker != 1 && s_in.tracker != 2) {
-    ++counters_.tracker_rejected_id;
-    return;
-  }
-  if (s_in.t_exposure > s_in.t_arrival + cfg_.limits.max_tracker_delay_error) {
-    ++counters_.tracker_rejected_time;
-    return;
-  }
-  if (s_in.t_arrival - s_in.t_exposure > cfg_.limits.max_tracker_age) {
-    ++counters_.tracker_rejected_stale;
-    return;
-  }
-  if (!s_in.valid) {
-    ++counters_.tracker_flagged_invalid;
-    return;
-  }
-  if (!is_unit_quaternion(s_in.q_inertial_from_st, cfg_.limits.unit_norm_tol)) {
-    ++counters_.tracker_rejected_quat;
-    return;
-  }
+  const bool known_id = s_in.tracker == 1 || s_in.tracker == 2;
+  if (!tracker_acceptable(s_in, cfg_.limits, known_id ? last_valid_[s_in.tracker - 1] : std::nullopt, counters_)) return;
   const int idx = s_in.tracker - 1;
-  if (const auto& last = last_valid_[idx]) {
-    if (s_in.t_exposure == last->t_exposure) {
-      ++counters_.tracker_duplicate;
-      return;
-    }
-    if (s_in.t_exposure < last->t_exposure) {
-      ++counters_.tracker_out_of_order;
-      return;
-    }
-  }
   TrackerSample s = s_in;
   s.q_inertial_from_st.normalize();
   last_valid_[idx] = s;
@@ -405,19 +369,8 @@ EstimatorOutput JointEstimator::output_at(Timestamp t) {
       counters_.gyro_rejected_time + counters_.gyro_rejected_value + counters_.gyro_gaps;
   const bool degraded = gyro_faults != gyro_faults_at_last_output_ || rate_held || gyro_stale || gap_in_window ||
                         (gyro && !gyro->clean);
-  if (degraded) {
-    out.flags |= kFlagGyroDegraded;
-    ++counters_.outputs_gyro_degraded;
-  }
   gyro_faults_at_last_output_ = gyro_faults;
-
-  ++counters_.outputs;
-  switch (out.source) {
-    case OutputSource::kPredict: ++counters_.outputs_predict; break;
-    case OutputSource::kGyro: ++counters_.outputs_gyro; break;
-    case OutputSource::kSingle: ++counters_.outputs_single; break;
-    case OutputSource::kNone: ++counters_.outputs_none; break;
-  }
+  count_output(out, degraded, counters_);
   return out;
 }
 

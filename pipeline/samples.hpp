@@ -47,6 +47,10 @@ struct EstimatorOutput {
   int window = 0;                                 // predictor window M
   std::uint32_t flags = 0;
   Duration epoch_age;                             // t − exposure of the newest tracker epoch used
+  // 1σ per body axis of the attitude (rad) and the rate (rad/s) as the estimator sees it
+  // (the kalman kind: its covariance); zero when unknown.
+  Vec3 sigma_attitude_rad = Vec3::Zero();
+  Vec3 sigma_rate_rad_s = Vec3::Zero();
   std::uint32_t sequence = 0;
 };
 

@@ -10,7 +10,7 @@ endfunction()
 
 # One executable per test file; the test is named after the file.
 foreach(src pipeline/quat_test pipeline/rate_filters_test pipeline/pair_fusion_test pipeline/predictor_test
-            pipeline/calibration_test pipeline/gyro_history_test pipeline/estimator_input_test pipeline/spsc_ring_test sim/gyro_noise_test sim/evaluate_test sim/paper_tables_test
+            pipeline/calibration_test pipeline/gyro_history_test pipeline/estimator_input_test pipeline/kalman_filter_test pipeline/spsc_ring_test sim/gyro_noise_test sim/evaluate_test sim/paper_tables_test
             io/output_codec_test io/dbc_decode_test io/dbc_second_reader_test io/can_bus_state_test io/tracker_protocol_test io/ads8688_test io/gpio_event_clock_test io/command_codec_test io/tracker_can_test io/housekeeping_codec_test daemon/histogram_test daemon/clock_test daemon/tracker_intake_test daemon/state_file_test daemon/status_socket_test daemon/cli_suggest_test daemon/phase_table_test daemon/can_reopen_test daemon/adc_timing_test daemon/serial_trackers_test
             io/csv_test config/config_test replay/accuracy_orbital_test replay/accuracy_slew_test replay/accuracy_gap_test
             replay/accuracy_bad_input_test replay/lambda_startup_test replay/golden_test)

@@ -57,7 +57,7 @@ TEST(Config, BrokenConfigsNameLineAndKey) {
       {"[fusion]\nlambda_ground = [1, 0, 0, 0.5]\n", "bad.toml:2:17: fusion.lambda_ground"},
       {"[gyro.sensor1]\naxis = [1, 1, 0]\n", "bad.toml:2:8: gyro.sensor1.axis"},
       {"[calibration]\nenabled = 1\n", "bad.toml:2:11: calibration.enabled: expected true or false"},
-      {"[estimator]\nkind = \"kalman\"\n", "bad.toml:2:8: estimator.kind: expected one of: joint"},
+      {"[estimator]\nkind = \"ekf\"\n", "bad.toml:2:8: estimator.kind: expected one of: joint|kalman"},
       {"[predictor\norder = 1\n", "bad.toml:1:"},
       {"order = = 1\n", "bad.toml:1:"},
       {"[predictor]\nm0 = 30\nm_max = 20\n", "predictor.m0: must not exceed predictor.m_max"},

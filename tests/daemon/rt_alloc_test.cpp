@@ -71,9 +71,13 @@ TEST(RtAllocations, TheCounterSeesAnAllocationOnAMarkedThread) {
   EXPECT_GE(g_rt_allocations.load() - before, 2u);
 }
 
-TEST(RtAllocations, NoneInRealTimeThreadsOver60SecondsOfOperation) {
+namespace {
+
+// 62 s of the built-in simulated sensors through the whole runtime with estimator `kind`.
+void expect_no_allocations(const std::string& kind) {
   RuntimeOptions o;
-  ASSERT_TRUE(load_run_config("", {}, 62.0, o.config));
+  ASSERT_TRUE(load_run_config("", {"estimator.kind=" + kind}, 62.0, o.config));
+  ASSERT_EQ(o.config.estimator.kind, kind);
   o.print_frames = false;
   o.print_status = false;
   o.config.status.enabled = false;  // no shared socket path between parallel tests
@@ -104,5 +108,11 @@ TEST(RtAllocations, NoneInRealTimeThreadsOver60SecondsOfOperation) {
   EXPECT_EQ(r.counters.commands_applied, 5u);  // reset, Λ, three modes: each applied
   EXPECT_EQ(r.counters.commands_refused, 0u);
   EXPECT_GE(r.counters.tracker_mode_dropped, 8u);  // tracker 2 for 5 s, both for 5 s
-  EXPECT_EQ(g_rt_allocations.load(), 0u) << "heap allocations inside real-time loops";
+  EXPECT_EQ(g_rt_allocations.load(), 0u) << "heap allocations inside real-time loops (estimator " << kind << ")";
 }
+
+}  // namespace
+
+TEST(RtAllocations, NoneInRealTimeThreadsOver60SecondsOfOperation) { expect_no_allocations("joint"); }
+
+TEST(RtAllocations, NoneWithTheKalmanEstimator) { expect_no_allocations("kalman"); }

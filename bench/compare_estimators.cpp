@@ -1,0 +1,174 @@
+// Joint vs kalman on the accuracy scenarios (the daemon's feed rule, the simulator's default
+// errors, 5 seeds pooled), with each run's compute time: the side-by-side table of
+// docs/results.md.
+//   compare_estimators [--kind joint|kalman|both] [--only NAME,...] [--seeds N] [tuning overrides]
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "sim/pooled.hpp"
+
+using namespace orientd;
+
+namespace {
+
+struct Scenario {
+  std::string name;
+  std::function<sim::ScenarioSpec(std::uint64_t)> make;
+  std::string phase;
+  double skip_s;
+};
+
+sim::ScenarioSpec base(const std::string& motion, double duration_s, std::uint64_t seed) {
+  sim::ScenarioSpec s;
+  s.motion = motion;
+  s.duration_s = duration_s;
+  s.seed = seed;
+  return s;
+}
+
+std::vector<Scenario> scenarios() {
+  std::vector<Scenario> v;
+  v.push_back({"orbital", [](std::uint64_t k) { return base("orbital", 1800, k); }, "all", 120});
+  v.push_back({"orbital_lambda60", [](std::uint64_t k) {
+                 auto s = base("orbital", 1800, k);
+                 s.lambda_ground_error_arcsec = 60.0 / std::sqrt(3.0);
+                 return s;
+               }, "all", 120});
+  v.push_back({"orbital_offset0.5", [](std::uint64_t k) {
+                 auto s = base("orbital", 1800, k);
+                 s.tracker2_offset_s = 0.5;
+                 return s;
+               }, "all", 120});
+  v.push_back({"orbital_jitter", [](std::uint64_t k) { return base("orbital_jitter", 1800, k); }, "all", 120});
+  v.push_back({"slew1.5", [](std::uint64_t k) { return base("slew", 300, k); }, "slew", 0});
+  v.push_back({"slew2", [](std::uint64_t k) { return base("slew2", 300, k); }, "slew", 0});
+  v.push_back({"outliers3%", [](std::uint64_t k) {
+                 auto s = base("orbital", 600, k);
+                 s.outlier_probability = 0.03;
+                 return s;
+               }, "all", 120});
+  v.push_back({"dropout30s", [](std::uint64_t k) {
+                 auto s = base("orbital", 600, k);
+                 s.dropout_start_s = 300;
+                 s.dropout_length_s = 30;
+                 return s;
+               }, "all", 120});
+  v.push_back({"tracker2_dead", [](std::uint64_t k) {
+                 auto s = base("orbital", 600, k);
+                 s.tracker2_dead_after_s = 200;
+                 return s;
+               }, "dead2", 60});
+  v.push_back({"offset_step100", [](std::uint64_t k) {
+                 auto s = base("orbital", 600, k);
+                 s.gyro_steps.push_back({300.0, 0, 100.0 * kRadPerArcsec});
+                 return s;
+               }, "all", 120});
+  v.push_back({"gap1s", [](std::uint64_t k) {
+                 auto s = base("orbital", 600, k);
+                 s.gyro_gaps.push_back({300.0, 1.0});
+                 return s;
+               }, "all", 120});
+  v.push_back({"gap10s", [](std::uint64_t k) {
+                 auto s = base("orbital", 600, k);
+                 s.gyro_gaps.push_back({300.0, 10.0});
+                 return s;
+               }, "all", 120});
+  return v;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"joint vs kalman on the accuracy scenarios"};
+  std::string kind = "both", only;
+  int seeds = 5;
+  bool show_counters = false;
+  std::string dump;
+  // Kalman tuning overrides (units as in the config keys).
+  KalmanConfig kc;
+  double detect_nis = kc.detect_nis, accel_quiet = kc.accel_sigma_quiet_rad_s2 * kArcsecPerRad, accel_tau = kc.accel_tau_s,
+         jerk_man = kc.jerk_manoeuvre_rad_s3_sqrt_hz * kArcsecPerRad, rate_noise = kc.rate_noise_1s_rad_s * kArcsecPerRad,
+         accel_noise = kc.accel_noise_rad_s2_sqrt_hz * kArcsecPerRad, gm = kc.gm_sigma_rad_s * kArcsecPerRad;
+  app.add_option("--detect-nis", detect_nis);
+  double detect_window = kc.detector_window.to_seconds(), hold = kc.manoeuvre_hold.to_seconds();
+  app.add_option("--detect-window", detect_window, "s");
+  double block_s = kc.block.to_seconds(), scale0 = kc.scale_sigma0_rel;
+  app.add_option("--scale-sigma0", scale0);
+  app.add_option("--block", block_s, "s");
+  app.add_option("--hold", hold, "s");
+  app.add_option("--accel-quiet", accel_quiet, "arcsec/s^2 RMS");
+  app.add_option("--accel-tau", accel_tau, "s");
+  app.add_option("--jerk-manoeuvre", jerk_man, "arcsec/s^3/sqrt(Hz)");
+  app.add_option("--rate-noise", rate_noise, "arcsec/s, 1 s mean");
+  app.add_option("--accel-noise", accel_noise, "arcsec/s^2/sqrt(Hz)");
+  app.add_option("--gm", gm, "arcsec/s");
+  app.add_option("--kind", kind, "joint, kalman or both")->check(CLI::IsMember({"joint", "kalman", "both"}));
+  app.add_option("--only", only, "run only these scenarios (names, comma-separated)");
+  app.add_option("--seeds", seeds, "seeds 1..N")->check(CLI::Range(1, 20));
+  app.add_option("--dump", dump, "write each output's error and 1 sigma (t, err xyz ″, sigma xyz ″, rate err xyz ″/s, sigma) of the last run here");
+  app.add_flag("--counters", show_counters, "print the estimator's non-zero counters after each run");
+  CLI11_PARSE(app, argc, argv);
+  std::vector<std::uint64_t> seed_list;
+  for (int k = 1; k <= seeds; ++k) seed_list.push_back(static_cast<std::uint64_t>(k));
+  std::vector<std::string> kinds = kind == "both" ? std::vector<std::string>{"joint", "kalman"} : std::vector<std::string>{kind};
+  std::printf("%-20s %-7s %21s %21s %9s\n", "scenario", "kind", "attitude ″ x/y/z", "rate ″/s x/y/z", "s/run");
+  for (const auto& sc : scenarios()) {
+    if (!only.empty() && ("," + only + ",").find("," + sc.name + ",") == std::string::npos) continue;
+    for (const auto& k : kinds) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto p = sim::run_pooled(seed_list, [&](std::uint64_t seed) {
+        auto s = sc.make(seed);
+        s.base_config.kind = k;
+        auto& c = s.base_config.kalman;
+        c.detect_nis = detect_nis;
+        c.detector_window = Duration::from_seconds(detect_window);
+        c.block = Duration::from_seconds(block_s);
+        c.scale_sigma0_rel = scale0;
+        c.manoeuvre_hold = Duration::from_seconds(hold);
+        c.accel_sigma_quiet_rad_s2 = accel_quiet * kRadPerArcsec;
+        c.accel_tau_s = accel_tau;
+        c.jerk_manoeuvre_rad_s3_sqrt_hz = jerk_man * kRadPerArcsec;
+        c.rate_noise_1s_rad_s = rate_noise * kRadPerArcsec;
+        c.accel_noise_rad_s2_sqrt_hz = accel_noise * kRadPerArcsec;
+        c.gm_sigma_rad_s = gm * kRadPerArcsec;
+        return s;
+      }, sc.phase, sc.skip_s, [&](const sim::ScenarioRun& r) {
+        if (!dump.empty()) {
+          std::FILE* f = std::fopen(dump.c_str(), "w");
+          std::size_t ti = 0;
+          for (const auto& o : r.outputs) {
+            while (ti < r.data.truth.size() && r.data.truth[ti].t < o.t) ++ti;
+            if (ti == r.data.truth.size() || r.data.truth[ti].t != o.t || o.source == OutputSource::kNone) continue;
+            const auto& tr = r.data.truth[ti];
+            const Vec3 e = error_rotvec(tr.q_inertial_from_body, o.q_inertial_from_body) * kArcsecPerRad;
+            const Vec3 sa = o.sigma_attitude_rad * kArcsecPerRad;
+            const Vec3 er = (o.omega_body_rad_s - tr.omega_body_rad_s) * kArcsecPerRad;
+            const Vec3 sr = o.sigma_rate_rad_s * kArcsecPerRad;
+            std::fprintf(f, "%.3f %.3f %.3f %.3f %.3f %.3f %.3f %.3f %.3f %.3f %.3f %.3f %.3f %d %u\n", o.t.to_seconds(), e.x(), e.y(),
+                         e.z(), sa.x(), sa.y(), sa.z(), er.x(), er.y(), er.z(), sr.x(), sr.y(), sr.z(), static_cast<int>(o.source), o.flags);
+          }
+          std::fclose(f);
+        }
+        if (!show_counters) return;
+        std::printf("  counters:");
+#define ORIENTD_PRINT_COUNTER(name) \
+  if (r.counters.name != 0) std::printf(" %s=%llu", #name, static_cast<unsigned long long>(r.counters.name));
+        ORIENTD_ESTIMATOR_COUNTERS(ORIENTD_PRINT_COUNTER)
+#undef ORIENTD_PRINT_COUNTER
+        std::printf("\n  scale k/k_true - 1:");
+        for (int i = 0; i < 3; ++i) std::printf(" %.5f", r.calibration_end.params.scale_per_rad_s[i] / r.data.true_scale_per_rad_s[i] - 1.0);
+        std::printf("  ground: ");
+        for (int i = 0; i < 3; ++i) std::printf(" %.5f", r.data.config.gyro.sensors[i].scale_per_rad_s / r.data.true_scale_per_rad_s[i] - 1.0);
+        std::printf("\n");
+      });
+      const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / seeds;
+      std::printf("%-20s %-7s %6.2f %6.2f %6.2f  %6.2f %6.2f %6.2f %9.2f\n", sc.name.c_str(), k.c_str(), p.attitude_arcsec[0],
+                  p.attitude_arcsec[1], p.attitude_arcsec[2], p.rate_arcsec_s[0], p.rate_arcsec_s[1], p.rate_arcsec_s[2], secs);
+      std::fflush(stdout);
+    }
+  }
+}

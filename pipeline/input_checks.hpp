@@ -1,0 +1,48 @@
+// Validation of one input, shared by both estimators; each refusal is counted here, where it
+// happens. Rate sensors: time order and the valid range, and gaps (missed edges) counted.
+// Trackers: id, timing, the tracker's own flag, unit norm, duplicates and order against that
+// tracker's newest accepted result.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "pipeline/counters.hpp"
+#include "pipeline/estimator_config.hpp"
+#include "pipeline/rate_sensors.hpp"
+#include "pipeline/samples.hpp"
+
+namespace orientd {
+
+enum class GyroCheck { kRefused, kAccepted, kAfterGap };
+
+// `last` is the newest accepted sample's time. A gap (longer than max_gap) is counted with the
+// samples missing in it at the nominal rate.
+inline GyroCheck gyro_acceptable(const GyroSample& s, const std::optional<Timestamp>& last, const RateSensorTriad& triad,
+                                 const GyroConfig& cfg, EstimatorCounters& c) {
+  if (last && s.t <= *last) return ++c.gyro_rejected_time, GyroCheck::kRefused;
+  if (!triad.in_range(s.u)) return ++c.gyro_rejected_value, GyroCheck::kRefused;
+  if (!last || s.t - *last <= cfg.max_gap) return GyroCheck::kAccepted;
+  ++c.gyro_gaps;
+  const double missing = (s.t - *last).to_seconds() * cfg.nominal_rate_hz - 1.0;
+  c.gyro_missing_samples += static_cast<std::uint64_t>(std::max(1.0, std::round(missing)));
+  return GyroCheck::kAfterGap;
+}
+
+// True if `s` may be used; `last_valid` is its tracker's newest accepted result.
+inline bool tracker_acceptable(const TrackerSample& s, const InputLimits& limits,
+                               const std::optional<TrackerSample>& last_valid, EstimatorCounters& c) {
+  if (s.tracker != 1 && s.tracker != 2) return ++c.tracker_rejected_id, false;
+  if (s.t_exposure > s.t_arrival + limits.max_tracker_delay_error) return ++c.tracker_rejected_time, false;
+  if (s.t_arrival - s.t_exposure > limits.max_tracker_age) return ++c.tracker_rejected_stale, false;
+  if (!s.valid) return ++c.tracker_flagged_invalid, false;
+  if (!is_unit_quaternion(s.q_inertial_from_st, limits.unit_norm_tol)) return ++c.tracker_rejected_quat, false;
+  if (last_valid) {
+    if (s.t_exposure == last_valid->t_exposure) return ++c.tracker_duplicate, false;
+    if (s.t_exposure < last_valid->t_exposure) return ++c.tracker_out_of_order, false;
+  }
+  return true;
+}
+
+}  // namespace orientd

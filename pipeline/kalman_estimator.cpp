@@ -1,0 +1,478 @@
+#include "pipeline/kalman_estimator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "pipeline/input_checks.hpp"
+
+namespace orientd {
+namespace {
+
+std::int64_t floor_div(std::int64_t a, std::int64_t b) {
+  const std::int64_t q = a / b;
+  return (a % b != 0 && (a < 0) != (b < 0)) ? q - 1 : q;
+}
+
+Vec3 diag_sqrt(const Mat3& m) { return m.diagonal().cwiseMax(0.0).cwiseSqrt(); }
+
+}  // namespace
+
+KalmanEstimator::KalmanEstimator(const EstimatorConfig& cfg)
+    : cfg_(cfg), kcfg_(cfg.kalman), triad_(cfg.gyro), ground_(triad_.ground()), lambda_(cfg.fusion) {
+  const double block_s = kcfg_.block.to_seconds();
+  detector_blocks_ = std::clamp(static_cast<int>(std::lround(kcfg_.detector_window.to_seconds() / block_s)), 2, 64);
+  const auto capacity = static_cast<std::size_t>(std::ceil((kcfg_.horizon.to_seconds() + 2.0) / block_s)) + 8;
+  blocks_.resize(capacity);
+  pending_.reserve(64);
+  std::array<Vec3, 3> axes{triad_.axis(0), triad_.axis(1), triad_.axis(2)};
+  horizon_.f.set_axes(axes);
+  pass_.f.set_axes(axes);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Rate sensors: validated, converted with the ground k and b (the filter estimates the rest),
+// summed into blocks on the grid (k·block, (k+1)·block].
+
+void KalmanEstimator::on_gyro(const GyroSample& s) {
+  const GyroCheck check = gyro_acceptable(s, last_gyro_t_, triad_, cfg_.gyro, counters_);
+  if (check == GyroCheck::kRefused) return;
+  // Missed edges: the blocks over the gap hold fewer samples or none; the motion model carries
+  // the state across, and no sample is invented.
+  if (check == GyroCheck::kAfterGap) last_gap_end_ = s.t;
+  const std::int64_t block_ns = kcfg_.block.ns();
+  const std::int64_t index = floor_div(s.t.ns() - 1, block_ns);
+  if (cur_n_ > 0 && index != cur_index_) close_block();
+  cur_index_ = index;
+  for (int i = 0; i < 3; ++i) cur_sum_[i] += (s.u[i] - ground_.offset[i]) / ground_.scale_per_rad_s[i];
+  cur_t_sum_s_ += (s.t - Timestamp::from_ns(index * block_ns)).to_seconds();
+  ++cur_n_;
+  last_gyro_t_ = s.t;
+  ++counters_.gyro_accepted;
+}
+
+void KalmanEstimator::close_block() {
+  const std::int64_t block_ns = kcfg_.block.ns();
+  Block b;
+  b.t_end = Timestamp::from_ns((cur_index_ + 1) * block_ns);
+  b.n = cur_n_;
+  b.mean_rad_s = cur_sum_ / cur_n_;
+  b.lag_s = kcfg_.block.to_seconds() - cur_t_sum_s_ / cur_n_;
+  cur_sum_.setZero();
+  cur_n_ = 0;
+  cur_t_sum_s_ = 0;
+  push_block(b);
+}
+
+void KalmanEstimator::push_block(const Block& b) {
+  if (started_ && b.t_end <= horizon_.t) {
+    ++counters_.kalman_gyro_late;
+    return;
+  }
+  if (blocks_size_ == blocks_.size()) advance_horizon(blocks_[blocks_head_].t_end);  // outputs stopped
+  blocks_[(blocks_head_ + blocks_size_) % blocks_.size()] = b;
+  ++blocks_size_;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Trackers: validated, paired for Λ, then queued for the horizon in exposure order.
+
+void KalmanEstimator::on_tracker(const TrackerSample& s_in) {
+  ++counters_.tracker_received;
+  const bool known_id = s_in.tracker == 1 || s_in.tracker == 2;
+  if (!tracker_acceptable(s_in, cfg_.limits, known_id ? last_valid_[s_in.tracker - 1] : std::nullopt, counters_)) return;
+  TrackerSample s = s_in;
+  s.q_inertial_from_st.normalize();
+  const int idx = s.tracker - 1;
+  last_valid_[idx] = s;
+  if (const auto& other = last_valid_[1 - idx]; other && (other->t_exposure - s.t_exposure).abs() <= cfg_.fusion.pair_tolerance) {
+    if (idx == 0) add_lambda_pair(s.q_inertial_from_st, other->q_inertial_from_st, 0.0);
+    else add_lambda_pair(other->q_inertial_from_st, s.q_inertial_from_st, 0.0);
+  }
+  if (started_ && s.t_exposure < horizon_.t) {
+    ++counters_.kalman_tracker_late;
+    return;
+  }
+  if (pending_.size() == pending_.capacity()) advance_horizon(pending_.front().t_exposure);
+  const auto at = std::upper_bound(pending_.begin(), pending_.end(), s,
+                                   [](const TrackerSample& a, const TrackerSample& b) { return a.t_exposure < b.t_exposure; });
+  pending_.insert(at, s);
+}
+
+// A Λ sample from two results at one exposure time (simultaneous, or one carried by the filter):
+// its 1σ per st1 axis is tracker 1's, tracker 2's seen in st1 axes and the carrying's (isotropic).
+void KalmanEstimator::add_lambda_pair(const Quat& q1, const Quat& q2, double extra_rad) {
+  const Vec3 sigma = cfg_.tracker.sigma_rad * (1.0 + cfg_.tracker.sigma_growth_per_deg_s * horizon_.f.omega().norm() / kRadPerDeg);
+  const Mat3 st1_from_st2 = lambda_.lambda().toRotationMatrix().transpose();
+  const Vec3 sample_sigma =
+      (sigma.cwiseAbs2() + st1_from_st2.cwiseAbs2() * sigma.cwiseAbs2() + Vec3::Constant(extra_rad * extra_rad)).cwiseSqrt();
+  if (extra_rad > 0.0) ++counters_.pairs_propagated; else ++counters_.pairs_simultaneous;
+  switch (lambda_.add_pair(q1, q2, cfg_.fusion.pair_gate_sigma * sample_sigma.norm(), sample_sigma)) {
+    case LambdaEstimator::Result::kGated: ++counters_.lambda_samples_rejected; break;
+    case LambdaEstimator::Result::kUpdated: ++counters_.lambda_updates; break;
+    case LambdaEstimator::Result::kUpdateRejected: ++counters_.lambda_rejected; break;
+    case LambdaEstimator::Result::kUsed: break;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Models
+
+KalmanProcessNoise KalmanEstimator::noise(const Detector& d) const {
+  KalmanProcessNoise n;
+  if (d.manoeuvre) {
+    n.jerk_psd = kcfg_.jerk_manoeuvre_rad_s3_sqrt_hz * kcfg_.jerk_manoeuvre_rad_s3_sqrt_hz;
+  } else {
+    n.jerk_psd = 2.0 * d.accel_sigma_rad_s2 * d.accel_sigma_rad_s2 / kcfg_.accel_tau_s;
+    n.accel_tau_s = kcfg_.accel_tau_s;
+  }
+  n.accel_psd = kcfg_.accel_noise_rad_s2_sqrt_hz * kcfg_.accel_noise_rad_s2_sqrt_hz;
+  n.bias_psd = kcfg_.bias_walk_rad_s_sqrt_s * kcfg_.bias_walk_rad_s_sqrt_s;
+  n.gm_sigma_rad_s = kcfg_.gm_sigma_rad_s;
+  n.gm_tau_s = kcfg_.gm_tau_s;
+  return n;
+}
+
+// The mean of n samples is white at the 1 s scale: σ1s²·(1 s)/(n / f). Shorter means are
+// noisier than that (the noise is anti-persistent), but consecutive ones cancel, and what the
+// outputs need is the angle over about a second.
+Vec3 KalmanEstimator::block_variance(int n) const {
+  const double span_s = static_cast<double>(n) / cfg_.gyro.nominal_rate_hz;
+  return Vec3::Constant(kcfg_.rate_noise_1s_rad_s * kcfg_.rate_noise_1s_rad_s / span_s);
+}
+
+Mat3 KalmanEstimator::tracker_covariance(int tracker, const Vec3& omega_ref) const {
+  const double growth = 1.0 + cfg_.tracker.sigma_growth_per_deg_s * omega_ref.norm() / kRadPerDeg;
+  Mat3 r = (cfg_.tracker.sigma_rad * growth).cwiseAbs2().asDiagonal();
+  if (tracker == 2) {
+    // Λ's own uncertainty (st1 axes) seen in tracker 2's axes.
+    const Mat3 st2_from_st1 = lambda_.lambda().toRotationMatrix();
+    r += st2_from_st1 * Mat3(lambda_.sigma_st1_rad().cwiseAbs2().asDiagonal()) * st2_from_st1.transpose();
+  }
+  return r;
+}
+
+double KalmanEstimator::Detector::statistic() const {
+  if (size == 0) return 0.0;
+  const double n = size;
+  const Vec3 mean = sum_nu / n;
+  const Vec3 var_mean = sum_s / (n * n);
+  return (mean.cwiseAbs2().cwiseQuotient(var_mean)).sum();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Events on a filter
+
+bool KalmanEstimator::apply_tracker(Step& st, const TrackerSample& s, double* nis) const {
+  st.f.predict((s.t_exposure - st.t).to_seconds(), noise(st.det));
+  st.t = std::max(st.t, s.t_exposure);
+  const Quat c = s.tracker == 1 ? quat_identity() : lambda_.lambda().conjugate();
+  const bool ok = st.f.update_tracker(s.q_inertial_from_st, c, tracker_covariance(s.tracker, st.f.omega()), kcfg_.gate_nis, nis);
+  if (ok) st.newest_exposure[s.tracker - 1] = s.t_exposure;
+  return ok;
+}
+
+void KalmanEstimator::enter_manoeuvre(Step& st, double rate_var, double accel_var) const {
+  st.det.manoeuvre = true;
+  st.det.until = st.t + kcfg_.manoeuvre_hold;
+  st.det.inflated_at = st.t;
+  for (int i = 0; i < 3; ++i) {
+    st.f.inflate(KalmanFilter::kOmega + i, rate_var);
+    st.f.inflate(KalmanFilter::kAlpha + i, accel_var);
+  }
+}
+
+KalmanEstimator::DetectorEvent KalmanEstimator::apply_block(Step& st, const Block& b) const {
+  DetectorEvent ahead = DetectorEvent::kNone;
+  if (change_ahead_ && st.det.ahead_applied != *change_ahead_ && b.t_end >= *change_ahead_ - kcfg_.detector_window) {
+    // Seen ahead: the model changes where the motion did (the acceleration is the unknown).
+    ahead = st.det.manoeuvre ? DetectorEvent::kChange : DetectorEvent::kStart;
+    enter_manoeuvre(st, 0.0, kcfg_.manoeuvre_accel_sigma_rad_s2 * kcfg_.manoeuvre_accel_sigma_rad_s2);
+    st.det.ahead_applied = *change_ahead_;
+  }
+  st.f.predict((b.t_end - st.t).to_seconds(), noise(st.det));
+  st.t = std::max(st.t, b.t_end);
+  const auto in = st.f.update_gyro(b.mean_rad_s, b.lag_s, block_variance(b.n));
+  Detector& d = st.det;
+  const auto cap = static_cast<int>(d.nu.size());
+  const int window = std::min(detector_blocks_, cap);
+  if (d.size == window) {
+    const int oldest = (d.head + cap - window) % cap;
+    d.sum_nu -= d.nu[oldest];
+    d.sum_s -= d.s[oldest];
+  } else {
+    ++d.size;
+  }
+  d.nu[d.head] = in.nu;
+  d.s[d.head] = in.s_diag;
+  d.sum_nu += in.nu;
+  d.sum_s += in.s_diag;
+  d.head = (d.head + 1) % cap;
+  if (d.size < window) return ahead;
+  const double stat = d.statistic();
+  if (stat > kcfg_.detect_nis) {
+    d.until = st.t + kcfg_.manoeuvre_hold;
+    // The motion changed (from quiet flight, or again within a manoeuvre, once per two windows,
+    // which also covers a change already applied from ahead): the model says so at once (the
+    // rate and acceleration it had are now uncertain by what the sensors show), rather than
+    // waiting for the jerk noise.
+    const bool was = d.manoeuvre;
+    if (!was || st.t - d.inflated_at >= kcfg_.detector_window * 2) {
+      const Vec3 mean = d.sum_nu / d.size;
+      const double half_window_s = 0.5 * window * kcfg_.block.to_seconds();
+      enter_manoeuvre(st, mean.squaredNorm(), mean.squaredNorm() / (half_window_s * half_window_s));
+      return was ? DetectorEvent::kChange : DetectorEvent::kStart;
+    }
+  } else if (d.manoeuvre && st.t > d.until && st.f.alpha().norm() < kcfg_.manoeuvre_end_accel_rad_s2) {
+    d.manoeuvre = false;
+    return DetectorEvent::kEnd;
+  }
+  return ahead;
+}
+
+void KalmanEstimator::start(const TrackerSample& s) {
+  const Quat c = s.tracker == 1 ? quat_identity() : lambda_.lambda().conjugate();
+  const Quat q_ref = (s.q_inertial_from_st * c.conjugate()).normalized();
+  // Keep what the rate sensors already told (a restart after persistent gate refusals).
+  const bool keep = started_;
+  const Vec3 b = horizon_.f.bias(), sc = horizon_.f.scale();
+  const Vec3 b_sigma = horizon_.f.sigma(KalmanFilter::kBias), s_sigma = horizon_.f.sigma(KalmanFilter::kScale);
+  KfVec sigma0;
+  const Mat3 ref_from_st = c.toRotationMatrix();
+  sigma0.segment<3>(KalmanFilter::kTheta) = (ref_from_st.cwiseAbs2() * cfg_.tracker.sigma_rad.cwiseAbs2()).cwiseSqrt();
+  sigma0.segment<3>(KalmanFilter::kOmega).setConstant(kcfg_.rate_sigma0_rad_s);
+  sigma0.segment<3>(KalmanFilter::kAlpha).setConstant(kcfg_.accel_sigma0_rad_s2);
+  sigma0.segment<3>(KalmanFilter::kBias).setConstant(kcfg_.offset_sigma0_rad_s);
+  sigma0.segment<3>(KalmanFilter::kGm).setConstant(kcfg_.gm_sigma_rad_s);
+  sigma0.segment<3>(KalmanFilter::kScale).setConstant(kcfg_.scale_sigma0_rel);
+  horizon_.f.reset(q_ref, sigma0);
+  for (int i = 0; i < 3; ++i) {
+    // Kept only while plausible (within 5σ of the ground value): a filter that went astray may
+    // have sold its error as an offset or a scale factor.
+    if (keep && std::abs(b[i]) < 5.0 * kcfg_.offset_sigma0_rad_s && std::abs(sc[i]) < 5.0 * kcfg_.scale_sigma0_rel) {
+      horizon_.f.set_bias(i, b[i], std::max(b_sigma[i], kcfg_.offset_sigma0_rad_s));
+      horizon_.f.set_scale(i, sc[i], s_sigma[i]);
+    } else if (restored_ && !keep) {
+      const double k_g = ground_.scale_per_rad_s[i];
+      horizon_.f.set_bias(i, (restored_->params.offset[i] - ground_.offset[i]) / k_g, kcfg_.restored_offset_sigma_rad_s);
+      horizon_.f.set_scale(i, restored_->params.scale_per_rad_s[i] / k_g - 1.0, kcfg_.restored_scale_sigma_rel);
+    }
+  }
+  const double accel_sigma = keep ? horizon_.det.accel_sigma_rad_s2 : kcfg_.accel_sigma_quiet_rad_s2;
+  horizon_.det = Detector{};
+  horizon_.det.accel_sigma_rad_s2 = accel_sigma;
+  horizon_.t = s.t_exposure;
+  horizon_.newest_exposure = {};
+  horizon_.newest_exposure[s.tracker - 1] = s.t_exposure;
+  started_ = true;
+  consecutive_gated_ = 0;
+  gated_trackers_ = 0;
+  ++counters_.kalman_resets;
+}
+
+// Unsynchronised trackers give no simultaneous pairs; the other tracker's newest result, carried
+// to this exposure by the filter's own motion between the two (its rate is known to ≈ 1 ″/s in
+// quiet flight, so 0.5 s adds ≈ 0.5″), is one. Each result is carried at most once.
+void KalmanEstimator::propagated_pair(const TrackerSample& s, const Quat& q_ref_pred) {
+  auto& other = applied_[2 - s.tracker];
+  if (!other || other->paired) return;
+  const Duration dt = (s.t_exposure - other->s.t_exposure).abs();
+  if (dt <= cfg_.fusion.pair_tolerance || dt > cfg_.fusion.max_propagation) return;  // simultaneous: paired on arrival
+  const Quat delta_ref = other->q_ref_post.conjugate() * q_ref_pred;
+  const Quat c_other = other->s.tracker == 1 ? quat_identity() : lambda_.lambda().conjugate();
+  const Quat q_other_now = (other->s.q_inertial_from_st * c_other.conjugate() * delta_ref * c_other).normalized();
+  const double carry_rad = horizon_.f.sigma(KalmanFilter::kOmega).norm() * dt.to_seconds();
+  other->paired = true;
+  if (s.tracker == 1) add_lambda_pair(s.q_inertial_from_st, q_other_now, carry_rad);
+  else add_lambda_pair(q_other_now, s.q_inertial_from_st, carry_rad);
+}
+
+// Covariance matching of the quiet motion model: the mean normalised innovation of the tracker
+// results (3 degrees of freedom) says whether the model predicts the motion as well as it claims.
+// The RMS moves by at most ±2 % per result, so a few outliers or a noisy minute do not swing it.
+void KalmanEstimator::adapt(double nis) {
+  Detector& d = horizon_.det;
+  const double n = std::max(1, kcfg_.adapt_updates);
+  d.nis_mean += (std::min(nis, kcfg_.gate_nis) - d.nis_mean) / n;
+  const double step = std::clamp(std::pow(d.nis_mean / 3.0, 1.0 / n), 0.98, 1.02);
+  d.accel_sigma_rad_s2 = std::clamp(d.accel_sigma_rad_s2 * step * step, kcfg_.accel_sigma_min_rad_s2, kcfg_.accel_sigma_max_rad_s2);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The horizon: blocks and tracker results up to t_target, in time order (a result first on a tie).
+
+void KalmanEstimator::advance_horizon(Timestamp t_target) {
+  for (;;) {
+    const bool has_block = blocks_size_ > 0 && blocks_[blocks_head_].t_end <= t_target;
+    const bool has_tracker = !pending_.empty() && pending_.front().t_exposure <= t_target;
+    if (!has_block && !has_tracker) break;
+    if (has_tracker && (!has_block || pending_.front().t_exposure <= blocks_[blocks_head_].t_end)) {
+      const TrackerSample s = pending_.front();
+      pending_.erase(pending_.begin());
+      if (!started_) {
+        start(s);
+        continue;
+      }
+      double nis = 0.0;
+      horizon_.f.predict((s.t_exposure - horizon_.t).to_seconds(), noise(horizon_.det));
+      horizon_.t = std::max(horizon_.t, s.t_exposure);
+      const Quat q_pred = horizon_.f.q();
+      if (apply_tracker(horizon_, s, &nis)) {
+        ++counters_.kalman_tracker_updates;
+        propagated_pair(s, q_pred);
+        applied_[s.tracker - 1] = Applied{s, horizon_.f.q(), false};
+        consecutive_gated_ = 0;
+        gated_trackers_ = 0;
+        if (!horizon_.det.manoeuvre) adapt(nis);
+      } else {
+        ++counters_.kalman_tracker_gated;
+        ++counters_.tracker_outlier;
+        // Every result refused for a while, from both trackers: the filter, not the trackers, is
+        // off (an offset step the rate sensors sold as motion, a long dropout). Restart from the
+        // newest, the offsets uncertain again. Outliers (one tracker's result at a time, a few
+        // per cent) do not make four refusals in a row from both.
+        ++consecutive_gated_;
+        gated_trackers_ |= 1u << (s.tracker - 1);
+        if (consecutive_gated_ >= kcfg_.restart_after_refusals && gated_trackers_ == 3u) {
+          ++counters_.tracker_outlier_forced;
+          start(s);
+        }
+      }
+      continue;
+    }
+    const Block b = blocks_[blocks_head_];
+    blocks_head_ = (blocks_head_ + 1) % blocks_.size();
+    --blocks_size_;
+    if (!started_) continue;
+    switch (apply_block(horizon_, b)) {
+      case DetectorEvent::kStart: ++counters_.kalman_manoeuvre_starts; break;
+      case DetectorEvent::kChange: ++counters_.kalman_motion_changes; break;
+      case DetectorEvent::kEnd: ++counters_.kalman_manoeuvre_ends; break;
+      case DetectorEvent::kOffsetStep: ++counters_.offset_steps_detected; break;
+      case DetectorEvent::kNone: break;
+    }
+    ++counters_.kalman_gyro_blocks;
+    if (change_ahead_ && horizon_.t >= *change_ahead_) change_ahead_.reset();
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Output: the horizon's filter brought to t_j with everything fed since.
+
+// pass_ = the horizon's filter brought to the newest sample. A manoeuvre it detects (the horizon
+// in quiet flight) is remembered, and the pass is run again from the horizon with the model
+// switched where the motion changed: else the outputs of the next second would carry what the
+// quiet model made of the onset.
+void KalmanEstimator::run_pass() {
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    pass_ = horizon_;
+    bool detected = false;
+    std::size_t bi = 0, pi = 0;
+    for (;;) {
+      const Block* b = bi < blocks_size_ ? &blocks_[(blocks_head_ + bi) % blocks_.size()] : nullptr;
+      const TrackerSample* s = pi < pending_.size() ? &pending_[pi] : nullptr;
+      if (b == nullptr && s == nullptr) break;
+      if (s != nullptr && (b == nullptr || s->t_exposure <= b->t_end)) {
+        apply_tracker(pass_, *s, nullptr);
+        ++pi;
+      } else {
+        const auto event = apply_block(pass_, *b);
+        const bool own = event == DetectorEvent::kStart || event == DetectorEvent::kChange;
+        if (own && pass_.det.ahead_applied != b->t_end && (!change_ahead_ || *change_ahead_ < b->t_end) && attempt == 0) {
+          change_ahead_ = b->t_end;
+          detected = true;
+          break;
+        }
+        ++bi;
+      }
+    }
+    if (detected) continue;
+    if (cur_n_ > 0 && last_gyro_t_ && *last_gyro_t_ > pass_.t) {
+      // The block being summed, as far as it goes.
+      Block partial;
+      partial.t_end = *last_gyro_t_;
+      partial.n = cur_n_;
+      partial.mean_rad_s = cur_sum_ / cur_n_;
+      const Timestamp block_start = Timestamp::from_ns(cur_index_ * kcfg_.block.ns());
+      partial.lag_s = (*last_gyro_t_ - block_start).to_seconds() - cur_t_sum_s_ / cur_n_;
+      apply_block(pass_, partial);
+    }
+    return;
+  }
+}
+
+EstimatorOutput KalmanEstimator::output_at(Timestamp t) {
+  advance_horizon(t - kcfg_.horizon);
+  EstimatorOutput out;
+  out.t = t;
+  out.sequence = sequence_++;
+  const bool gyro_recent = last_gyro_t_ && t - *last_gyro_t_ <= cfg_.gyro.max_extrapolation;
+  const std::uint64_t gyro_faults = counters_.gyro_rejected_time + counters_.gyro_rejected_value + counters_.gyro_gaps;
+  // A gap still inside the output pass (or just behind the horizon) weakens the newest estimate.
+  const bool gap_recent = last_gap_end_ && t - *last_gap_end_ <= kcfg_.horizon + kcfg_.block;
+  const bool degraded = gyro_faults != gyro_faults_at_last_output_ || !gyro_recent || gap_recent;
+  gyro_faults_at_last_output_ = gyro_faults;
+
+  if (started_) {
+    run_pass();
+    pass_.f.predict((t - pass_.t).to_seconds(), noise(pass_.det));
+
+    const Quat& body = cfg_.q_ref_from_body;
+    const Mat3 body_from_ref = body.toRotationMatrix().transpose();
+    out.q_inertial_from_body = (pass_.f.q() * body).normalized();
+    out.omega_body_rad_s = body_from_ref * pass_.f.omega();
+    const KfMat& P = pass_.f.P();
+    out.sigma_attitude_rad = diag_sqrt(body_from_ref * P.block<3, 3>(KalmanFilter::kTheta, KalmanFilter::kTheta) * body_from_ref.transpose());
+    out.sigma_rate_rad_s = diag_sqrt(body_from_ref * P.block<3, 3>(KalmanFilter::kOmega, KalmanFilter::kOmega) * body_from_ref.transpose());
+    const Duration recent = kcfg_.horizon + cfg_.predictor.max_epoch_gap;
+    const auto& ne = pass_.newest_exposure;
+    const bool has1 = ne[0] && t - *ne[0] <= recent, has2 = ne[1] && t - *ne[1] <= recent;
+    if (has1 && has2) out.source = OutputSource::kPredict;
+    else if (has1 || has2) out.source = OutputSource::kSingle;
+    else if (gyro_recent) out.source = OutputSource::kGyro;
+    if (has1) out.flags |= kFlagTracker1Valid;
+    if (has2) out.flags |= kFlagTracker2Valid;
+    const auto newest = std::max(ne[0].value_or(Timestamp{}), ne[1].value_or(Timestamp{}));
+    out.epoch_age = t - newest;
+    if (pass_.f.sigma(KalmanFilter::kBias).maxCoeff() < 0.25 * kcfg_.offset_sigma0_rad_s) out.flags |= kFlagOffsetCalibrated;
+    if (pass_.f.sigma(KalmanFilter::kScale).maxCoeff() < 0.5 * kcfg_.scale_sigma0_rel) out.flags |= kFlagScaleCalibrated;
+    if (pass_.det.manoeuvre) out.flags |= kFlagRateChanging;
+  }
+  if (lambda_.in_flight()) out.flags |= kFlagLambdaInFlight;
+  count_output(out, degraded, counters_);
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Calibration: k = k_ground·(1 + s), b = b_ground + k_ground·b̂ (the filter's offset is in rad/s).
+
+CalibrationState KalmanEstimator::calibration() const {
+  CalibrationState c;
+  c.params = ground_;
+  if (!started_) return restored_ ? *restored_ : c;
+  for (int i = 0; i < 3; ++i) {
+    const double k_g = ground_.scale_per_rad_s[i];
+    c.params.scale_per_rad_s[i] = k_g * (1.0 + horizon_.f.scale()[i]);
+    c.params.offset[i] = ground_.offset[i] + k_g * horizon_.f.bias()[i];
+    c.offset_updates[i] = static_cast<std::uint32_t>(std::min<std::uint64_t>(counters_.kalman_gyro_blocks, 0xffffffffu));
+    c.scale_updates[i] = c.offset_updates[i];
+  }
+  return c;
+}
+
+bool KalmanEstimator::import_calibration(const CalibrationState& s) {
+  for (int i = 0; i < 3; ++i) {
+    const double k = s.params.scale_per_rad_s[i];
+    if (!std::isfinite(k) || !(k > 0.0) || !std::isfinite(s.params.offset[i])) return false;
+  }
+  restored_ = s;
+  if (started_) {
+    for (int i = 0; i < 3; ++i) {
+      const double k_g = ground_.scale_per_rad_s[i];
+      horizon_.f.set_bias(i, (s.params.offset[i] - ground_.offset[i]) / k_g, kcfg_.restored_offset_sigma_rad_s);
+      horizon_.f.set_scale(i, s.params.scale_per_rad_s[i] / k_g - 1.0, kcfg_.restored_scale_sigma_rel);
+    }
+  }
+  return true;
+}
+
+}  // namespace orientd

@@ -1,0 +1,130 @@
+// `estimator.kind = "kalman"`: a multiplicative error-state Kalman filter on a delayed fusion
+// horizon (PX4 EKF2's idea, with the MEKF of Lefferts, Markley and Shuster for the attitude).
+//
+// Rate-sensor samples are summed into block means on a fixed grid (kalman.block, 50 ms). Block
+// means and tracker results are fused in time order at the horizon, which trails the newest
+// output instant by kalman.horizon (1.25 s): a tracker result, ≈ 1 s late, is applied at its
+// exposure time without re-propagation. Each output copies the horizon's filter and brings it to
+// t_j with everything fed since (the closed blocks, the results still waiting for the horizon and
+// the block being summed), then predicts the last part with the motion model: the time tag is
+// exact, and the newest rate data counts. Filter math: pipeline/kalman_filter.hpp. Design and
+// measured figures: docs/estimator.md.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "pipeline/estimator.hpp"
+#include "pipeline/kalman_filter.hpp"
+#include "pipeline/lambda_estimator.hpp"
+#include "pipeline/rate_sensors.hpp"
+
+namespace orientd {
+
+class KalmanEstimator final : public Estimator {
+ public:
+  explicit KalmanEstimator(const EstimatorConfig& cfg);
+
+  void on_gyro(const GyroSample& s) override;
+  void on_tracker(const TrackerSample& s) override;
+  EstimatorOutput output_at(Timestamp t_j) override;
+
+  const EstimatorCounters& counters() const override { return counters_; }
+  CalibrationState calibration() const override;
+  bool import_calibration(const CalibrationState& s) override;
+  Quat lambda() const override { return lambda_.lambda(); }
+  bool set_lambda(const Quat& l) override { return lambda_.set_lambda(l); }
+
+ private:
+  struct Block {
+    Timestamp t_end;   // the filter's time for this mean
+    Vec3 mean_rad_s;   // per sensor, ground k and b applied
+    int n = 0;
+    double lag_s = 0;  // t_end − the samples' mean time
+  };
+  // The rate-sensor innovations over the detector window, as a χ² with 3 degrees of freedom.
+  struct Detector {
+    std::array<Vec3, 64> nu{};
+    std::array<Vec3, 64> s{};
+    int size = 0, head = 0;
+    Vec3 sum_nu = Vec3::Zero(), sum_s = Vec3::Zero();
+    bool manoeuvre = false;
+    Timestamp until;
+    Timestamp inflated_at;  // the newest change of model (entered, or the motion changed again)
+    Timestamp ahead_applied;  // the change seen ahead that this filter has applied
+    // The quiet model's α RMS, matched to the tracker innovations (see adapt()).
+    double accel_sigma_rad_s2 = 0.0;
+    double nis_mean = 3.0;
+    double statistic() const;
+  };
+  enum class DetectorEvent { kNone, kStart, kChange, kEnd, kOffsetStep };
+  struct Step {  // one filter and its detector, at time t
+    KalmanFilter f;
+    Detector det;
+    Timestamp t;
+    std::array<std::optional<Timestamp>, 2> newest_exposure{};
+  };
+
+  void close_block();
+  void push_block(const Block& b);
+  void advance_horizon(Timestamp t_target);
+  void start(const TrackerSample& s);
+  void adapt(double tracker_nis);
+  // One event on a Step; the horizon counts, the output pass does not.
+  bool apply_tracker(Step& st, const TrackerSample& s, double* nis) const;
+  DetectorEvent apply_block(Step& st, const Block& b) const;
+  void enter_manoeuvre(Step& st, double rate_var, double accel_var) const;
+  void run_pass();
+  KalmanProcessNoise noise(const Detector& d) const;
+  Vec3 block_variance(int n) const;
+  Mat3 tracker_covariance(int tracker, const Vec3& omega_ref) const;
+  void add_lambda_pair(const Quat& q1, const Quat& q2, double extra_rad);
+  void propagated_pair(const TrackerSample& s, const Quat& q_ref_pred);
+
+  EstimatorConfig cfg_;
+  KalmanConfig kcfg_;
+  RateSensorTriad triad_;
+  SensorParams ground_;
+  LambdaEstimator lambda_;
+  EstimatorCounters counters_{};
+  int detector_blocks_ = 10;
+
+  // Rate-sensor input and the block being summed.
+  std::optional<Timestamp> last_gyro_t_;
+  std::optional<Timestamp> last_gap_end_;
+  std::int64_t cur_index_ = 0;
+  Vec3 cur_sum_ = Vec3::Zero();
+  int cur_n_ = 0;
+  double cur_t_sum_s_ = 0;  // Σ (t − block start) of its samples
+
+  // Closed blocks and tracker results not yet at the horizon (fixed capacity, allocated once).
+  std::vector<Block> blocks_;
+  std::size_t blocks_head_ = 0, blocks_size_ = 0;
+  std::vector<TrackerSample> pending_;  // sorted by exposure
+
+  bool started_ = false;
+  Step horizon_;
+  Step pass_;  // scratch for the output pass
+  int consecutive_gated_ = 0;       // tracker results refused in a row ...
+  unsigned gated_trackers_ = 0;     // ... and from which trackers (bit 0: 1, bit 1: 2)
+  // A change of motion the output pass detected ahead of the horizon (a manoeuvre's start, or a
+  // change within one): the detector window before it is where the motion changed, so every
+  // filter that reaches that time (the horizon, the pass run again) changes its model there,
+  // before its own innovations could show it.
+  std::optional<Timestamp> change_ahead_;
+  std::array<std::optional<TrackerSample>, 2> last_valid_{};
+  std::optional<CalibrationState> restored_;
+  // Per tracker, its newest result applied at the horizon and the filter's attitude just after:
+  // with unsynchronised trackers, the filter carries one to the other's exposure for a Λ sample.
+  struct Applied {
+    TrackerSample s;
+    Quat q_ref_post;
+    bool paired = false;
+  };
+  std::array<std::optional<Applied>, 2> applied_{};
+
+  std::uint32_t sequence_ = 0;
+  std::uint64_t gyro_faults_at_last_output_ = 0;
+};
+
+}  // namespace orientd

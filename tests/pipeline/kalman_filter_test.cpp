@@ -1,0 +1,179 @@
+// The kalman kind's filter and estimator on noise-free, hand-made inputs: exact kinematics,
+// the gate, offsets and scale factors found from trackers, late and early tracker results, and
+// the exact time tag (the rest, on the simulator's data, is in tests/replay/accuracy_kalman_test).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "pipeline/kalman_estimator.hpp"
+#include "pipeline/kalman_filter.hpp"
+
+using namespace orientd;
+
+namespace {
+
+Timestamp sec(double s) { return Timestamp::from_ns(std::llround(s * 1e9)); }
+const Quat kQ0 = exp_rotvec(Vec3(0.3, -1.0, 2.0));
+
+KfVec sigma0() {
+  KfVec s;
+  s << Vec3::Constant(20 * kRadPerArcsec), Vec3::Constant(0.1 * kRadPerDeg), Vec3::Constant(0.01 * kRadPerDeg),
+      Vec3::Constant(60 * kRadPerArcsec), Vec3::Constant(8 * kRadPerArcsec), Vec3::Constant(0.005);
+  return s;
+}
+
+// A spacecraft turning at a constant body rate; rate sensors with an offset and a scale error,
+// no noise; trackers exact, at 1 Hz, delivered `delay` later.
+struct World {
+  Vec3 w_rad_s = Vec3(0.02, -0.05, 0.3) * kRadPerDeg;
+  Vec3 offset_rad_s = Vec3(40, -25, 10) * kRadPerArcsec;
+  Vec3 scale_err = Vec3(0.002, -0.003, 0.001);
+  Quat q_at(double t) const { return kQ0 * exp_rotvec(w_rad_s * t); }
+};
+
+void feed(Estimator& e, const World& w, const EstimatorConfig& cfg, double t0, double t1, double delay, double period = 0.1) {
+  // 700 Hz samples, tracker 1 and 2 results every second, outputs every `period`.
+  const auto ground = cfg.gyro.sensors;
+  const double dt = 1.0 / 700.0;
+  double next_out = std::ceil(t0 / period) * period + 0.002;
+  const auto k0 = static_cast<int>(std::ceil(t0 / dt));
+  for (int k = k0; k * dt < t1; ++k) {
+    const double t = k * dt;
+    GyroSample g;
+    g.t = sec(t);
+    for (int i = 0; i < 3; ++i) {
+      const double w_i = (1.0 + w.scale_err[i]) * ground[i].axis_ref.dot(w.w_rad_s) + w.offset_rad_s[i];
+      g.u[i] = ground[i].offset + ground[i].scale_per_rad_s * w_i;
+    }
+    e.on_gyro(g);
+    const double te = std::floor(t) - delay;
+    if (te >= 0 && std::floor(t) > std::floor(t - dt)) {
+      for (int id = 1; id <= 2; ++id) {
+        TrackerSample s;
+        s.tracker = id;
+        s.t_exposure = sec(te);
+        s.t_arrival = sec(t);
+        s.valid = true;
+        const Quat q_st = id == 1 ? w.q_at(te) : (w.q_at(te) * cfg.fusion.lambda_ground.conjugate()).normalized();
+        s.q_inertial_from_st = q_st;
+        e.on_tracker(s);
+      }
+    }
+    if (t >= next_out) {
+      (void)e.output_at(sec(next_out));
+      next_out += period;
+    }
+  }
+}
+
+EstimatorConfig kalman_config() {
+  EstimatorConfig cfg;
+  cfg.kind = "kalman";
+  cfg.fusion.lambda_ground = exp_rotvec(Vec3(0, kPi / 2, 0));  // boresights 90° apart
+  return cfg;
+}
+
+}  // namespace
+
+TEST(KalmanFilter, PredictIsExactForConstantRate) {
+  KalmanFilter f;
+  f.reset(kQ0, sigma0());
+  // Noise-free propagation of the mean over 10 s in 50 ms steps against the closed form
+  // q ⊗ exp(ω t) (α = 0).
+  KalmanProcessNoise n;
+  const Vec3 w(0.01, 0.02, -0.03);
+  // One gyro update gives ω most of the innovation (the offsets' prior is far tighter).
+  const auto in = f.update_gyro(w, 0.0, Vec3::Constant(1e-20));
+  EXPECT_GT(in.nis, 0.0);
+  EXPECT_LT((f.omega() - w).norm(), 0.1 * w.norm());
+  EXPECT_EQ(f.alpha().norm(), 0.0);
+  for (int k = 0; k < 200; ++k) f.predict(0.05, n);
+  EXPECT_LT(angle_between(f.q(), kQ0 * exp_rotvec(f.omega() * 10.0)) * kArcsecPerRad, 1e-6);
+  // The covariance stays symmetric and positive.
+  EXPECT_LT((f.P() - f.P().transpose()).norm(), 1e-18);
+  EXPECT_GT(f.P().diagonal().minCoeff(), 0.0);
+}
+
+TEST(KalmanFilter, GateRefusesAFarTrackerAndLeavesTheStateAlone) {
+  KalmanFilter f;
+  f.reset(kQ0, sigma0());
+  const Mat3 r = Vec3(2, 2, 20).cwiseProduct(Vec3(2, 2, 20)).asDiagonal() * (kRadPerArcsec * kRadPerArcsec);
+  double nis = 0;
+  // 5″ away: accepted, the attitude moves towards it.
+  const Quat near = kQ0 * exp_rotvec(Vec3(5, 0, 0) * kRadPerArcsec);
+  EXPECT_TRUE(f.update_tracker(near, quat_identity(), r, 16.27, &nis));
+  EXPECT_LT(angle_between(f.q(), near), angle_between(kQ0, near));
+  // 0.1° away: refused, nothing changed.
+  const Quat before = f.q();
+  const KfMat p_before = f.P();
+  const Quat far = kQ0 * exp_rotvec(Vec3(0, 0.1 * kRadPerDeg, 0));
+  EXPECT_FALSE(f.update_tracker(far, quat_identity(), r, 16.27, &nis));
+  EXPECT_GT(nis, 16.27);
+  EXPECT_EQ(angle_between(f.q(), before), 0.0);
+  EXPECT_EQ((f.P() - p_before).norm(), 0.0);
+}
+
+TEST(KalmanEstimator, FindsOffsetsAndFollowsTheMotionExactly) {
+  const auto cfg = kalman_config();
+  KalmanEstimator e(cfg);
+  World w;
+  feed(e, w, cfg, 0.0, 200.0, 1.0);
+  // Noise-free: the output at t_j is the truth at t_j within a small fraction of an arcsecond
+  // (the time tag is exact), and the rate sensors' offsets are found.
+  const auto out = e.output_at(sec(200.002));
+  EXPECT_EQ(out.source, OutputSource::kPredict);
+  EXPECT_LT(angle_between(out.q_inertial_from_body, w.q_at(200.002)) * kArcsecPerRad, 0.2);
+  EXPECT_LT((out.omega_body_rad_s - w.w_rad_s).norm() * kArcsecPerRad, 0.2);
+  const auto cal = e.calibration();
+  for (int i = 0; i < 3; ++i) {
+    const auto& s = cfg.gyro.sensors[i];
+    const double b_rad_s = (cal.params.offset[i] - s.offset) / s.scale_per_rad_s;
+    // The offset as the filter sees it: scale error × rate along the axis is carried by s or b.
+    const double seen = w.offset_rad_s[i] + w.scale_err[i] * s.axis_ref.dot(w.w_rad_s);
+    const double from_scale = (cal.params.scale_per_rad_s[i] / s.scale_per_rad_s - 1.0) * s.axis_ref.dot(w.w_rad_s);
+    EXPECT_NEAR((b_rad_s + from_scale) * kArcsecPerRad, seen * kArcsecPerRad, 0.5) << "sensor " << i;
+  }
+  EXPECT_EQ(e.counters().kalman_tracker_late, 0u);
+  EXPECT_GT(e.counters().kalman_tracker_updates, 350u);
+  EXPECT_GT(out.sigma_attitude_rad.maxCoeff(), 0.0);
+}
+
+TEST(KalmanEstimator, ResultsBehindTheHorizonAreCountedLate) {
+  auto cfg = kalman_config();
+  cfg.limits.max_tracker_age = Duration::from_s(3);
+  cfg.kalman.horizon = Duration::from_ms(1250);
+  KalmanEstimator e(cfg);
+  World w;
+  feed(e, w, cfg, 0.0, 30.0, 2.0);  // results 2 s late: behind a 1.25 s horizon
+  EXPECT_GT(e.counters().kalman_tracker_late, 50u);
+  // Still, the first one started the filter, and the outputs say the trackers are stale.
+  EXPECT_EQ(e.counters().kalman_resets, 1u);
+}
+
+TEST(KalmanEstimator, RateSensorsStoppedIsDegradedNotAGyroOutput) {
+  const auto cfg = kalman_config();
+  KalmanEstimator e(cfg);
+  World w;
+  feed(e, w, cfg, 0.0, 60.0, 1.0);
+  // No more samples: the outputs say so (degraded), trackers still carry them.
+  const auto out = e.output_at(sec(60.5));
+  EXPECT_TRUE(out.flags & kFlagGyroDegraded);
+  EXPECT_NE(out.source, OutputSource::kGyro);
+  EXPECT_LT(angle_between(out.q_inertial_from_body, w.q_at(60.5)) * kArcsecPerRad, 1.0);
+}
+
+TEST(KalmanEstimator, RestoredCalibrationIsUsedFromTheStart) {
+  const auto cfg = kalman_config();
+  KalmanEstimator e(cfg);
+  CalibrationState c;
+  for (int i = 0; i < 3; ++i) {
+    c.params.scale_per_rad_s[i] = cfg.gyro.sensors[i].scale_per_rad_s * 1.001;
+    c.params.offset[i] = cfg.gyro.sensors[i].offset + 0.01 * i;
+  }
+  ASSERT_TRUE(e.import_calibration(c));
+  // Before any data the estimator reports what it was given.
+  EXPECT_DOUBLE_EQ(e.calibration().params.scale_per_rad_s[1], c.params.scale_per_rad_s[1]);
+  CalibrationState bad = c;
+  bad.params.scale_per_rad_s[0] = -1.0;
+  EXPECT_FALSE(e.import_calibration(bad));
+}
