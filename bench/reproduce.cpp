@@ -240,7 +240,7 @@ int main(int argc, char** argv) {
         "above the paper's, docs/estimator.md says why (Λ about tracker 1's boresight converges as 20″/√N; the "
         "attitude-control residual is beyond a polynomial's reach at a 1–2 s horizon).\n\n";
 
-  for (const char* part : {"/results-speed.md", "/results-runtime.md", "/results-fuzz.md"}) {
+  for (const char* part : {"/results-speed.md", "/results-runtime.md", "/results-fuzz.md", "/results-kalman.md"}) {
     std::ifstream in(docs + part);
     if (in) md << "\n" << in.rdbuf();
   }

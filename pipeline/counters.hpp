@@ -60,6 +60,7 @@ namespace orientd {
   /* kalman estimator */ \
   X(kalman_gyro_blocks) /* rate-sensor block means fused at the horizon */ \
   X(kalman_gyro_late) /* blocks that closed after the horizon had passed them */ \
+  X(kalman_gyro_short) /* blocks with under half their samples (a gap's edges), not fused */ \
   X(kalman_tracker_updates) /* tracker results applied at the horizon */ \
   X(kalman_tracker_gated) /* tracker results refused by the chi-square gate */ \
   X(kalman_tracker_late) /* tracker results exposed before the horizon (arrived too late) */ \

@@ -146,6 +146,9 @@ struct KalmanConfig {
   double manoeuvre_end_accel_rad_s2 = 10.0 * kRadPerArcsec;
   // A manoeuvre seen ahead (by the output pass) starts with this 1σ of angular acceleration.
   double manoeuvre_accel_sigma_rad_s2 = 0.1 * kRadPerDeg;
+  // Body rate faster than the filter can follow (wheel and structural jitter, above a few Hz):
+  // added to the stated rate uncertainty, so that it says what a user can rely on.
+  double rate_jitter_rad_s = 0.5 * kRadPerArcsec;
   // Restored calibration is trusted to this 1σ.
   double restored_offset_sigma_rad_s = 3.0 * kRadPerArcsec;
   double restored_scale_sigma_rel = 0.001;

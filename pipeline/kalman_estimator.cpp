@@ -20,6 +20,7 @@ Vec3 diag_sqrt(const Mat3& m) { return m.diagonal().cwiseMax(0.0).cwiseSqrt(); }
 KalmanEstimator::KalmanEstimator(const EstimatorConfig& cfg)
     : cfg_(cfg), kcfg_(cfg.kalman), triad_(cfg.gyro), ground_(triad_.ground()), lambda_(cfg.fusion) {
   const double block_s = kcfg_.block.to_seconds();
+  min_block_samples_ = std::max(1, static_cast<int>(std::ceil(0.5 * block_s * cfg.gyro.nominal_rate_hz)));
   detector_blocks_ = std::clamp(static_cast<int>(std::lround(kcfg_.detector_window.to_seconds() / block_s)), 2, 64);
   const auto capacity = static_cast<std::size_t>(std::ceil((kcfg_.horizon.to_seconds() + 2.0) / block_s)) + 8;
   blocks_.resize(capacity);
@@ -64,6 +65,12 @@ void KalmanEstimator::close_block() {
 }
 
 void KalmanEstimator::push_block(const Block& b) {
+  if (b.n < min_block_samples_) {
+    // The edge of a gap: a mean of a few samples carries their full noise (one sample: ≈ 0.8 °/s,
+    // against the 250 ″/s the 1 s-scale model would give it) and is better left out.
+    ++counters_.kalman_gyro_short;
+    return;
+  }
   if (started_ && b.t_end <= horizon_.t) {
     ++counters_.kalman_gyro_late;
     return;
@@ -386,8 +393,8 @@ void KalmanEstimator::run_pass() {
       }
     }
     if (detected) continue;
-    if (cur_n_ > 0 && last_gyro_t_ && *last_gyro_t_ > pass_.t) {
-      // The block being summed, as far as it goes.
+    if (cur_n_ >= min_block_samples_ && last_gyro_t_ && *last_gyro_t_ > pass_.t) {
+      // The block being summed, as far as it goes (once it holds half a block).
       Block partial;
       partial.t_end = *last_gyro_t_;
       partial.n = cur_n_;
@@ -422,7 +429,9 @@ EstimatorOutput KalmanEstimator::output_at(Timestamp t) {
     out.omega_body_rad_s = body_from_ref * pass_.f.omega();
     const KfMat& P = pass_.f.P();
     out.sigma_attitude_rad = diag_sqrt(body_from_ref * P.block<3, 3>(KalmanFilter::kTheta, KalmanFilter::kTheta) * body_from_ref.transpose());
-    out.sigma_rate_rad_s = diag_sqrt(body_from_ref * P.block<3, 3>(KalmanFilter::kOmega, KalmanFilter::kOmega) * body_from_ref.transpose());
+    const Mat3 rate_cov = body_from_ref * P.block<3, 3>(KalmanFilter::kOmega, KalmanFilter::kOmega) * body_from_ref.transpose() +
+                          Mat3::Identity() * (kcfg_.rate_jitter_rad_s * kcfg_.rate_jitter_rad_s);
+    out.sigma_rate_rad_s = diag_sqrt(rate_cov);
     const Duration recent = kcfg_.horizon + cfg_.predictor.max_epoch_gap;
     const auto& ne = pass_.newest_exposure;
     const bool has1 = ne[0] && t - *ne[0] <= recent, has2 = ne[1] && t - *ne[1] <= recent;

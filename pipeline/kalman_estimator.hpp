@@ -88,6 +88,7 @@ class KalmanEstimator final : public Estimator {
   LambdaEstimator lambda_;
   EstimatorCounters counters_{};
   int detector_blocks_ = 10;
+  int min_block_samples_ = 1;  // half a block's nominal count: shorter means are not fused
 
   // Rate-sensor input and the block being summed.
   std::optional<Timestamp> last_gyro_t_;

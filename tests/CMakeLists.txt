@@ -13,11 +13,11 @@ foreach(src pipeline/quat_test pipeline/rate_filters_test pipeline/pair_fusion_t
             pipeline/calibration_test pipeline/gyro_history_test pipeline/estimator_input_test pipeline/kalman_filter_test pipeline/spsc_ring_test sim/gyro_noise_test sim/evaluate_test sim/paper_tables_test
             io/output_codec_test io/dbc_decode_test io/dbc_second_reader_test io/can_bus_state_test io/tracker_protocol_test io/ads8688_test io/gpio_event_clock_test io/command_codec_test io/tracker_can_test io/housekeeping_codec_test daemon/histogram_test daemon/clock_test daemon/tracker_intake_test daemon/state_file_test daemon/status_socket_test daemon/cli_suggest_test daemon/phase_table_test daemon/can_reopen_test daemon/adc_timing_test daemon/serial_trackers_test
             io/csv_test config/config_test replay/accuracy_orbital_test replay/accuracy_slew_test replay/accuracy_gap_test
-            replay/accuracy_bad_input_test replay/lambda_startup_test replay/golden_test)
+            replay/accuracy_bad_input_test replay/accuracy_kalman_test replay/lambda_startup_test replay/golden_test)
   get_filename_component(name ${src} NAME)
   orientd_test(${name} ${src}.cpp)
 endforeach()
-set_tests_properties(accuracy_orbital_test accuracy_slew_test accuracy_gap_test accuracy_bad_input_test lambda_startup_test
+set_tests_properties(accuracy_orbital_test accuracy_slew_test accuracy_gap_test accuracy_bad_input_test accuracy_kalman_test lambda_startup_test
                      paper_tables_test PROPERTIES LABELS accuracy TIMEOUT 1200)
 
 # Real-time threads allocate nothing after start-up (62 s live run). The sanitizers interpose the

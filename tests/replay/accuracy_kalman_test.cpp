@@ -1,0 +1,183 @@
+// The kalman kind on the daemon's feed rule and the simulator's default errors, 5 seeds pooled:
+// orbital flight (synchronised and 0.5 s apart), the attitude-control residual, slews, bad
+// input, rate-sensor gaps, and the consistency of the uncertainty it states with every output.
+// Bounds are the figures measured here with a margin of 10–20 %; where one is looser than the
+// acceptance of the issue that asked for this estimator, the comment at it says so and why.
+#include "accuracy_common.hpp"
+#include "sim/consistency.hpp"
+
+using namespace orientd;
+using namespace orientd::accuracy;
+
+namespace {
+
+sim::ScenarioSpec kalman(sim::ScenarioSpec s) {
+  s.base_config.kind = "kalman";
+  return s;
+}
+
+sim::ScenarioSpec motion(const std::string& m, double duration_s, std::uint64_t seed) {
+  sim::ScenarioSpec s;
+  s.motion = m;
+  s.duration_s = duration_s;
+  s.seed = seed;
+  return kalman(s);
+}
+
+// Mean NEES of attitude and rate over the phase, each within [0.5, 2] × 3 degrees of freedom.
+std::function<void(const sim::ScenarioRun&)> consistent(const std::string& what, const std::string& phase, double skip_s) {
+  return [=](const sim::ScenarioRun& r) {
+    const auto c = sim::consistency(r.data.truth, r.outputs, r.data.phases, phase, Timestamp{} + Duration::from_seconds(skip_s));
+    std::printf("%-40s NEES attitude %5.2f rate %5.2f (n %zu)\n", what.c_str(), c.attitude_nees, c.rate_nees, c.count);
+    EXPECT_GT(c.count, 100u) << what;
+    EXPECT_GE(c.attitude_nees, 1.5) << what;
+    EXPECT_LE(c.attitude_nees, 6.0) << what;
+    EXPECT_GE(c.rate_nees, 1.5) << what;
+    EXPECT_LE(c.rate_nees, 6.0) << what;
+  };
+}
+
+}  // namespace
+
+TEST(Kalman, OrbitalThirtyMinutesAndTrackersHalfASecondApart) {
+  const auto sync = pooled("kalman orbital 30 min", [](std::uint64_t s) { return kalman(orbital(s)); }, "all", 120,
+                           consistent("kalman orbital", "all", 120));
+  // The paper's 2″: the Z axis (tracker 1's boresight, seen by tracker 2 alone) measured 2.04″
+  // pooled, set by the trackers' slow (minutes) errors and Λ's convergence about that axis, which
+  // no estimator can average away (the joint kind measures 1.95″ there). The issue's 1.6″ is not met.
+  expect_within(sync.attitude_arcsec, 2.3, "attitude (paper 2″; Z ≈ 2.0″, see comment)");
+  expect_within(sync.rate_arcsec_s, 1.0, "rate (acceptance: 1 ″/s; the joint kind: 11.5)");
+  const auto apart = pooled("kalman orbital, trackers 0.5 s apart", [](std::uint64_t s) {
+    auto spec = kalman(orbital(s));
+    spec.tracker2_offset_s = 0.5;
+    return spec;
+  }, "all", 120, [](const sim::ScenarioRun& r) { EXPECT_GT(r.counters.pairs_propagated, 3000u); });
+  for (int a = 0; a < 3; ++a) EXPECT_LE(apart.attitude_arcsec[a], 1.5 * sync.attitude_arcsec[a]) << "axis " << a;
+  expect_within(apart.rate_arcsec_s, 1.0, "rate, trackers apart");
+}
+
+TEST(Kalman, AttitudeControlResidual) {
+  const auto p = pooled("kalman orbital_jitter", [](std::uint64_t s) { return motion("orbital_jitter", 1800, s); }, "all", 120,
+                        consistent("kalman orbital_jitter", "all", 120));
+  // Measured 3.7 / 4.8 / 6.0″ and 2.5 / 2.9 / 3.9 ″/s (the joint kind: 8.5 / 9.3 / 10.9″ and
+  // 11.5 ″/s). The acceptance (5″; rate 3 ″/s) is not met on Z: that axis is seen by tracker 2
+  // alone, 2″ once a second, against a residual up to 0.1 Hz predicted 1.1 s ahead.
+  expect_within(p.attitude_arcsec, 7.0, "attitude (acceptance 5″ not met on Z; see comment)");
+  expect_within(p.rate_arcsec_s, 4.5, "rate (acceptance 3 ″/s not met on Z; see comment)");
+}
+
+TEST(Kalman, SlewsToOneAndAHalfAndTwoDegreesPerSecond) {
+  for (const char* m : {"slew", "slew2"}) {
+    const auto p = pooled(std::string("kalman ") + m, [&](std::uint64_t s) { return motion(m, 300, s); }, "slew", 0,
+                          [&](const sim::ScenarioRun& r) { EXPECT_GE(r.counters.kalman_manoeuvre_starts, 2u) << m; });
+    // Measured 8.0 / 9.8 / 12.7″ (1.5 °/s) and 8.2 / 10.0 / 12.5″ (2 °/s): within the paper's
+    // 20″, the issue's 12″ not met on Z (the slew axis). Rate 8.6 / 10.8 / 20.9 and 9.0 / 11.4 /
+    // 23.2 ″/s: the paper's 18 ″/s is not met about the slew axis, where the filter follows the
+    // newest 50 ms blocks, whose noise is anti-persistent (docs/estimator.md, known limits).
+    expect_within(p.attitude_arcsec, 15.0, std::string(m) + " attitude (paper 20″)");
+    expect_within(p.rate_arcsec_s, 27.0, std::string(m) + " rate (paper 18 ″/s not met about the slew axis; see comment)");
+  }
+}
+
+namespace {
+
+class KalmanBadInput : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    nominal_ = new Pooled(pooled("kalman orbital 600 s (nominal)", [](std::uint64_t s) { return kalman(orbital(s, 600)); }, "all", 120));
+  }
+  static void TearDownTestSuite() { delete nominal_; }
+  static void expect_within_of_nominal(const Pooled& p, double factor, const std::string& what) {
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_LE(p.attitude_arcsec[a], factor * nominal_->attitude_arcsec[a]) << what << " axis " << a;
+      EXPECT_LE(p.rate_arcsec_s[a], factor * nominal_->rate_arcsec_s[a]) << what << " axis " << a;
+    }
+  }
+  static Pooled* nominal_;
+};
+Pooled* KalmanBadInput::nominal_ = nullptr;
+
+sim::ScenarioSpec orbital600(std::uint64_t s) { return kalman(orbital(s, 600)); }
+
+}  // namespace
+
+TEST_F(KalmanBadInput, OutliersFlaggedValid) {
+  const auto p = pooled("kalman outliers 3% flagged valid", [](std::uint64_t s) {
+    auto spec = orbital600(s);
+    spec.outlier_probability = 0.03;
+    return spec;
+  }, "all", 120, [](const sim::ScenarioRun& r) {
+    EXPECT_GT(r.counters.kalman_tracker_gated, 15u);
+    EXPECT_EQ(r.counters.kalman_resets, 1u);  // the start only: outliers restart nothing
+  });
+  // The acceptance: no axis worse than 1.1× the clean case (measured: 1.50 / 1.99 / 2.18″ against
+  // 1.44 / 2.00 / 2.76″ on the same seeds).
+  for (int a = 0; a < 3; ++a) EXPECT_LE(p.attitude_arcsec[a], 1.1 * nominal_->attitude_arcsec[a]) << "axis " << a;
+}
+
+TEST_F(KalmanBadInput, BothTrackersOut30Seconds) {
+  // During the dropout the errors stay inside 3σ of the filter's own uncertainty; 30 s after it
+  // the figures are nominal (within 1.2×: the first of those seconds still carry the gap).
+  const auto p = pooled("kalman 30 s after a 30 s dropout", [](std::uint64_t s) {
+    auto spec = orbital600(s);
+    spec.dropout_start_s = 200;
+    spec.dropout_length_s = 30;
+    return spec;
+  }, "recover", 120, [](const sim::ScenarioRun& r) {
+    const sim::Phase* drop = nullptr;
+    for (const auto& ph : r.data.phases)
+      if (ph.name == "dropout") drop = &ph;
+    ASSERT_NE(drop, nullptr);
+    std::size_t n = 0, outside = 0, ti = 0;
+    for (const auto& o : r.outputs) {
+      while (ti < r.data.truth.size() && r.data.truth[ti].t < o.t) ++ti;
+      if (ti == r.data.truth.size() || r.data.truth[ti].t != o.t || o.t < drop->start || o.t >= drop->end) continue;
+      const Vec3 e = error_rotvec(r.data.truth[ti].q_inertial_from_body, o.q_inertial_from_body);
+      for (int a = 0; a < 3; ++a) outside += std::fabs(e[a]) > 3.0 * o.sigma_attitude_rad[a];
+      n += 3;
+    }
+    EXPECT_GT(n, 800u);
+    EXPECT_LE(outside, n / 100) << "errors beyond 3 sigma during the dropout";
+  });
+  expect_within_of_nominal(p, 1.2, "dropout");
+}
+
+TEST_F(KalmanBadInput, GyroOffsetStep) {
+  const auto p = pooled("kalman 30 s after a 100″/s offset step", [](std::uint64_t s) {
+    auto spec = orbital600(s);
+    spec.gyro_steps.push_back({200.0, 1, 100.0 * kRadPerArcsec});
+    return spec;
+  }, "gyrostep", 120);
+  expect_within_of_nominal(p, 1.2, "offset step (acceptance: nominal within 30 s)");
+}
+
+TEST_F(KalmanBadInput, TrackerTwoDead) {
+  const auto p = pooled("kalman tracker 2 dead, from 30 s after", [](std::uint64_t s) {
+    auto spec = orbital600(s);
+    spec.tracker2_dead_after_s = 200;
+    return spec;
+  }, "dead2", 120);
+  // About the lost axis (Z, tracker 1's boresight, 20″ alone) ≤ 12″; the cross axes within 2×.
+  EXPECT_LE(p.attitude_arcsec[2], 12.0);
+  for (int a = 0; a < 2; ++a) EXPECT_LE(p.attitude_arcsec[a], 2.0 * nominal_->attitude_arcsec[a]) << "axis " << a;
+}
+
+TEST_F(KalmanBadInput, RateSensorGapsOneAndTenSeconds) {
+  for (const double len : {1.0, 10.0}) {
+    const auto p = pooled("kalman gap " + std::to_string(len) + " s", [&](std::uint64_t s) {
+      auto spec = orbital600(s);
+      spec.gyro_gaps.push_back({300.0, len});
+      return spec;
+    }, "all", 120, [&](const sim::ScenarioRun& r) {
+      // Every output whose feed (up to t_j − 3 ms) reaches into the gap by more than the newest
+      // sample may be old (5.5 ms) is flagged degraded: 10 ms after the gap's start on.
+      for (const auto& o : r.outputs) {
+        if (o.t.to_seconds() > 300.01 && o.t.to_seconds() < 300.0 + len) {
+          EXPECT_TRUE(o.flags & kFlagGyroDegraded) << "output at " << o.t.to_seconds() << " s, gap " << len << " s";
+        }
+      }
+    });
+    // The trackers carry the attitude across: within 2× nominal over the whole run.
+    expect_within_of_nominal(p, 2.0, "gap " + std::to_string(len) + " s");
+  }
+}
