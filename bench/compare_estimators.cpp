@@ -188,12 +188,12 @@ int main(int argc, char** argv) {
       std::printf("%-20s %-7s %6.2f %6.2f %6.2f  %6.2f %6.2f %6.2f %9.2f %6.2f %6.2f\n", sc.name.c_str(), k.c_str(),
                   p.attitude_arcsec[0], p.attitude_arcsec[1], p.attitude_arcsec[2], p.rate_arcsec_s[0], p.rate_arcsec_s[1],
                   p.rate_arcsec_s[2], secs, nees_att, nees_rate);
+      char nees[64] = "-";
+      if (k != "joint") std::snprintf(nees, sizeof nees, "%.2f / %.2f", nees_att, nees_rate);
       char row[320];
       std::snprintf(row, sizeof row, "| %s | %s from %.0f s | %s | %.2f / %.2f / %.2f | %.2f / %.2f / %.2f | %s | %.2f |\n",
                     sc.name.c_str(), sc.phase.c_str(), sc.skip_s, k.c_str(), p.attitude_arcsec[0], p.attitude_arcsec[1],
-                    p.attitude_arcsec[2], p.rate_arcsec_s[0], p.rate_arcsec_s[1], p.rate_arcsec_s[2],
-                    k == "joint" ? "-" : (std::to_string(nees_att).substr(0, 4) + " / " + std::to_string(nees_rate).substr(0, 4)).c_str(),
-                    secs);
+                    p.attitude_arcsec[2], p.rate_arcsec_s[0], p.rate_arcsec_s[1], p.rate_arcsec_s[2], nees, secs);
       md << row;
       std::fflush(stdout);
     }

@@ -18,11 +18,16 @@ void Calibration::reset_to_ground() {
   have_offset_end_ = false;
 }
 
-bool Calibration::import_state(const CalibrationState& s) {
+bool calibration_valid(const CalibrationState& s) {
   for (int i = 0; i < 3; ++i) {
     const double k = s.params.scale_per_rad_s[i];
     if (!std::isfinite(k) || !(k > 0.0) || !std::isfinite(s.params.offset[i])) return false;
   }
+  return true;
+}
+
+bool Calibration::import_state(const CalibrationState& s) {
+  if (!calibration_valid(s)) return false;
   reset_to_ground();
   state_ = s;
   return true;

@@ -28,6 +28,9 @@ struct CalibrationState {
   std::array<std::uint32_t, 3> scale_updates{};
 };
 
+// Every k finite and positive and every b finite: what a restored or commanded state must be.
+bool calibration_valid(const CalibrationState& s);
+
 // One tracker epoch as calibration sees it.
 struct CalibrationEpoch {
   Timestamp t;

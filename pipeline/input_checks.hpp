@@ -5,6 +5,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 
@@ -30,17 +31,18 @@ inline GyroCheck gyro_acceptable(const GyroSample& s, const std::optional<Timest
   return GyroCheck::kAfterGap;
 }
 
-// True if `s` may be used; `last_valid` is its tracker's newest accepted result.
+// True if `s` may be used; `last_valid` holds each tracker's newest accepted result.
 inline bool tracker_acceptable(const TrackerSample& s, const InputLimits& limits,
-                               const std::optional<TrackerSample>& last_valid, EstimatorCounters& c) {
+                               const std::array<std::optional<TrackerSample>, 2>& last_valid, EstimatorCounters& c) {
   if (s.tracker != 1 && s.tracker != 2) return ++c.tracker_rejected_id, false;
+  const auto& last = last_valid[static_cast<std::size_t>(s.tracker - 1)];
   if (s.t_exposure > s.t_arrival + limits.max_tracker_delay_error) return ++c.tracker_rejected_time, false;
   if (s.t_arrival - s.t_exposure > limits.max_tracker_age) return ++c.tracker_rejected_stale, false;
   if (!s.valid) return ++c.tracker_flagged_invalid, false;
   if (!is_unit_quaternion(s.q_inertial_from_st, limits.unit_norm_tol)) return ++c.tracker_rejected_quat, false;
-  if (last_valid) {
-    if (s.t_exposure == last_valid->t_exposure) return ++c.tracker_duplicate, false;
-    if (s.t_exposure < last_valid->t_exposure) return ++c.tracker_out_of_order, false;
+  if (last) {
+    if (s.t_exposure == last->t_exposure) return ++c.tracker_duplicate, false;
+    if (s.t_exposure < last->t_exposure) return ++c.tracker_out_of_order, false;
   }
   return true;
 }

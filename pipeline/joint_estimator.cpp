@@ -73,8 +73,7 @@ std::optional<JointEstimator::GyroAttitude> JointEstimator::gyro_attitude(Timest
 void JointEstimator::on_tracker(const TrackerSample& s_in) {
   ++counters_.tracker_received;
   resolve_pending(s_in.t_arrival);
-  const bool known_id = s_in.tracker == 1 || s_in.tracker == 2;
-  if (!tracker_acceptable(s_in, cfg_.limits, known_id ? last_valid_[s_in.tracker - 1] : std::nullopt, counters_)) return;
+  if (!tracker_acceptable(s_in, cfg_.limits, last_valid_, counters_)) return;
   const int idx = s_in.tracker - 1;
   TrackerSample s = s_in;
   s.q_inertial_from_st.normalize();

@@ -85,8 +85,7 @@ void KalmanEstimator::push_block(const Block& b) {
 
 void KalmanEstimator::on_tracker(const TrackerSample& s_in) {
   ++counters_.tracker_received;
-  const bool known_id = s_in.tracker == 1 || s_in.tracker == 2;
-  if (!tracker_acceptable(s_in, cfg_.limits, known_id ? last_valid_[s_in.tracker - 1] : std::nullopt, counters_)) return;
+  if (!tracker_acceptable(s_in, cfg_.limits, last_valid_, counters_)) return;
   TrackerSample s = s_in;
   s.q_inertial_from_st.normalize();
   const int idx = s.tracker - 1;
@@ -169,10 +168,11 @@ double KalmanEstimator::Detector::statistic() const {
 // ---------------------------------------------------------------------------------------------
 // Events on a filter
 
-bool KalmanEstimator::apply_tracker(Step& st, const TrackerSample& s, double* nis) const {
+bool KalmanEstimator::apply_tracker(Step& st, const TrackerSample& s, double* nis, Quat* q_ref_pred) const {
   st.f.predict((s.t_exposure - st.t).to_seconds(), noise(st.det));
   st.t = std::max(st.t, s.t_exposure);
-  const Quat c = s.tracker == 1 ? quat_identity() : lambda_.lambda().conjugate();
+  if (q_ref_pred != nullptr) *q_ref_pred = st.f.q();
+  const Quat c = ref_from_st(s.tracker);
   const bool ok = st.f.update_tracker(s.q_inertial_from_st, c, tracker_covariance(s.tracker, st.f.omega()), kcfg_.gate_nis, nis);
   if (ok) st.newest_exposure[s.tracker - 1] = s.t_exposure;
   return ok;
@@ -237,7 +237,7 @@ KalmanEstimator::DetectorEvent KalmanEstimator::apply_block(Step& st, const Bloc
 }
 
 void KalmanEstimator::start(const TrackerSample& s) {
-  const Quat c = s.tracker == 1 ? quat_identity() : lambda_.lambda().conjugate();
+  const Quat c = ref_from_st(s.tracker);
   const Quat q_ref = (s.q_inertial_from_st * c.conjugate()).normalized();
   // Keep what the rate sensors already told (a restart after persistent gate refusals).
   const bool keep = started_;
@@ -258,12 +258,9 @@ void KalmanEstimator::start(const TrackerSample& s) {
     if (keep && std::abs(b[i]) < 5.0 * kcfg_.offset_sigma0_rad_s && std::abs(sc[i]) < 5.0 * kcfg_.scale_sigma0_rel) {
       horizon_.f.set_bias(i, b[i], std::max(b_sigma[i], kcfg_.offset_sigma0_rad_s));
       horizon_.f.set_scale(i, sc[i], s_sigma[i]);
-    } else if (restored_ && !keep) {
-      const double k_g = ground_.scale_per_rad_s[i];
-      horizon_.f.set_bias(i, (restored_->params.offset[i] - ground_.offset[i]) / k_g, kcfg_.restored_offset_sigma_rad_s);
-      horizon_.f.set_scale(i, restored_->params.scale_per_rad_s[i] / k_g - 1.0, kcfg_.restored_scale_sigma_rel);
     }
   }
+  if (restored_ && !keep) set_calibration(*restored_);
   const double accel_sigma = keep ? horizon_.det.accel_sigma_rad_s2 : kcfg_.accel_sigma_quiet_rad_s2;
   horizon_.det = Detector{};
   horizon_.det.accel_sigma_rad_s2 = accel_sigma;
@@ -285,7 +282,7 @@ void KalmanEstimator::propagated_pair(const TrackerSample& s, const Quat& q_ref_
   const Duration dt = (s.t_exposure - other->s.t_exposure).abs();
   if (dt <= cfg_.fusion.pair_tolerance || dt > cfg_.fusion.max_propagation) return;  // simultaneous: paired on arrival
   const Quat delta_ref = other->q_ref_post.conjugate() * q_ref_pred;
-  const Quat c_other = other->s.tracker == 1 ? quat_identity() : lambda_.lambda().conjugate();
+  const Quat c_other = ref_from_st(other->s.tracker);
   const Quat q_other_now = (other->s.q_inertial_from_st * c_other.conjugate() * delta_ref * c_other).normalized();
   const double carry_rad = horizon_.f.sigma(KalmanFilter::kOmega).norm() * dt.to_seconds();
   other->paired = true;
@@ -320,10 +317,8 @@ void KalmanEstimator::advance_horizon(Timestamp t_target) {
         continue;
       }
       double nis = 0.0;
-      horizon_.f.predict((s.t_exposure - horizon_.t).to_seconds(), noise(horizon_.det));
-      horizon_.t = std::max(horizon_.t, s.t_exposure);
-      const Quat q_pred = horizon_.f.q();
-      if (apply_tracker(horizon_, s, &nis)) {
+      Quat q_pred = quat_identity();
+      if (apply_tracker(horizon_, s, &nis, &q_pred)) {
         ++counters_.kalman_tracker_updates;
         propagated_pair(s, q_pred);
         applied_[s.tracker - 1] = Applied{s, horizon_.f.q(), false};
@@ -354,7 +349,6 @@ void KalmanEstimator::advance_horizon(Timestamp t_target) {
       case DetectorEvent::kStart: ++counters_.kalman_manoeuvre_starts; break;
       case DetectorEvent::kChange: ++counters_.kalman_motion_changes; break;
       case DetectorEvent::kEnd: ++counters_.kalman_manoeuvre_ends; break;
-      case DetectorEvent::kOffsetStep: ++counters_.offset_steps_detected; break;
       case DetectorEvent::kNone: break;
     }
     ++counters_.kalman_gyro_blocks;
@@ -468,19 +462,18 @@ CalibrationState KalmanEstimator::calibration() const {
   return c;
 }
 
-bool KalmanEstimator::import_calibration(const CalibrationState& s) {
+void KalmanEstimator::set_calibration(const CalibrationState& s) {
   for (int i = 0; i < 3; ++i) {
-    const double k = s.params.scale_per_rad_s[i];
-    if (!std::isfinite(k) || !(k > 0.0) || !std::isfinite(s.params.offset[i])) return false;
+    const double k_g = ground_.scale_per_rad_s[i];
+    horizon_.f.set_bias(i, (s.params.offset[i] - ground_.offset[i]) / k_g, kcfg_.restored_offset_sigma_rad_s);
+    horizon_.f.set_scale(i, s.params.scale_per_rad_s[i] / k_g - 1.0, kcfg_.restored_scale_sigma_rel);
   }
+}
+
+bool KalmanEstimator::import_calibration(const CalibrationState& s) {
+  if (!calibration_valid(s)) return false;
   restored_ = s;
-  if (started_) {
-    for (int i = 0; i < 3; ++i) {
-      const double k_g = ground_.scale_per_rad_s[i];
-      horizon_.f.set_bias(i, (s.params.offset[i] - ground_.offset[i]) / k_g, kcfg_.restored_offset_sigma_rad_s);
-      horizon_.f.set_scale(i, s.params.scale_per_rad_s[i] / k_g - 1.0, kcfg_.restored_scale_sigma_rel);
-    }
-  }
+  if (started_) set_calibration(s);
   return true;
 }
 

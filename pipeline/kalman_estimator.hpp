@@ -57,7 +57,7 @@ class KalmanEstimator final : public Estimator {
     double nis_mean = 3.0;
     double statistic() const;
   };
-  enum class DetectorEvent { kNone, kStart, kChange, kEnd, kOffsetStep };
+  enum class DetectorEvent { kNone, kStart, kChange, kEnd };
   struct Step {  // one filter and its detector, at time t
     KalmanFilter f;
     Detector det;
@@ -71,13 +71,19 @@ class KalmanEstimator final : public Estimator {
   void start(const TrackerSample& s);
   void adapt(double tracker_nis);
   // One event on a Step; the horizon counts, the output pass does not.
-  bool apply_tracker(Step& st, const TrackerSample& s, double* nis) const;
+  // q_ref_pred, if set, gets the attitude predicted to the exposure (before the update).
+  bool apply_tracker(Step& st, const TrackerSample& s, double* nis, Quat* q_ref_pred = nullptr) const;
   DetectorEvent apply_block(Step& st, const Block& b) const;
   void enter_manoeuvre(Step& st, double rate_var, double accel_var) const;
   void run_pass();
   KalmanProcessNoise noise(const Detector& d) const;
   Vec3 block_variance(int n) const;
   Mat3 tracker_covariance(int tracker, const Vec3& omega_ref) const;
+  // C = q_ref_from_st of tracker 1 or 2 (1, or Λ⁻¹).
+  Quat ref_from_st(int tracker) const { return tracker == 1 ? quat_identity() : lambda_.lambda().conjugate(); }
+  // Sets sensor offsets and scale factors from k and b (restored or commanded), trusted to the
+  // restored 1σ.
+  void set_calibration(const CalibrationState& s);
   void add_lambda_pair(const Quat& q1, const Quat& q2, double extra_rad);
   void propagated_pair(const TrackerSample& s, const Quat& q_ref_pred);
 

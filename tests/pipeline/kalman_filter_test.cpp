@@ -146,8 +146,10 @@ TEST(KalmanEstimator, ResultsBehindTheHorizonAreCountedLate) {
   World w;
   feed(e, w, cfg, 0.0, 30.0, 2.0);  // results 2 s late: behind a 1.25 s horizon
   EXPECT_GT(e.counters().kalman_tracker_late, 50u);
-  // Still, the first one started the filter, and the outputs say the trackers are stale.
+  // The first pair was waiting before the horizon existed: one started the filter, its partner at
+  // the same exposure was applied; no result after them was used.
   EXPECT_EQ(e.counters().kalman_resets, 1u);
+  EXPECT_EQ(e.counters().kalman_tracker_updates, 1u);
 }
 
 TEST(KalmanEstimator, RateSensorsStoppedIsDegradedNotAGyroOutput) {
@@ -162,7 +164,7 @@ TEST(KalmanEstimator, RateSensorsStoppedIsDegradedNotAGyroOutput) {
   EXPECT_LT(angle_between(out.q_inertial_from_body, w.q_at(60.5)) * kArcsecPerRad, 1.0);
 }
 
-TEST(KalmanEstimator, RestoredCalibrationIsUsedFromTheStart) {
+TEST(KalmanEstimator, ImportedCalibrationIsReportedAndAnInvalidOneRefused) {
   const auto cfg = kalman_config();
   KalmanEstimator e(cfg);
   CalibrationState c;
