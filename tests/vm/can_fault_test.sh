@@ -21,12 +21,19 @@ state "after restart" error-active
 health=$(sed -nE 's/^VM: health before: //p' <<< "$c")
 grep -qE "^01 21 61 01" <<< "$health" || fail "the housekeeping set's Health went $health, want 01 21 61 01"
 echo "ok: Health on the bus: $health"
-# Each of the three sockets (inputs, output, housekeeping set) re-opened once on the new vcan0.
+# Each of the three sockets (inputs, output, housekeeping set) re-opened on the new vcan0, once
+# or twice: `ip link add` and `ip link set up` are two steps, and a socket bound in between
+# (bind succeeds on a down interface) fails its first send with ENETDOWN and is re-opened again,
+# as it would be behind a USB adapter that is plugged back in. A third re-open of one socket, or
+# a counter that disagrees with the lines on stderr, would be a re-open loop or a lost count.
 reopens=$(counter can_reopens)
-[ "${reopens:-0}" = 3 ] || fail "can_reopens = ${reopens:-?}, want 3 (inputs, output, housekeeping set)"
+named=0
 for s in "CAN inputs" "CAN output" "CAN housekeeping set"; do
-  grep -q "^VM: stderr: orientd: $s: socket re-opened" <<< "$c" || fail "$s: no re-open on stderr"
+  n=$(grep -c "^VM: stderr: orientd: $s: socket re-opened" <<< "$c" || true)
+  [ "$n" -ge 1 ] && [ "$n" -le 2 ] || fail "$s: re-opened $n times on stderr, want 1 or 2"
+  named=$((named + n))
 done
+[ "${reopens:-0}" = "$named" ] || fail "can_reopens = ${reopens:-?}, but stderr names $named re-opens"
 after=$(grep -m1 "^VM: after: can-decode:" <<< "$c")
 valid=$(sed -E 's/.* ([0-9]+) output sets valid.*/\1/' <<< "$after")
 [ "${valid:-0}" -ge 40 ] || fail "only ${valid:-0} output sets on the new vcan0 in 6 s: $after"
