@@ -104,7 +104,7 @@ struct TrackerLinkConfig {
 
 struct CanConfig {
   std::string interface = "can0";     // io.output = "can": the SocketCAN interface
-  int output_base_id = 0x180;         // output set: base .. base+5 (classic) or base (FD)
+  int output_base_id = 0x180;         // output set: base .. base+6 (classic) or base (FD)
   bool fd = false;
   bool inputs = true;                 // io.output = "can": also receive time sync and commands
   int command_id = 0x190;
@@ -113,7 +113,7 @@ struct CanConfig {
   int housekeeping_base_id = 0x1B0;   // base .. base+8 (classic) or base (FD)
 
   // Identifiers each set occupies from its base.
-  int output_frames() const { return fd ? 1 : 6; }
+  int output_frames() const { return fd ? 1 : 7; }
   int housekeeping_frames() const { return fd ? 1 : 9; }
 };
 

@@ -87,6 +87,9 @@ const std::vector<KeySpec>& key_specs() {
        FIELD(estimator.tracker.sigma_rad)},
       {"tracker.sigma_growth_per_deg_s", Kind::kDouble, "1/(deg/s)", 0.0, 100.0, 1,
        "accuracy growth with rate: sigma(w) = sigma (1 + growth |w|)", FIELD(estimator.tracker.sigma_growth_per_deg_s)},
+      {"tracker.slow_sigma_arcsec", Kind::kDouble, "arcsec", 0.0, 3600.0, kAs,
+       "1 sigma per axis of each tracker's slowly varying error (minutes: optics, thermal), part of the 1 sigma the joint "
+       "estimator states with each output", FIELD(estimator.tracker.slow_sigma_rad)},
 
       {"fusion.lambda_ground", Kind::kQuat, "-", -1, 1, 1, "ground relative orientation Lambda = Q2^-1 Q1 (q_st2_from_st1)",
        FIELD(estimator.fusion.lambda_ground)},
@@ -270,7 +273,7 @@ const std::vector<KeySpec>& key_specs() {
 
       {"can.interface", Kind::kIfName, "-", 0, 0, 1, "SocketCAN interface of the flight computer's bus (io.output = \"can\")",
        FIELD(can.interface)},
-      {"can.output_base_id", Kind::kInt, "-", 0, 0x7FA, 1, "CAN ID of the first output frame (classic: 6 IDs from it)",
+      {"can.output_base_id", Kind::kInt, "-", 0, 0x7F9, 1, "CAN ID of the first output frame (classic: 7 IDs from it)",
        FIELD(can.output_base_id)},
       {"can.fd", Kind::kBool, "-", 0, 1, 1, "CAN FD: the output set as one 48-byte frame instead of six classic frames",
        FIELD(can.fd)},

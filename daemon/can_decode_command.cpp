@@ -166,7 +166,13 @@ int run_can_decode_command(const CanDecodeOptions& o) {
                  {"ORIENTD_RATE_XY.OmegaX", w.x()}, {"ORIENTD_RATE_XY.OmegaY", w.y()}, {"ORIENTD_RATE_Z_STATUS.OmegaZ", w.z()},
                  {"ORIENTD_RATE_Z_STATUS.Source", static_cast<double>(x.source)},
                  {"ORIENTD_RATE_Z_STATUS.Window", x.window}, {"ORIENTD_RATE_Z_STATUS.Flags", static_cast<double>(x.flags & 0xFF)},
-                 {"ORIENTD_RATE_Z_STATUS.EpochAge", x.epoch_age.to_seconds()}},
+                 {"ORIENTD_RATE_Z_STATUS.EpochAge", x.epoch_age.to_seconds()},
+                 {"ORIENTD_ACCURACY.SigmaAttX", x.sigma_attitude_rad.x() / kRadPerArcsec},
+                 {"ORIENTD_ACCURACY.SigmaAttY", x.sigma_attitude_rad.y() / kRadPerArcsec},
+                 {"ORIENTD_ACCURACY.SigmaAttZ", x.sigma_attitude_rad.z() / kRadPerArcsec},
+                 {"ORIENTD_ACCURACY.SigmaRateX", x.sigma_rate_rad_s.x() / kRadPerArcsec},
+                 {"ORIENTD_ACCURACY.SigmaRateY", x.sigma_rate_rad_s.y() / kRadPerArcsec},
+                 {"ORIENTD_ACCURACY.SigmaRateZ", x.sigma_rate_rad_s.z() / kRadPerArcsec}},
                 1e-6, {{"ORIENTD_RATE_XY.OmegaX", 1e-3}, {"ORIENTD_RATE_XY.OmegaY", 1e-3}, {"ORIENTD_RATE_Z_STATUS.OmegaZ", 1e-3}});
     }
     EstimatorOutput on_daemon_clock = d->output;
@@ -175,12 +181,14 @@ int run_can_decode_command(const CanDecodeOptions& o) {
     const Vec3 err = t - first_t >= o.skip_s && t - first_t <= o.until_s ? cmp.add(on_daemon_clock) : Vec3::Constant(std::nan(""));
     if (o.print_sets)
       std::printf("set %3u t_j %s flags 0x%02X source %s M %d q [%.9f %.9f %.9f %.9f] w [%.3f %.3f %.3f] arcsec/s"
-                  " err [%.1f %.1f %.1f] arcsec\n", d->counter,
+                  " err [%.1f %.1f %.1f] arcsec 1sigma [%.1f %.1f %.1f] arcsec [%.1f %.1f %.1f] arcsec/s\n", d->counter,
                   io::format_seconds(d->output.t).c_str(), d->output.flags & 0xFFu, to_string(d->output.source), d->output.window,
                   d->output.q_inertial_from_body.w(), d->output.q_inertial_from_body.x(), d->output.q_inertial_from_body.y(),
                   d->output.q_inertial_from_body.z(), d->output.omega_body_rad_s.x() / kRadPerArcsec,
                   d->output.omega_body_rad_s.y() / kRadPerArcsec, d->output.omega_body_rad_s.z() / kRadPerArcsec, err.x(), err.y(),
-                  err.z());
+                  err.z(), d->output.sigma_attitude_rad.x() / kRadPerArcsec, d->output.sigma_attitude_rad.y() / kRadPerArcsec,
+                  d->output.sigma_attitude_rad.z() / kRadPerArcsec, d->output.sigma_rate_rad_s.x() / kRadPerArcsec,
+                  d->output.sigma_rate_rad_s.y() / kRadPerArcsec, d->output.sigma_rate_rad_s.z() / kRadPerArcsec);
     return true;
   };
   SetCollector hk;

@@ -242,12 +242,17 @@ std::string Housekeeping::render_status(bool json, Timestamp now) const {
   };
   const char* src = to_string(static_cast<OutputSource>(o.source));
   const bool t1 = o.flags & kFlagTracker1Valid, t2 = o.flags & kFlagTracker2Valid;
+  double sa[3], sr[3];  // the estimator's own 1σ of the newest output, arcsec and arcsec/s
+  for (int i = 0; i < 3; ++i) sa[i] = o.sigma_attitude_rad[i] / kRadPerArcsec, sr[i] = o.sigma_rate_rad_s[i] / kRadPerArcsec;
   if (json) {
     std::snprintf(b, sizeof b,
                   "{\"healthy\": %s, \"unhealthy_reason\": \"%s\", \"uptime_s\": %.1f, \"cycles\": %llu, \"source\": \"%s\", \"window\": %d, "
                   "\"epoch_age_s\": %.1f, \"flags\": %u, \"tracker1_in_epoch\": %s, \"tracker2_in_epoch\": %s,\n",
                   ok ? "true" : "false", ok ? "" : why, up_s, static_cast<unsigned long long>(snap.cycles), src, o.window,
                   static_cast<double>(o.epoch_age_ns) * 1e-9, o.flags, t1 ? "true" : "false", t2 ? "true" : "false");
+    s += b;
+    std::snprintf(b, sizeof b, " \"sigma_attitude_arcsec\": [%.2f, %.2f, %.2f], \"sigma_rate_arcsec_s\": [%.2f, %.2f, %.2f],\n",
+                  sa[0], sa[1], sa[2], sr[0], sr[1], sr[2]);
     s += b;
     std::snprintf(b, sizeof b, " \"tracker_mode\": \"%s\", \"trackers\": [", to_string(static_cast<io::TrackerMode>(snap.tracker_mode)));
     s += b;
@@ -294,6 +299,11 @@ std::string Housekeeping::render_status(bool json, Timestamp now) const {
                 ok ? "healthy" : starting ? "" : "UNHEALTHY: ", ok ? "" : why, up_s,
                 static_cast<unsigned long long>(snap.cycles), src, o.window, static_cast<double>(o.epoch_age_ns) * 1e-9, t1 ? "1 " : "", t2 ? "2" : (t1 ? "" : "none"));
   s += b;
+  if (sa[0] > 0.0 || sr[0] > 0.0) {
+    std::snprintf(b, sizeof b, "  accuracy   1 sigma (body x, y, z): attitude %.2f %.2f %.2f arcsec, rate %.2f %.2f %.2f arcsec/s\n",
+                  sa[0], sa[1], sa[2], sr[0], sr[1], sr[2]);
+    s += b;
+  }
   s += tracker_links_text(now, snap.tracker_mode);
   for (int i = 0; i < 3; ++i) {
     std::snprintf(b, sizeof b, "  sensor %d   k %.6f unit/(deg/s), b %.4f unit (%u offset, %u scale updates)\n", i + 1,

@@ -161,7 +161,7 @@ int run_latency_command(LatencyOptions o) {
       {"output_wake", "output thread's wake-up minus its deadline t_j - run.compute_lead_s", "t_j - lead -> output awake", &h.output_wake},
       {"feed", "output: feeding the cycle's inputs to the estimator (filters, calibration, fusion)", "feeding the inputs", &h.feed},
       {"predict", "output: the estimate for t_j (predictor or integration)", "estimate for t_j", &h.predict},
-      {"encode", "output: encoding the six CAN frames", "CAN encoding", &h.encode},
+      {"encode", "output: encoding the CAN frames of the set", "CAN encoding", &h.encode},
       {"send_minus_tj", "the moment the set was sent minus t_j, its time tag (the lag the flight computer sees)", "t_j -> set sent", &h.send_minus_tj},
   };
   std::printf("\n%-22s %9s %9s %9s %9s %9s %9s   (us)\n", "histogram", "count", "min", "median", "p99", "p99.9", "max");

@@ -48,6 +48,7 @@ struct OutputWire {
   std::int64_t t_ns = 0;
   double q[4] = {1, 0, 0, 0};
   double omega_rad_s[3] = {0, 0, 0};
+  double sigma_attitude_rad[3] = {0, 0, 0}, sigma_rate_rad_s[3] = {0, 0, 0};
   std::int64_t epoch_age_ns = 0;
   std::uint32_t flags = 0, sequence = 0;
   std::int32_t window = 0;
@@ -62,7 +63,11 @@ inline OutputWire to_wire(const EstimatorOutput& o) {
   w.t_ns = o.t.ns();
   const Quat& q = o.q_inertial_from_body;
   w.q[0] = q.w(), w.q[1] = q.x(), w.q[2] = q.y(), w.q[3] = q.z();
-  for (int i = 0; i < 3; ++i) w.omega_rad_s[i] = o.omega_body_rad_s[i];
+  for (int i = 0; i < 3; ++i) {
+    w.omega_rad_s[i] = o.omega_body_rad_s[i];
+    w.sigma_attitude_rad[i] = o.sigma_attitude_rad[i];
+    w.sigma_rate_rad_s[i] = o.sigma_rate_rad_s[i];
+  }
   w.epoch_age_ns = o.epoch_age.ns();
   w.flags = o.flags;
   w.sequence = o.sequence;
@@ -75,6 +80,8 @@ inline EstimatorOutput from_wire(const OutputWire& w) {
   o.t = Timestamp::from_ns(w.t_ns);
   o.q_inertial_from_body = quat_wxyz(w.q[0], w.q[1], w.q[2], w.q[3]);
   o.omega_body_rad_s = Vec3(w.omega_rad_s[0], w.omega_rad_s[1], w.omega_rad_s[2]);
+  o.sigma_attitude_rad = Vec3(w.sigma_attitude_rad[0], w.sigma_attitude_rad[1], w.sigma_attitude_rad[2]);
+  o.sigma_rate_rad_s = Vec3(w.sigma_rate_rad_s[0], w.sigma_rate_rad_s[1], w.sigma_rate_rad_s[2]);
   o.epoch_age = Duration::from_ns(w.epoch_age_ns);
   o.flags = w.flags;
   o.sequence = w.sequence;

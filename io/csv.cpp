@@ -50,13 +50,13 @@ std::string read_lines(const std::string& path, std::string_view expected_header
   if (line.compare(0, expected_header.size(), expected_header) != 0 ||
       (line.size() > expected_header.size() && line[expected_header.size()] != ','))
     return path + ":1: header must start with '" + std::string(expected_header) + "'";
-  std::string_view fields[16];
+  std::string_view fields[24];
   long lineno = 1;
   while (std::getline(in, line)) {
     ++lineno;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) return path + ":" + std::to_string(lineno) + ": empty line";
-    const std::size_t n = split(line, fields, 16);
+    const std::size_t n = split(line, fields, 24);
     if (n < columns)
       return path + ":" + std::to_string(lineno) + ": expected " + std::to_string(columns) + " columns, got " +
              std::to_string(n);
@@ -191,7 +191,16 @@ Parsed<std::vector<TruthSample>> read_truth_csv(const std::string& path) {
 
 Parsed<std::vector<EstimatorOutput>> read_output_csv(const std::string& path) {
   Parsed<std::vector<EstimatorOutput>> p;
-  p.error = read_lines(path, "t_s,q0,q1,q2,q3,wx,wy,wz,source,window", 10, [&](const std::string_view* f, std::string& err) {
+  // The 1σ columns are read when the header names them (files written before they existed, or
+  // by other tools, have only the first ten columns).
+  bool with_sigma = false;
+  if (std::ifstream head(path); head) {
+    std::string line;
+    std::getline(head, line);
+    with_sigma = line.rfind(kOutputHeaderWithSigma, 0) == 0;
+  }
+  p.error = read_lines(path, "t_s,q0,q1,q2,q3,wx,wy,wz,source,window", with_sigma ? 19 : 10,
+                       [&](const std::string_view* f, std::string& err) {
     EstimatorOutput o;
     if (!parse_seconds(f[0], o.t)) return err = "t_s is not a time: '" + std::string(f[0]) + "'", false;
     if (!parse_quat(f + 1, o.q_inertial_from_body, err)) return false;
@@ -205,6 +214,12 @@ Parsed<std::vector<EstimatorOutput>> read_output_csv(const std::string& path) {
     long w = 0;
     if (!parse_int(f[9], w) || w < 0 || w > 1000) return err = "window is not a count: '" + std::string(f[9]) + "'", false;
     o.window = static_cast<int>(w);
+    if (with_sigma) {
+      if (!parse_vec3(f + 13, "sigma_att_", o.sigma_attitude_rad, err)) return false;
+      if (!parse_vec3(f + 16, "sigma_w", o.sigma_rate_rad_s, err)) return false;
+      if (o.sigma_attitude_rad.minCoeff() < 0.0 || o.sigma_rate_rad_s.minCoeff() < 0.0)
+        return err = "a 1 sigma column is negative", false;
+    }
     p.value.push_back(o);
     return true;
   });
@@ -235,14 +250,16 @@ void write_truth_row(std::FILE* f, const TruthSample& s) {
                q.z(), w.x(), w.y(), w.z());
 }
 void write_output_header(std::FILE* f) {
-  std::fputs("t_s,q0,q1,q2,q3,wx,wy,wz,source,window,flags,epoch_age_s,seq\n", f);
+  std::fprintf(f, "%s\n", kOutputHeaderWithSigma);
 }
 void write_output_row(std::FILE* f, const EstimatorOutput& o) {
   const Quat& q = o.q_inertial_from_body;
   const Vec3& w = o.omega_body_rad_s;
-  std::fprintf(f, "%s,%.15f,%.15f,%.15f,%.15f,%.12e,%.12e,%.12e,%s,%d,%u,%.3f,%u\n", format_seconds(o.t).c_str(), q.w(),
-               q.x(), q.y(), q.z(), w.x(), w.y(), w.z(), to_string(o.source), o.window, o.flags,
-               o.epoch_age.to_seconds(), o.sequence);
+  const Vec3& sa = o.sigma_attitude_rad;
+  const Vec3& sr = o.sigma_rate_rad_s;
+  std::fprintf(f, "%s,%.15f,%.15f,%.15f,%.15f,%.12e,%.12e,%.12e,%s,%d,%u,%.3f,%u,%.4e,%.4e,%.4e,%.4e,%.4e,%.4e\n",
+               format_seconds(o.t).c_str(), q.w(), q.x(), q.y(), q.z(), w.x(), w.y(), w.z(), to_string(o.source), o.window,
+               o.flags, o.epoch_age.to_seconds(), o.sequence, sa.x(), sa.y(), sa.z(), sr.x(), sr.y(), sr.z());
 }
 
 }  // namespace orientd::io

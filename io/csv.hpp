@@ -31,6 +31,9 @@ bool parse_seconds(std::string_view text, Timestamp& out);
 std::string format_seconds(Timestamp t);
 
 inline constexpr std::string_view kGyroHeader = "t_s,u1,u2,u3";
+// output.csv as orientd writes it: the estimator's 1σ per body axis last (rad, rad/s; 0 = not stated).
+inline constexpr const char* kOutputHeaderWithSigma =
+    "t_s,q0,q1,q2,q3,wx,wy,wz,source,window,flags,epoch_age_s,seq,sigma_att_x,sigma_att_y,sigma_att_z,sigma_wx,sigma_wy,sigma_wz";
 inline constexpr std::string_view kTrackersHeader = "t_exposure_s,t_arrival_s,tracker,q0,q1,q2,q3,valid";
 
 // One data row's fields (at least 4 / 8) into a sample; false with `err` saying what is wrong.

@@ -8,9 +8,19 @@
 namespace orientd::io {
 namespace {
 
-using OutputBlocks = Blocks<5>;  // the five 7-byte signal blocks
+using OutputBlocks = Blocks<6>;  // the six 7-byte signal blocks
 
 std::uint8_t clamp_u8(std::int64_t v) { return static_cast<std::uint8_t>(v < 0 ? 0 : v > 255 ? 255 : v); }
+
+// A 1σ in arcsec (or arcsec/s) as its 9-bit field: 0 only when none is stated (zero or negative),
+// otherwise at least 1 count, so a stated figure below 0.05 does not read as "not stated"; a
+// non-finite or huge figure saturates (the receiver reads "51.1 or more": do not trust it).
+std::uint64_t sigma_field(double sigma_rad) {
+  if (std::isnan(sigma_rad)) return kOutputSigmaMax;
+  if (sigma_rad <= 0.0) return 0;
+  const double counts = std::round(sigma_rad / kRadPerArcsec / kOutputSigmaLsb);
+  return counts < 1.0 ? 1 : counts >= kOutputSigmaMax ? kOutputSigmaMax : static_cast<std::uint64_t>(counts);
+}
 
 OutputBlocks make_blocks(const EstimatorOutput& o) {
   OutputBlocks b{};
@@ -29,6 +39,10 @@ OutputBlocks make_blocks(const EstimatorOutput& o) {
   put_bits(b[4].data(), 32, 8, clamp_u8(o.window));
   put_bits(b[4].data(), 40, 8, o.flags & 0xFFu);
   put_bits(b[4].data(), 48, 8, clamp_u8(o.epoch_age.ns() / 100000000));
+  for (int a = 0; a < 3; ++a) {
+    put_bits(b[5].data(), 9 * a, 9, sigma_field(o.sigma_attitude_rad[a]));
+    put_bits(b[5].data(), 27 + 9 * a, 9, sigma_field(o.sigma_rate_rad_s[a]));
+  }
   return b;
 }
 
@@ -45,7 +59,7 @@ std::optional<DecodedOutput> decode_output(std::span<const CanFrame> frames, con
   std::uint8_t counter = 0;
   if (!unframe_block_set(frames, cfg.base_id, cfg.fd, b, counter)) return std::nullopt;
   const std::uint64_t source = get_bits(b[4].data(), 28, 4);
-  if (source > 3) return std::nullopt;
+  if (source > 3 || get_bits(b[5].data(), 54, 2) != 0) return std::nullopt;
   DecodedOutput d;
   d.counter = counter;
   EstimatorOutput& o = d.output;
@@ -59,6 +73,11 @@ std::optional<DecodedOutput> decode_output(std::span<const CanFrame> frames, con
   o.window = static_cast<int>(get_bits(b[4].data(), 32, 8));
   o.flags = static_cast<std::uint32_t>(get_bits(b[4].data(), 40, 8));
   o.epoch_age = Duration::from_ms(100) * static_cast<std::int64_t>(get_bits(b[4].data(), 48, 8));
+  const double s = kOutputSigmaLsb * kRadPerArcsec;
+  for (int a = 0; a < 3; ++a) {
+    o.sigma_attitude_rad[a] = static_cast<double>(get_bits(b[5].data(), 9 * a, 9)) * s;
+    o.sigma_rate_rad_s[a] = static_cast<double>(get_bits(b[5].data(), 27 + 9 * a, 9)) * s;
+  }
   return d;
 }
 

@@ -47,6 +47,10 @@ struct TrackerConfig {
   Vec3 sigma_rad = Vec3(2.0, 2.0, 20.0) * kRadPerArcsec;
   // Accuracy grows with the angular rate: σ(ω) = σ·(1 + growth·|ω| in °/s).
   double sigma_growth_per_deg_s = 0.5;
+  // 1σ per axis of the part of each tracker's error that changes over minutes, not seconds
+  // (low spatial frequency, thermal): it does not average out over a fit of a few seconds, so
+  // the joint kind adds it to the 1σ it states with each output (its estimates do not use it).
+  double slow_sigma_rad = 1.0 * kRadPerArcsec;
 };
 
 struct FusionConfig {

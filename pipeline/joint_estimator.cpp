@@ -279,6 +279,7 @@ void JointEstimator::process_epoch(const Epoch& e) {
   // partner's result alone is not that).
   consecutive_unfused_ = e.kind == EpochKind::kFused ? 0 : consecutive_unfused_ + 1;
   predictor_.set_epochs_per_tick(consecutive_unfused_ >= 3 && tracker_recent(0) && tracker_recent(1) ? 2 : 1);
+  track_prediction_error(e);
   const Predictor::AddResult added = predictor_.add(e.t, e.q_ref, threshold, e.sigma_rad);
   switch (added) {
     case Predictor::AddResult::kCut: ++counters_.cond4_fail; break;
@@ -300,6 +301,78 @@ void JointEstimator::process_epoch(const Epoch& e) {
 
 // ---------------------------------------------------------------------------------------------
 // Output
+
+// The 1σ the joint kind states with each output, from what it has (docs/estimator.md, "The
+// accuracy figure"):
+//  - attitude from a fit (predict, single): the fit's variance at t from its epochs' σ, scaled by
+//    the fit's reduced χ² when the epochs scatter more than their σ say (Predictor), plus what
+//    the fit cannot average: the trackers' slow error (tracker.slow_sigma_arcsec) and Λ's own 1σ
+//    in the share tracker 2 has on each axis of the newest epoch (all of it for tracker 2 alone,
+//    none for tracker 1 alone); and the fit's measured misses of new epochs beyond their noise,
+//    scaled to the output's horizon (track_prediction_error);
+//  - attitude from the gyro path: the newest epoch's σ and the rate's error integrated over its
+//    age (linearly for the first second, as a random walk after);
+//  - rate: the filter in use at the configured noise, σ(lsq) of Table 1 times the ratio Table 1
+//    gives for that filter at T = 1 s (mean 11.61 / 28.62, line on averages 18.15 / 28.62); the
+//    lsq σ itself while the rate is held across a gap.
+// Per body axis: the reference-frame variances through the mounting (diagonal part).
+void JointEstimator::state_sigma(EstimatorOutput& out, const RateEstimate& rate, bool rate_uncertain) const {
+  if (out.source == OutputSource::kNone) return;  // no estimate: nothing stated
+  constexpr double kMeanOverLsq = 11.61 / 28.62, kMaLsqOverLsq = 18.15 / 28.62;
+  const double lsq = cfg_.gyro.filter.lsq_sigma_rad_s;
+  Vec3 rate_sigma_ref = Vec3::Constant(lsq * kMeanOverLsq);
+  if (rate_uncertain) rate_sigma_ref = Vec3::Constant(lsq);
+  else
+    for (int a = 0; a < 3; ++a)
+      if (rate.changing_axes & (1u << a)) rate_sigma_ref[a] = lsq * kMaLsqOverLsq;
+  Vec3 att_var_ref = Vec3::Zero();
+  if (out.source == OutputSource::kGyro) {
+    if (last_epoch_) {
+      const double age_s = std::max(0.0, (out.t - last_epoch_->t).to_seconds());
+      att_var_ref = last_epoch_->sigma_rad.cwiseAbs2() + rate_sigma_ref.cwiseAbs2() * (age_s * std::max(age_s, 1.0));
+    }
+  } else {
+    att_var_ref = predictor_.stated_variance_at(out.t) + Vec3::Constant(cfg_.tracker.slow_sigma_rad * cfg_.tracker.slow_sigma_rad);
+    if (const auto newest = predictor_.newest_time()) {
+      const double h_s = std::max(0.0, (out.t - *newest).to_seconds());
+      att_var_ref += unmodelled_rad2_per_s_.cwiseMax(0.0) * h_s;
+    }
+    if (last_epoch_ && last_epoch_->kind != EpochKind::kSingle1) {
+      // Tracker 2's weight per axis in a fused epoch: 1 − σ_fused²/σ_1² (inverse-variance fusion).
+      const Vec3 s1 = cfg_.tracker.sigma_rad * rate_scale();
+      const Vec3 w2 = last_epoch_->kind == EpochKind::kFused
+                          ? Vec3((Vec3::Ones() - last_epoch_->sigma_rad.cwiseAbs2().cwiseQuotient(s1.cwiseAbs2())).cwiseMax(0.0))
+                          : Vec3(Vec3::Ones());
+      att_var_ref += w2.cwiseProduct(lambda_.sigma_st1_rad()).cwiseAbs2();
+    }
+  }
+  const Mat3 body_from_ref = cfg_.q_ref_from_body.conjugate().toRotationMatrix();
+  const Mat3 r2 = body_from_ref.cwiseAbs2();
+  out.sigma_attitude_rad = (r2 * att_var_ref).cwiseSqrt();
+  out.sigma_rate_rad_s = (r2 * rate_sigma_ref.cwiseAbs2()).cwiseSqrt();
+}
+
+// How far the fit's prediction misses the next epoch beyond what the epoch's noise and the fit's
+// own variance explain: motion the polynomial does not follow (attitude-control residual, a
+// manoeuvre's onset). Per axis, as a variance per second of prediction horizon (a random walk:
+// between white misses, which do not grow with the horizon, and a steady unmodelled
+// acceleration, which grows with its square), averaged over about 20 epochs; the stated 1σ adds
+// it for the output's own horizon (state_sigma).
+void JointEstimator::track_prediction_error(const Epoch& e) {
+  const auto fit = predictor_.fit_at(e.t);
+  const auto newest = predictor_.newest_time();
+  if (!fit || !newest || e.t <= *newest) return;
+  const double h_s = (e.t - *newest).to_seconds();
+  const Vec3 miss = log_rotvec(fit->conjugate() * e.q_ref);
+  // The epoch's noise as the fit's scatter shows it, not only as configured: noisier epochs than
+  // configured are not motion.
+  const Vec3 explained = e.sigma_rad.cwiseAbs2().cwiseProduct(predictor_.scatter_factor()) + predictor_.stated_variance_at(e.t);
+  // Averaged with its sign and clipped only where used: clipping each miss would count noise that
+  // averages out as unmodelled motion.
+  const Vec3 excess_per_s = (miss.cwiseAbs2() - explained) / std::max(h_s, 1.0);
+  constexpr double kAlpha = 1.0 / 20.0;
+  unmodelled_rad2_per_s_ += kAlpha * (excess_per_s - unmodelled_rad2_per_s_);
+}
 
 bool JointEstimator::tracker_recent(int idx) const {
   return last_epoch_ && newest_with_[idx] && last_epoch_->t - *newest_with_[idx] <= cfg_.predictor.max_epoch_gap;
@@ -354,6 +427,7 @@ EstimatorOutput JointEstimator::output_at(Timestamp t) {
   const Quat& body = cfg_.q_ref_from_body;
   out.q_inertial_from_body = (q_ref * body).normalized();
   out.omega_body_rad_s = body.conjugate() * filtered_rate_ref_;
+  state_sigma(out, rate, rate_held || gyro_stale || gap_in_window);
   out.window = predictor_.window();
   if (last_epoch_) {
     out.epoch_age = t - last_epoch_->t;

@@ -43,6 +43,8 @@ class JointEstimator final : public Estimator {
     EpochKind kind;
   };
   void resolve_pending(Timestamp now);
+  void state_sigma(EstimatorOutput& out, const RateEstimate& rate, bool rate_uncertain) const;
+  void track_prediction_error(const Epoch& e);
   void resolve_tracker1(const TrackerSample& s1);
   void resolve_tracker2_alone(const TrackerSample& s2);
   void fuse(const TrackerSample& s1, const Quat& q2);
@@ -74,6 +76,7 @@ class JointEstimator final : public Estimator {
   std::array<std::optional<TrackerSample>, 2> pending_{};
   std::array<Timestamp, 2> paired_exposure_{};  // the exposures of the newest propagated pair
   std::optional<Epoch> last_epoch_;
+  Vec3 unmodelled_rad2_per_s_ = Vec3::Zero();  // track_prediction_error
   // Exposure of the newest epoch with each tracker in it (fused, or that tracker's alone).
   std::array<std::optional<Timestamp>, 2> newest_with_{};
   bool tracker_recent(int idx) const;  // within max_epoch_gap of the newest epoch

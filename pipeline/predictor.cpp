@@ -41,6 +41,23 @@ void Predictor::refit() {
   }
   fit_ = fit_poly3_weighted(x.data(), y.data(), w.data(), static_cast<std::size_t>(size_), cfg_.order);
   fitted_ = true;
+  const int dof = size_ - (cfg_.order + 1);
+  chi2_reduced_ = Vec3::Ones();
+  excess_variance_ = Vec3::Zero();
+  if (dof >= 2) {
+    Vec3 chi2 = Vec3::Zero(), sum_w = Vec3::Zero();
+    for (int i = 0; i < size_; ++i) {
+      chi2 += (y[i] - fit_.poly.eval(x[i])).cwiseAbs2().cwiseProduct(w[i]);
+      sum_w += w[i];
+    }
+    chi2_reduced_ = chi2 / dof;
+    const Vec3 mean_variance = Vec3::Constant(static_cast<double>(size_)).cwiseQuotient(sum_w);
+    excess_variance_ = (chi2_reduced_ - Vec3::Ones()).cwiseMax(0.0).cwiseProduct(mean_variance);
+  }
+}
+
+Vec3 Predictor::stated_variance_at(Timestamp t) const {
+  return fit_variance_at(t).cwiseProduct(chi2_reduced_.cwiseMax(1.0)) + excess_variance_;
 }
 
 Vec3 Predictor::fit_variance_at(Timestamp t) const {

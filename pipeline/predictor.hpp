@@ -54,6 +54,14 @@ class Predictor {
   // Variance per axis of the current fit's value at t (rad², from the epochs' σ; white epoch
   // noise): e.g. 0.21·σ² one second past the newest of 20 equal epochs (linear); 0 without a fit.
   Vec3 fit_variance_at(Timestamp t) const;
+  // The same, scaled per axis by the fit's reduced χ² when the epochs scatter about it more than
+  // their σ say (motion the polynomial does not follow, noisier epochs than configured), plus
+  // that excess scatter itself: motion the fit does not follow takes the truth as far from the
+  // fit at t as it took the epochs. The variance the joint estimator states with its output;
+  // never below fit_variance_at.
+  Vec3 stated_variance_at(Timestamp t) const;
+  // The current fit's reduced χ² per axis, at least 1.
+  Vec3 scatter_factor() const { return chi2_reduced_.cwiseMax(1.0); }
 
   int window() const { return size_; }
   bool paused() const { return paused_; }
@@ -83,6 +91,8 @@ class Predictor {
   bool paused_ = false;
   // Current fit.
   bool fitted_ = false;
+  Vec3 chi2_reduced_ = Vec3::Ones();  // of the current fit, per axis (1 when it has no residual dof)
+  Vec3 excess_variance_ = Vec3::Zero();  // (χ²_red − 1)⁺ × the epochs' mean variance, per axis
   Quat q_c_ = quat_identity();
   Timestamp t_ref_;
   WeightedPoly3 fit_;

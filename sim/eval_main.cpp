@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "io/csv.hpp"
+#include "sim/consistency.hpp"
 #include "sim/evaluate.hpp"
 
 using namespace orientd;
@@ -32,6 +33,13 @@ int main(int argc, char** argv) {
   const Timestamp first = truth.value.empty() ? Timestamp{} : truth.value.front().t;
   const auto r = sim::evaluate(truth.value, out.value, phases, first + Duration::from_seconds(skip_s));
   std::fputs(sim::format_report(r).c_str(), stdout);
+  // The estimator's own 1σ against its errors, where output.csv states one (orientd writes it).
+  for (const auto& p : r.phases) {
+    const auto c = sim::consistency(truth.value, out.value, phases, p.name, first + Duration::from_seconds(skip_s));
+    if (c.count > 0)
+      std::printf("nees  %-8s attitude %.2f rate %.2f (mean over %zu outputs with a stated 1 sigma; 3 when it is right)\n",
+                  p.name.c_str(), c.attitude_nees, c.rate_nees, c.count);
+  }
   if (!plot_path.empty()) {
     const auto err = sim::plot_series(r, plot_path, output_path);
     if (!err.empty()) std::fprintf(stderr, "orientd-eval: %s\n", err.c_str());

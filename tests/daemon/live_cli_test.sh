@@ -56,12 +56,12 @@ stop_within_1s() {
 echo "--- 1. frames on stdout"
 "$orientd" run --config "$cfg" --duration 5 --quiet > "$work/frames.log"
 cycles=$(counter output_cycles "$work/frames.log")
-for id in 180 181 182 183 184 185; do
+for id in 180 181 182 183 184 185 186; do
   n=$(grep -c " out $id#" "$work/frames.log" || true)
   [ "$n" = "$cycles" ] || fail "frame $id: $n lines for $cycles cycles"
 done
 grep -Eq '^\([0-9]+\.[0-9]{6}\) out 180#[0-9A-F]{16}$' "$work/frames.log" || fail "frame lines not in candump -L form"
-echo "$cycles cycles, 6 frames each"
+echo "$cycles cycles, 7 frames each"
 # can-decode: every set valid; a capture cut mid-set at both ends counts two cut sets, not damage.
 grep " out 18" "$work/frames.log" > "$work/capture.log"
 d=$("$orientd" can-decode "$work/capture.log") || fail "can-decode: $d"

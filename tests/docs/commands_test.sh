@@ -130,7 +130,7 @@ check() {
       late_inputs=${late_inputs:-0} ;;
     *" run "*"capture.log")
       local f=${cmd##*> }; f=${f//\/tmp\//$work/tmp/}
-      [ "$(grep -c ' out 18[0-5]#' "$f")" -ge 600 ] || fail "capture $f: fewer than 100 output sets" ;;
+      [ "$(grep -c ' out 18[0-6]#' "$f")" -ge 700 ] || fail "capture $f: fewer than 100 output sets" ;;
     *" latency "*)
       grep -q "^what each histogram measures" <<< "$out" || fail "latency: no explanation of the histograms"$'\n'"$out"
       grep -q "^report: " <<< "$out" || fail "latency: no report"

@@ -46,6 +46,8 @@ EstimatorOutput make_output(int k) {
   o.window = 4 + k;
   o.flags = static_cast<std::uint32_t>(0x5A >> (k % 3));
   o.epoch_age = Duration::from_ms(1100 + 100 * k);
+  o.sigma_attitude_rad = Vec3(1.2 + k, 0.3 * k, 40.0 - k) * kRadPerArcsec;
+  o.sigma_rate_rad_s = Vec3(0.5 + 0.1 * k, 20.0, 3.3 * k) * kRadPerArcsec;
   return o;
 }
 
@@ -71,15 +73,22 @@ void check_set(const std::map<std::uint32_t, Message>& dbc, const std::vector<Ca
   EXPECT_EQ(v["ORIENTD_RATE_Z_STATUS.Window"], o.window);
   EXPECT_EQ(v["ORIENTD_RATE_Z_STATUS.Flags"], o.flags & 0xFF);
   EXPECT_NEAR(v["ORIENTD_RATE_Z_STATUS.EpochAge"], static_cast<double>(o.epoch_age.ns() / 100000000) * 0.1, 1e-9);
+  // The σ as the codec decodes them (0.1″ and 0.1 ″/s per count, at least one count when stated).
+  const Vec3 sa = o.sigma_attitude_rad / kRadPerArcsec, sr = o.sigma_rate_rad_s / kRadPerArcsec;
+  const char* axes = "XYZ";
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(v[std::string("ORIENTD_ACCURACY.SigmaAtt") + axes[a]], sa[a], 0.05 + 1e-9) << axes[a];
+    EXPECT_NEAR(v[std::string("ORIENTD_ACCURACY.SigmaRate") + axes[a]], sr[a], 0.05 + 1e-9) << axes[a];
+  }
   for (const auto& [id, m] : dbc)
-    if (id < 0x186) {
+    if (id < 0x187) {
       EXPECT_EQ(v[m.name + ".Counter"], v["ORIENTD_TIME.Counter"]) << m.name;
     }
-  // 12 signals above + 6 counters + the CRC: every signal of the DBC was decoded.
+  // 12 + 6 signals above + 7 counters + the CRC: every signal of the DBC was decoded.
   std::size_t n = 0;
   for (const auto& [id, m] : dbc)
-    if (id < 0x186) n += m.signals.size();
-  EXPECT_EQ(n, 19u);
+    if (id < 0x187) n += m.signals.size();
+  EXPECT_EQ(n, 26u);
   EXPECT_TRUE(decode_output(frames, OutputCodecConfig{0x180, false})) << "the codec rejects the set";
 }
 
@@ -87,8 +96,8 @@ void check_set(const std::map<std::uint32_t, Message>& dbc, const std::vector<Ca
 
 TEST(Dbc, DescribesEveryFrameOfTheOutputSetAndTheInputs) {
   const auto dbc = load_dbc(std::string(ORIENTD_SOURCE_DIR) + "/docs/orientd.dbc");
-  ASSERT_EQ(dbc.size(), 25u);
-  for (std::uint32_t id = 0x180; id < 0x186; ++id) EXPECT_TRUE(dbc.count(id)) << std::hex << id;
+  ASSERT_EQ(dbc.size(), 26u);
+  for (std::uint32_t id = 0x180; id < 0x187; ++id) EXPECT_TRUE(dbc.count(id)) << std::hex << id;
   EXPECT_TRUE(dbc.count(0x190));
   EXPECT_TRUE(dbc.count(0x191));
   for (std::uint32_t id = 0x1B0; id < 0x1B9; ++id) EXPECT_TRUE(dbc.count(id)) << std::hex << id;  // housekeeping
@@ -294,8 +303,8 @@ TEST(Dbc, DecodesACaptureFromARealVcan0) {
   const auto dbc = load_dbc(std::string(ORIENTD_SOURCE_DIR) + "/docs/orientd.dbc");
   std::vector<CanFrame> frames, others;
   for (const CanFrame& f : read_capture(std::string(ORIENTD_SOURCE_DIR) + "/tests/io/vectors/output_sets_vcan0.log"))
-    (f.id >= 0x180 && f.id < 0x186 ? frames : others).push_back(f);
-  ASSERT_EQ(frames.size(), 72u);
+    (f.id >= 0x180 && f.id < 0x187 ? frames : others).push_back(f);
+  ASSERT_EQ(frames.size(), 84u);
   EXPECT_FALSE(others.empty()) << "no housekeeping set in the capture";
   std::map<std::string, double> hk;
   for (const CanFrame& f : others) {
@@ -306,8 +315,8 @@ TEST(Dbc, DecodesACaptureFromARealVcan0) {
   int sources = 0;
   std::optional<DecodedOutput> prev;
   for (std::size_t k = 0; k < 12; ++k) {
-    const std::vector<CanFrame> set(frames.begin() + static_cast<std::ptrdiff_t>(6 * k),
-                                    frames.begin() + static_cast<std::ptrdiff_t>(6 * k + 6));
+    const std::vector<CanFrame> set(frames.begin() + static_cast<std::ptrdiff_t>(7 * k),
+                                    frames.begin() + static_cast<std::ptrdiff_t>(7 * k + 7));
     const auto d = decode_output(set, OutputCodecConfig{0x180, false});
     ASSERT_TRUE(d) << "set " << k << " of the capture does not decode";
     if (prev) {

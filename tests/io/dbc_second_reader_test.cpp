@@ -56,6 +56,8 @@ std::vector<CanFrame> every_frame_kind() {
     o.window = 4 + k;
     o.flags = 0x5Au >> k;
     o.epoch_age = Duration::from_ms(1100 + 100 * k);
+    o.sigma_attitude_rad = Vec3(1.2 + k, 0.3 * k, 40.0 - k) * kRadPerArcsec;
+    o.sigma_rate_rad_s = Vec3(0.5 + 0.1 * k, 20.0, 3.3 * k) * kRadPerArcsec;
     const OutputFrames fr = encode_output(o, static_cast<std::uint8_t>(250 + k), OutputCodecConfig{0x180, false});
     frames.insert(frames.end(), fr.frames.begin(), fr.frames.begin() + static_cast<std::ptrdiff_t>(fr.count));
   }
@@ -153,6 +155,8 @@ TEST(DbcSecondReader, DecodesTheOutputSetToItsInputs) {
   o.window = 17;
   o.flags = 0x1F;
   o.epoch_age = Duration::from_ms(1300);
+  o.sigma_attitude_rad = Vec3(1.3, 2.0, 7.7) * kRadPerArcsec;
+  o.sigma_rate_rad_s = Vec3(0.6, 0.5, 51.1) * kRadPerArcsec;
   const OutputFrames fr = encode_output(o, 9, OutputCodecConfig{0x180, false});
   std::map<std::string, double> v;
   for (std::size_t i = 0; i < fr.count; ++i) decode_mini(mini, fr.frames[i], v);
@@ -171,6 +175,12 @@ TEST(DbcSecondReader, DecodesTheOutputSetToItsInputs) {
   EXPECT_EQ(v["ORIENTD_RATE_Z_STATUS.Window"], 17);
   EXPECT_EQ(v["ORIENTD_RATE_Z_STATUS.Flags"], 0x1F);
   EXPECT_NEAR(v["ORIENTD_RATE_Z_STATUS.EpochAge"], 1.3, 1e-9);
+  EXPECT_NEAR(v["ORIENTD_ACCURACY.SigmaAttX"], 1.3, 1e-9);
+  EXPECT_NEAR(v["ORIENTD_ACCURACY.SigmaAttY"], 2.0, 1e-9);
+  EXPECT_NEAR(v["ORIENTD_ACCURACY.SigmaAttZ"], 7.7, 1e-9);
+  EXPECT_NEAR(v["ORIENTD_ACCURACY.SigmaRateX"], 0.6, 1e-9);
+  EXPECT_NEAR(v["ORIENTD_ACCURACY.SigmaRateY"], 0.5, 1e-9);
+  EXPECT_NEAR(v["ORIENTD_ACCURACY.SigmaRateZ"], 51.1, 1e-9);
 }
 
 // The second reader is strict where third-party readers differ: each broken variant of the

@@ -20,6 +20,8 @@ EstimatorOutput sample_output() {
   o.window = 17;
   o.flags = kFlagTracker1Valid | kFlagTracker2Valid | kFlagOffsetCalibrated;
   o.epoch_age = Duration::from_ms(1830);
+  o.sigma_attitude_rad = Vec3(1.26, 0.04, 12.3) * kRadPerArcsec;  // 0.04″: stated, below one count
+  o.sigma_rate_rad_s = Vec3(0.57, 60.0, 0.0) * kRadPerArcsec;      // 60 ″/s saturates; 0: not stated
   return o;
 }
 
@@ -49,8 +51,8 @@ TEST(OutputCodec, ClassicRoundTripAtTheStatedResolution) {
   const EstimatorOutput o = sample_output();
   const OutputCodecConfig cfg{0x180, false};
   const OutputFrames fr = encode_output(o, 42, cfg);
-  ASSERT_EQ(fr.count, 6u);
-  for (std::size_t i = 0; i < 6; ++i) {
+  ASSERT_EQ(fr.count, 7u);
+  for (std::size_t i = 0; i < 7; ++i) {
     EXPECT_EQ(fr.frames[i].id, 0x180u + i);
     EXPECT_EQ(fr.frames[i].len, 8);
     EXPECT_EQ(fr.frames[i].data[0], 42);
@@ -65,6 +67,13 @@ TEST(OutputCodec, ClassicRoundTripAtTheStatedResolution) {
   EXPECT_EQ(d->output.window, 17);
   EXPECT_EQ(d->output.flags, o.flags);
   EXPECT_EQ(d->output.epoch_age, Duration::from_ms(1800));
+  const Vec3 sa = d->output.sigma_attitude_rad / kRadPerArcsec, sr = d->output.sigma_rate_rad_s / kRadPerArcsec;
+  EXPECT_NEAR(sa.x(), 1.3, 1e-9);
+  EXPECT_NEAR(sa.y(), 0.1, 1e-9);  // at least one count: "stated", not "not stated"
+  EXPECT_NEAR(sa.z(), 12.3, 1e-9);
+  EXPECT_NEAR(sr.x(), 0.6, 1e-9);
+  EXPECT_NEAR(sr.y(), 51.1, 1e-9);  // saturated
+  EXPECT_EQ(sr.z(), 0.0);
 }
 
 TEST(OutputCodec, FdRoundTrip) {
@@ -76,13 +85,14 @@ TEST(OutputCodec, FdRoundTrip) {
   const auto d = decode_output(std::span(fr.frames.data(), 1), cfg);
   ASSERT_TRUE(d);
   EXPECT_EQ(d->output.t, sample_output().t);
+  EXPECT_NEAR(d->output.sigma_attitude_rad.z() / kRadPerArcsec, 12.3, 1e-9);
 }
 
 TEST(OutputCodec, FramesInAnyOrderThroughTheTextFormat) {
   const OutputCodecConfig cfg{0x180, false};
   const OutputFrames fr = encode_output(sample_output(), 3, cfg);
   std::vector<CanFrame> back;
-  for (std::size_t i = 6; i-- > 0;) {
+  for (std::size_t i = 7; i-- > 0;) {
     CanFrame f;
     ASSERT_TRUE(parse_can_text(to_can_text(fr.frames[i]), f));
     back.push_back(f);
@@ -95,7 +105,7 @@ TEST(OutputCodec, RejectsDamagedSets) {
   const OutputFrames fr = encode_output(sample_output(), 9, cfg);
   std::vector<CanFrame> good(fr.frames.begin(), fr.frames.end());
   ASSERT_TRUE(decode_output(good, cfg));
-  for (std::size_t i = 0; i < 6; ++i)
+  for (std::size_t i = 0; i < 7; ++i)
     for (std::size_t byte = 0; byte < 8; ++byte) {
       auto bad = good;
       bad[i].data[byte] ^= 0x10;  // any single flipped bit: counter mismatch or CRC failure
@@ -105,7 +115,7 @@ TEST(OutputCodec, RejectsDamagedSets) {
   missing.pop_back();
   EXPECT_FALSE(decode_output(missing, cfg));
   auto dup = good;
-  dup[5] = dup[4];
+  dup[6] = dup[5];
   EXPECT_FALSE(decode_output(dup, cfg));
   auto shortf = good;
   shortf[2].len = 7;
@@ -120,6 +130,7 @@ TEST(OutputCodec, NonFiniteAndOutOfRangeValuesSaturateInsteadOfTrapping) {
   o.omega_body_rad_s = Vec3(std::numeric_limits<double>::quiet_NaN(), 1e9, -1e9);
   o.window = 1000;
   o.epoch_age = Duration::from_s(-5);
+  o.sigma_attitude_rad = Vec3(std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), -1.0);
   const OutputCodecConfig cfg{0x180, false};
   const OutputFrames fr = encode_output(o, 0, cfg);
   const auto d = decode_output(std::span(fr.frames.data(), fr.count), cfg);
@@ -129,4 +140,7 @@ TEST(OutputCodec, NonFiniteAndOutOfRangeValuesSaturateInsteadOfTrapping) {
   EXPECT_LT(d->output.omega_body_rad_s.z(), 0.0);
   EXPECT_EQ(d->output.window, 255);
   EXPECT_EQ(d->output.epoch_age, Duration{});
+  EXPECT_NEAR(d->output.sigma_attitude_rad.x() / kRadPerArcsec, 51.1, 1e-9);  // NaN: do not trust
+  EXPECT_NEAR(d->output.sigma_attitude_rad.y() / kRadPerArcsec, 51.1, 1e-9);
+  EXPECT_EQ(d->output.sigma_attitude_rad.z(), 0.0);
 }

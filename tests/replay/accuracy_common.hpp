@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/consistency.hpp"
 #include "sim/pooled.hpp"
 
 namespace orientd::accuracy {
@@ -48,6 +49,30 @@ inline Pooled pooled(const std::string& what, const std::function<sim::ScenarioS
               out.rate_arcsec_s[0], out.rate_arcsec_s[1], out.rate_arcsec_s[2]);
   return out;
 }
+
+// The estimator's stated 1σ against its errors over the seeds' runs: the NEES of attitude and
+// rate (3 degrees of freedom each) averaged over the runs, for a check after pooling.
+struct NeesPool {
+  double attitude = 0.0, rate = 0.0;
+  int runs = 0;
+  std::function<void(const sim::ScenarioRun&)> collect(const std::string& phase, double skip_s) {
+    return [this, phase, skip_s](const sim::ScenarioRun& r) {
+      const auto c = sim::consistency(r.data.truth, r.outputs, r.data.phases, phase, Timestamp{} + Duration::from_seconds(skip_s));
+      EXPECT_GT(c.count, 100u) << "outputs with a stated 1 sigma";
+      attitude += c.attitude_nees, rate += c.rate_nees, ++runs;
+    };
+  }
+  // Each mean within [0.5, 2] × its 3 degrees of freedom.
+  void expect_consistent(const std::string& what) const {
+    ASSERT_GT(runs, 0) << what;
+    const double a = attitude / runs, w = rate / runs;
+    std::printf("%-40s NEES attitude %5.2f rate %5.2f (mean of %d runs)\n", what.c_str(), a, w, runs);
+    EXPECT_GE(a, 1.5) << what;
+    EXPECT_LE(a, 6.0) << what;
+    EXPECT_GE(w, 1.5) << what;
+    EXPECT_LE(w, 6.0) << what;
+  }
+};
 
 inline void expect_within(const Vec3& v, double bound, const std::string& what) {
   for (int a = 0; a < 3; ++a) EXPECT_LE(v[a], bound) << what << " axis " << a;

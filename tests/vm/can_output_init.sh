@@ -12,12 +12,12 @@ sleep 1
 kill $dump
 grep -E "^# orientd final|output_cycles|can_queue_full|can_write_errors|deadline_misses|missed_ticks|gyro_edges|missed_edges" /tmp/run.log | sed 's/^/VM: /'
 sed 's/^/VM: stderr: /' /tmp/run.err | head -5
-echo "VM: frames per ID: $(for id in 180 181 182 183 184 185; do printf '%s=%s ' $id $(grep -c " $id#" /tmp/capture.log); done)"
+echo "VM: frames per ID: $(for id in 180 181 182 183 184 185 186; do printf '%s=%s ' $id $(grep -c " $id#" /tmp/capture.log); done)"
 /usr/bin/orientd can-decode /tmp/capture.log | sed 's/^/VM: /'
 echo "VM: decode exit $?"
 /usr/bin/orientd can-decode /tmp/capture.log --print | tail -2 | sed 's/^/VM: /'
 # Twelve whole output sets from the middle of the capture, with the housekeeping sets between
 # them, as candump wrote them, for the host to keep (tests/io/vectors/output_sets_vcan0.log).
-awk 'NR > 300 && !go && / vcan0 180#/ {go = 1} go && n < 72 {print; if ($3 ~ /^18[0-5]#/) n++}' /tmp/capture.log | sed 's/^/VM: capture: /'
+awk 'NR > 300 && !go && / vcan0 180#/ {go = 1} go && n < 84 {print; if ($3 ~ /^18[0-6]#/) n++}' /tmp/capture.log | sed 's/^/VM: capture: /'
 echo "VM-TEST-END"
 poweroff -f
