@@ -33,6 +33,14 @@ sim::ScenarioSpec base(const std::string& motion, double duration_s, std::uint64
   return s;
 }
 
+// The plots over time that scripts/plot-estimators draws from --dump (seed 1).
+constexpr const char* kPlots =
+    "\nOver time, seed 1 (`scripts/plot-estimators`): the total error of every output and the 1σ each kind stated "
+    "with it. On the slew the kalman kind's rate is an order of magnitude better than the joint kind's outside the "
+    "manoeuvres and about the same inside them; its stated rate 1σ rises with the onset, half a second late.\n\n"
+    "![joint vs kalman, slew to 2 °/s](estimators-slew2.png)\n\n"
+    "![joint vs kalman, orbital flight with the attitude-control residual](estimators-orbital_jitter.png)\n";
+
 std::vector<Scenario> scenarios() {
   std::vector<Scenario> v;
   v.push_back({"orbital", [](std::uint64_t k) { return base("orbital", 1800, k); }, "all", 120});
@@ -123,19 +131,22 @@ int main(int argc, char** argv) {
         "`bench/compare_estimators --docs docs` (the figures do not depend on the build type; the cost column does): the "
         "daemon's feed rule, the simulator's default errors (wider than either estimator assumes), seeds 1–"
      << seeds << ". NEES: the mean normalised estimation error squared of the attitude and of the rate against the "
-        "estimator's own 1σ (3 degrees of freedom: a consistent estimator averages 3; the joint estimator states no "
-        "uncertainty). Cost: wall time per simulated run on this machine (one run, both kinds in it). Phases: \"all\" "
+        "estimator's own 1σ (3 degrees of freedom: a consistent estimator averages 3; the joint estimator "
+        "fills it from its fit). Lag: the effective lag of the output, from regressing the attitude error on the body "
+        "rate (error ≈ −ω·τ; sim/consistency.hpp) over the slew's coast at constant rate (during the acceleration the "
+        "motion model's error grows with the rate too), mean of the seeds ± its 1σ, in ms; negative: ahead of the truth. "
+        "Cost: wall time per simulated run on this machine (one run, both kinds in it). Phases: \"all\" "
         "is the whole run; slews are evaluated over the slew; a dead tracker from 30 s after its death.\n\n"
-        "| scenario | phase | kind | attitude X / Y / Z, ″ | rate X / Y / Z, ″/s | NEES attitude / rate | s per run |\n"
-        "|---|---|---|---|---|---|---|\n";
+        "| scenario | phase | kind | attitude X / Y / Z, ″ | rate X / Y / Z, ″/s | NEES attitude / rate | lag, ms | s per run |\n"
+        "|---|---|---|---|---|---|---|---|\n";
   std::vector<std::string> kinds = kind == "both" ? std::vector<std::string>{"joint", "kalman"} : std::vector<std::string>{kind};
-  std::printf("%-20s %-7s %21s %21s %9s %13s\n", "scenario", "kind", "attitude ″ x/y/z", "rate ″/s x/y/z", "s/run",
-              "NEES att/rate");
+  std::printf("%-20s %-7s %21s %21s %9s %13s %16s\n", "scenario", "kind", "attitude ″ x/y/z", "rate ″/s x/y/z", "s/run",
+              "NEES att/rate", "lag ms (±1σ)");
   for (const auto& sc : scenarios()) {
     if (!only.empty() && ("," + only + ",").find("," + sc.name + ",") == std::string::npos) continue;
     for (const auto& k : kinds) {
       const auto t0 = std::chrono::steady_clock::now();
-      double nees_att = 0, nees_rate = 0;
+      double nees_att = 0, nees_rate = 0, lag_ms = 0, lag_se2 = 0;
       const auto p = sim::run_pooled(seed_list, [&](std::uint64_t seed) {
         auto s = sc.make(seed);
         s.base_config.kind = k;
@@ -156,6 +167,12 @@ int main(int argc, char** argv) {
         const auto c = sim::consistency(r.data.truth, r.outputs, r.data.phases, sc.phase, Timestamp{} + Duration::from_seconds(sc.skip_s));
         nees_att += c.attitude_nees / seeds;
         nees_rate += c.rate_nees / seeds;
+        // Over a slew's coast (constant rate): during the acceleration the motion model's error grows
+        // with the rate too and would read as lag.
+        const std::string lag_phase = sc.phase == "slew" ? "coast" : sc.phase;
+        const auto lag = sim::effective_lag(r.data.truth, r.outputs, r.data.phases, lag_phase, Timestamp{} + Duration::from_seconds(sc.skip_s));
+        lag_ms += 1e3 * lag.lag_s / seeds;
+        lag_se2 += 1e6 * lag.standard_error_s * lag.standard_error_s / (static_cast<double>(seeds) * seeds);
         if (!dump.empty()) {
           std::FILE* f = std::fopen(dump.c_str(), "w");
           std::size_t ti = 0;
@@ -185,20 +202,22 @@ int main(int argc, char** argv) {
         std::printf("\n");
       });
       const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / seeds;
-      std::printf("%-20s %-7s %6.2f %6.2f %6.2f  %6.2f %6.2f %6.2f %9.2f %6.2f %6.2f\n", sc.name.c_str(), k.c_str(),
+      std::printf("%-20s %-7s %6.2f %6.2f %6.2f  %6.2f %6.2f %6.2f %9.2f %6.2f %6.2f %8.3f ± %.3f\n", sc.name.c_str(), k.c_str(),
                   p.attitude_arcsec[0], p.attitude_arcsec[1], p.attitude_arcsec[2], p.rate_arcsec_s[0], p.rate_arcsec_s[1],
-                  p.rate_arcsec_s[2], secs, nees_att, nees_rate);
-      char nees[64] = "-";
-      if (k != "joint") std::snprintf(nees, sizeof nees, "%.2f / %.2f", nees_att, nees_rate);
-      char row[320];
-      std::snprintf(row, sizeof row, "| %s | %s from %.0f s | %s | %.2f / %.2f / %.2f | %.2f / %.2f / %.2f | %s | %.2f |\n",
+                  p.rate_arcsec_s[2], secs, nees_att, nees_rate, lag_ms, std::sqrt(lag_se2));
+      char nees[64], lag[64] = "-";
+      std::snprintf(nees, sizeof nees, "%.2f / %.2f", nees_att, nees_rate);
+      if (sc.phase == "slew") std::snprintf(lag, sizeof lag, "%.3f ± %.3f", lag_ms, std::sqrt(lag_se2));
+      char row[360];
+      std::snprintf(row, sizeof row, "| %s | %s from %.0f s | %s | %.2f / %.2f / %.2f | %.2f / %.2f / %.2f | %s | %s | %.2f |\n",
                     sc.name.c_str(), sc.phase.c_str(), sc.skip_s, k.c_str(), p.attitude_arcsec[0], p.attitude_arcsec[1],
-                    p.attitude_arcsec[2], p.rate_arcsec_s[0], p.rate_arcsec_s[1], p.rate_arcsec_s[2], nees, secs);
+                    p.attitude_arcsec[2], p.rate_arcsec_s[0], p.rate_arcsec_s[1], p.rate_arcsec_s[2], nees, lag, secs);
       md << row;
       std::fflush(stdout);
     }
   }
   if (!docs.empty()) {
+    md << kPlots;
     std::ofstream(docs + "/results-kalman.md") << md.str();
     std::printf("wrote %s/results-kalman.md\n", docs.c_str());
   }

@@ -28,15 +28,17 @@ int main(int argc, char** argv) {
   bool once = false;
   double duration = 600;
   int repeats = 7;
-  std::string motion = "slew";
+  std::string motion = "slew", kind = "joint";
   app.add_flag("--once", once, "replay once (for callgrind)");
   app.add_option("--duration", duration, "simulated seconds");
   app.add_option("--repeats", repeats, "timed runs (median reported)");
   app.add_option("--motion", motion, "scenario motion");
+  app.add_option("--kind", kind, "estimator.kind")->check(CLI::IsMember({"joint", "kalman"}));
   CLI11_PARSE(app, argc, argv);
   sim::ScenarioSpec s;
   s.motion = motion;
   s.duration_s = duration;
+  s.base_config.kind = kind;
   const auto d = sim::generate(s);
   if (once) {
     const auto n = replay_once(d);
@@ -51,7 +53,7 @@ int main(int argc, char** argv) {
     speeds.push_back(duration / wall);
   }
   std::sort(speeds.begin(), speeds.end());
-  std::printf("replay speed: median %.0f simulated s per wall s (min %.0f, max %.0f, %d runs of %.0f s, motion %s)\n",
-              speeds[speeds.size() / 2], speeds.front(), speeds.back(), repeats, duration, motion.c_str());
+  std::printf("replay speed (%s): median %.0f simulated s per wall s (min %.0f, max %.0f, %d runs of %.0f s, motion %s)\n",
+              kind.c_str(), speeds[speeds.size() / 2], speeds.front(), speeds.back(), repeats, duration, motion.c_str());
   return 0;
 }

@@ -161,6 +161,9 @@ int run_latency_command(LatencyOptions o) {
       {"output_wake", "output thread's wake-up minus its deadline t_j - run.compute_lead_s", "t_j - lead -> output awake", &h.output_wake},
       {"feed", "output: feeding the cycle's inputs to the estimator (filters, calibration, fusion)", "feeding the inputs", &h.feed},
       {"predict", "output: the estimate for t_j (predictor or integration)", "estimate for t_j", &h.predict},
+      {"cycle_compute", "output: feed + estimate, the estimator's work per cycle (wake-up excluded; includes the "
+                        "per-sample timing below)", "feed + estimate", &h.cycle_compute},
+      {"gyro_sample", "output: one rate-sensor sample into the estimator (each sample timed on its own)", "one sample fed", &h.gyro_sample},
       {"encode", "output: encoding the CAN frames of the set", "CAN encoding", &h.encode},
       {"send_minus_tj", "the moment the set was sent minus t_j, its time tag (the lag the flight computer sees)", "t_j -> set sent", &h.send_minus_tj},
   };

@@ -311,7 +311,9 @@ struct Runtime::Impl {
         hist.ring_transit.record(monotonic_now() - g->pushed);
         gyro_ring->pop();
         if (rule.late_for(s.t, tj)) bump(counters.late_inputs);
+        const Timestamp before = monotonic_now();
         est->on_gyro(s);
+        hist.gyro_sample.record(monotonic_now() - before);
         if (recording && !record_gyro->try_push(s)) bump(counters.record_drops);  // policy: drop newest, count
       } else {
         const TrackerWire w = t->sample;
@@ -375,6 +377,7 @@ struct Runtime::Impl {
       const EstimatorOutput out = est->output_at(tj);
       const Timestamp predicted = monotonic_now();
       hist.predict.record(predicted - fed);
+      hist.cycle_compute.record(predicted - woke);
       if (predicted > tj) bump(counters.compute_overruns);
       // After a time sync the frames carry t_j on the flight computer's clock (flag bit 7);
       // output.csv and the recording stay on the daemon's timeline (replay reproduces them).

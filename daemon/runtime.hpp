@@ -54,6 +54,8 @@ struct RuntimeHistograms {
   LatencyHistogram output_wake{1000};    // output: wake-up − (t_j − compute_lead)
   LatencyHistogram feed{1000};           // output: feeding the cycle's inputs (filters, calibration, fusion)
   LatencyHistogram predict{1000};        // output: the estimate for t_j (predictor / integration)
+  LatencyHistogram cycle_compute{1000};  // output: feed + predict, the estimator's work per cycle (wake-up excluded)
+  LatencyHistogram gyro_sample{100};     // output: one rate-sensor sample into the estimator (100 ns bins)
   LatencyHistogram encode{1000};         // output: CAN encoding
   LatencyHistogram send_minus_tj{1000};  // output: measured send time − t_j
 };

@@ -15,6 +15,10 @@ std::int64_t floor_div(std::int64_t a, std::int64_t b) {
 
 Vec3 diag_sqrt(const Mat3& m) { return m.diagonal().cwiseMax(0.0).cwiseSqrt(); }
 
+constexpr int kOnsetBlocks = 4;        // 0.2 s of 50 ms blocks
+constexpr double kOnsetChi2 = 16.0;      // 3 dof
+constexpr double kOnsetWindowChi2 = 8.0;  // the detector's own 1 s statistic (it fires at kalman.detect_nis)
+
 }  // namespace
 
 KalmanEstimator::KalmanEstimator(const EstimatorConfig& cfg)
@@ -26,6 +30,9 @@ KalmanEstimator::KalmanEstimator(const EstimatorConfig& cfg)
   blocks_.resize(capacity);
   pending_.reserve(64);
   std::array<Vec3, 3> axes{triad_.axis(0), triad_.axis(1), triad_.axis(2)};
+  Mat3 sensor_from_ref;
+  for (int i = 0; i < 3; ++i) sensor_from_ref.row(i) = axes[i].transpose();
+  ref_from_sensor_rates_ = sensor_from_ref.inverse();  // the triad is checked non-degenerate at config load
   horizon_.f.set_axes(axes);
   pass_.f.set_axes(axes);
 }
@@ -163,6 +170,22 @@ double KalmanEstimator::Detector::statistic() const {
   const Vec3 mean = sum_nu / n;
   const Vec3 var_mean = sum_s / (n * n);
   return (mean.cwiseAbs2().cwiseQuotient(var_mean)).sum();
+}
+
+Vec3 KalmanEstimator::Detector::recent_mean(int n, double& chi2) const {
+  const int cap = static_cast<int>(nu.size());
+  n = std::min(n, size);
+  chi2 = 0.0;
+  if (n <= 0) return Vec3::Zero();
+  Vec3 sum_nu_n = Vec3::Zero(), sum_s_n = Vec3::Zero();
+  for (int k = 1; k <= n; ++k) {
+    const int i = (head + cap - k) % cap;
+    sum_nu_n += nu[i];
+    sum_s_n += s[i];
+  }
+  const Vec3 mean = sum_nu_n / n;
+  chi2 = mean.cwiseAbs2().cwiseQuotient(sum_s_n / (static_cast<double>(n) * n)).sum();
+  return mean;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -425,7 +448,20 @@ EstimatorOutput KalmanEstimator::output_at(Timestamp t) {
     out.sigma_attitude_rad = diag_sqrt(body_from_ref * P.block<3, 3>(KalmanFilter::kTheta, KalmanFilter::kTheta) * body_from_ref.transpose());
     const Mat3 rate_cov = body_from_ref * P.block<3, 3>(KalmanFilter::kOmega, KalmanFilter::kOmega) * body_from_ref.transpose() +
                           Mat3::Identity() * (kcfg_.rate_jitter_rad_s * kcfg_.rate_jitter_rad_s);
-    out.sigma_rate_rad_s = diag_sqrt(rate_cov);
+    // A manoeuvre's first half second: the motion has changed, the detector (1 s of innovations)
+    // has not fired yet, and the quiet model's covariance does not know. The newest 0.2 s of
+    // rate-sensor innovations do: when they depart from the filter beyond χ² 16 (3 dof; about 1
+    // in 1000 by chance), the rate's stated variance takes their mean departure as well. This
+    // changes the stated 1σ only, not the estimate. Before it, 98 % of the rate NEES on a slew
+    // came from those outputs (errors up to 200 ″/s against a stated 2 ″/s).
+    double onset_chi2 = 0.0;
+    const Vec3 onset_nu = pass_.det.recent_mean(kOnsetBlocks, onset_chi2);
+    Mat3 onset_cov = Mat3::Zero();
+    if (onset_chi2 > kOnsetChi2 && pass_.det.statistic() > kOnsetWindowChi2) {
+      const Vec3 onset_body = body_from_ref * (ref_from_sensor_rates_ * onset_nu);
+      onset_cov = (onset_body.cwiseAbs2()).asDiagonal();
+    }
+    out.sigma_rate_rad_s = diag_sqrt(rate_cov + onset_cov);
     const Duration recent = kcfg_.horizon + cfg_.predictor.max_epoch_gap;
     const auto& ne = pass_.newest_exposure;
     const bool has1 = ne[0] && t - *ne[0] <= recent, has2 = ne[1] && t - *ne[1] <= recent;

@@ -56,6 +56,8 @@ class KalmanEstimator final : public Estimator {
     double accel_sigma_rad_s2 = 0.0;
     double nis_mean = 3.0;
     double statistic() const;
+    // The newest `n` blocks' mean innovation per sensor and its χ² against their stated spread.
+    Vec3 recent_mean(int n, double& chi2) const;
   };
   enum class DetectorEvent { kNone, kStart, kChange, kEnd };
   struct Step {  // one filter and its detector, at time t
@@ -94,6 +96,7 @@ class KalmanEstimator final : public Estimator {
   LambdaEstimator lambda_;
   EstimatorCounters counters_{};
   int detector_blocks_ = 10;
+  Mat3 ref_from_sensor_rates_ = Mat3::Identity();  // body rate (ref axes) from the three sensors' rates
   int min_block_samples_ = 1;  // half a block's nominal count: shorter means are not fused
 
   // Rate-sensor input and the block being summed.

@@ -1,8 +1,52 @@
 #include "sim/consistency.hpp"
 
+#include <cmath>
 #include <limits>
+#include <utility>
 
 namespace orientd::sim {
+
+namespace {
+
+// Calls f(truth row, output) for the outputs with a source in the phase from skip_until on.
+template <class F>
+void for_each_matched(const std::vector<io::TruthSample>& truth, const std::vector<EstimatorOutput>& outputs,
+                      const std::vector<Phase>& phases, const std::string& phase, Timestamp skip_until, F&& f) {
+  Timestamp start = Timestamp::from_ns(std::numeric_limits<std::int64_t>::min());
+  Timestamp end = Timestamp::from_ns(std::numeric_limits<std::int64_t>::max());
+  for (const auto& p : phases)
+    if (p.name == phase) start = p.start, end = p.end;
+  std::size_t ti = 0;
+  for (const auto& o : outputs) {
+    while (ti < truth.size() && truth[ti].t < o.t) ++ti;
+    if (ti == truth.size()) break;
+    if (truth[ti].t != o.t || o.source == OutputSource::kNone || o.t < skip_until || o.t < start || o.t >= end) continue;
+    f(truth[ti], o);
+  }
+}
+
+}  // namespace
+
+Lag effective_lag(const std::vector<io::TruthSample>& truth, const std::vector<EstimatorOutput>& outputs,
+                  const std::vector<Phase>& phases, const std::string& phase, Timestamp skip_until) {
+  double sum_ew = 0.0, sum_ww = 0.0;
+  std::vector<std::pair<Vec3, Vec3>> pts;  // (error, rate) for the residual
+  for_each_matched(truth, outputs, phases, phase, skip_until, [&](const io::TruthSample& tr, const EstimatorOutput& o) {
+    const Vec3 e = error_rotvec(tr.q_inertial_from_body, o.q_inertial_from_body);
+    sum_ew += e.dot(tr.omega_body_rad_s);
+    sum_ww += tr.omega_body_rad_s.squaredNorm();
+    pts.emplace_back(e, tr.omega_body_rad_s);
+  });
+  Lag l;
+  l.count = pts.size();
+  if (l.count < 2 || !(sum_ww > 0.0)) return l;
+  l.lag_s = -sum_ew / sum_ww;
+  double rss = 0.0;
+  for (const auto& [e, w] : pts) rss += (e + w * l.lag_s).squaredNorm();
+  const double dof = 3.0 * static_cast<double>(l.count) - 1.0;
+  l.standard_error_s = std::sqrt(rss / dof / sum_ww);
+  return l;
+}
 
 Consistency consistency(const std::vector<io::TruthSample>& truth, const std::vector<EstimatorOutput>& outputs,
                         const std::vector<Phase>& phases, const std::string& phase, Timestamp skip_until) {

@@ -17,6 +17,18 @@ struct Consistency {
   double rate_nees = 0.0;
 };
 
+// The output's effective lag: the τ for which the attitude error best reads as the truth τ
+// seconds earlier, error ≈ −ω·τ (body frame), by least squares over the outputs with a source:
+// τ = −Σ e·ω / Σ |ω|². Positive: the output is late; it only means something while the body
+// turns (a slew), and it is 0 when it does not. Also gives the regression's standard error.
+struct Lag {
+  std::size_t count = 0;
+  double lag_s = 0.0;
+  double standard_error_s = 0.0;
+};
+Lag effective_lag(const std::vector<io::TruthSample>& truth, const std::vector<EstimatorOutput>& outputs,
+                  const std::vector<Phase>& phases, const std::string& phase, Timestamp skip_until);
+
 // Outputs in [phase.start, phase.end) from skip_until on ("all": every output).
 Consistency consistency(const std::vector<io::TruthSample>& truth, const std::vector<EstimatorOutput>& outputs,
                         const std::vector<Phase>& phases, const std::string& phase, Timestamp skip_until);

@@ -24,11 +24,19 @@ KfVec sigma0() {
 
 // A spacecraft turning at a constant body rate; rate sensors with an offset and a scale error,
 // no noise; trackers exact, at 1 Hz, delivered `delay` later.
+// From accel_start_s on, the rate grows by accel_rad_s2 about its own axis (a manoeuvre's onset).
 struct World {
   Vec3 w_rad_s = Vec3(0.02, -0.05, 0.3) * kRadPerDeg;
   Vec3 offset_rad_s = Vec3(40, -25, 10) * kRadPerArcsec;
   Vec3 scale_err = Vec3(0.002, -0.003, 0.001);
-  Quat q_at(double t) const { return kQ0 * exp_rotvec(w_rad_s * t); }
+  double accel_start_s = 1e9, accel_rad_s2 = 0.0;
+  Vec3 rate_at(double t) const {
+    return w_rad_s + w_rad_s.normalized() * accel_rad_s2 * std::max(0.0, t - accel_start_s);
+  }
+  Quat q_at(double t) const {
+    const double d = std::max(0.0, t - accel_start_s);
+    return kQ0 * exp_rotvec(w_rad_s.normalized() * (w_rad_s.norm() * t + 0.5 * accel_rad_s2 * d * d));
+  }
 };
 
 void feed(Estimator& e, const World& w, const EstimatorConfig& cfg, double t0, double t1, double delay, double period = 0.1) {
@@ -42,7 +50,7 @@ void feed(Estimator& e, const World& w, const EstimatorConfig& cfg, double t0, d
     GyroSample g;
     g.t = sec(t);
     for (int i = 0; i < 3; ++i) {
-      const double w_i = (1.0 + w.scale_err[i]) * ground[i].axis_ref.dot(w.w_rad_s) + w.offset_rad_s[i];
+      const double w_i = (1.0 + w.scale_err[i]) * ground[i].axis_ref.dot(w.rate_at(t)) + w.offset_rad_s[i];
       g.u[i] = ground[i].offset + ground[i].scale_per_rad_s * w_i;
     }
     e.on_gyro(g);
@@ -136,6 +144,29 @@ TEST(KalmanEstimator, FindsOffsetsAndFollowsTheMotionExactly) {
   EXPECT_EQ(e.counters().kalman_tracker_late, 0u);
   EXPECT_GT(e.counters().kalman_tracker_updates, 350u);
   EXPECT_GT(out.sigma_attitude_rad.maxCoeff(), 0.0);
+}
+
+// A manoeuvre's first half second, before the detector fires: the stated rate 1σ takes the
+// newest rate-sensor innovations' departure, so the error stays within 3σ; before the onset the
+// stated 1σ is the quiet filter's (a fraction of an arcsecond per second).
+TEST(KalmanEstimator, StatedRateSigmaCoversAManoeuvresOnset) {
+  const auto cfg = kalman_config();
+  KalmanEstimator e(cfg);
+  World w;
+  w.accel_start_s = 100.0;
+  w.accel_rad_s2 = 0.1 * kRadPerDeg;
+  feed(e, w, cfg, 0.0, 99.95, 1.0);
+  const auto before = e.output_at(sec(99.902));
+  EXPECT_LT(before.sigma_rate_rad_s.maxCoeff() * kArcsecPerRad, 3.0);
+  // 0.5 s in: 180 ″/s of change, not yet enough for the detector (1 s of innovations, χ² 40).
+  feed(e, w, cfg, 99.95, 100.5, 1.0);
+  const auto onset = e.output_at(sec(100.502));
+  EXPECT_EQ(e.counters().kalman_manoeuvre_starts, 0u);
+  const Vec3 err = onset.omega_body_rad_s - w.rate_at(100.502);
+  EXPECT_GT(err.norm() * kArcsecPerRad, 30.0) << "the onset should have taken the quiet model by surprise";
+  for (int a = 0; a < 3; ++a)
+    EXPECT_LT(std::fabs(err[a]), 3.0 * onset.sigma_rate_rad_s[a]) << "axis " << a << ": error " << err[a] * kArcsecPerRad
+                                                                  << " ″/s, stated 1σ " << onset.sigma_rate_rad_s[a] * kArcsecPerRad;
 }
 
 TEST(KalmanEstimator, ResultsBehindTheHorizonAreCountedLate) {

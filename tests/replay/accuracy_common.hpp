@@ -74,6 +74,24 @@ struct NeesPool {
   }
 };
 
+// The output's effective lag over a slew's coast (constant rate; sim::effective_lag), averaged
+// over the seeds' runs: the time tag is exact when it is within ±0.5 ms.
+struct LagPool {
+  double sum_s = 0.0;
+  int runs = 0;
+  void add(const sim::ScenarioRun& r) {
+    const auto l = sim::effective_lag(r.data.truth, r.outputs, r.data.phases, "coast", Timestamp{});
+    EXPECT_GT(l.count, 100u) << "outputs in the coast";
+    sum_s += l.lag_s, ++runs;
+  }
+  void expect_exact(const std::string& what) const {
+    ASSERT_GT(runs, 0) << what;
+    const double lag_ms = 1e3 * sum_s / runs;
+    std::printf("%-40s effective lag %.3f ms over the coast (mean of %d runs)\n", what.c_str(), lag_ms, runs);
+    EXPECT_LE(std::fabs(lag_ms), 0.5) << what;
+  }
+};
+
 inline void expect_within(const Vec3& v, double bound, const std::string& what) {
   for (int a = 0; a < 3; ++a) EXPECT_LE(v[a], bound) << what << " axis " << a;
 }

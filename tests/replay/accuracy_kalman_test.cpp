@@ -68,8 +68,13 @@ TEST(Kalman, AttitudeControlResidual) {
 
 TEST(Kalman, SlewsToOneAndAHalfAndTwoDegreesPerSecond) {
   for (const char* m : {"slew", "slew2"}) {
+    LagPool lag;
     const auto p = pooled(std::string("kalman ") + m, [&](std::uint64_t s) { return motion(m, 300, s); }, "slew", 0,
-                          [&](const sim::ScenarioRun& r) { EXPECT_GE(r.counters.kalman_manoeuvre_starts, 2u) << m; });
+                          [&](const sim::ScenarioRun& r) {
+                            EXPECT_GE(r.counters.kalman_manoeuvre_starts, 2u) << m;
+                            lag.add(r);
+                          });
+    lag.expect_exact(std::string("kalman ") + m);  // measured -0.39 and -0.17 ms
     // Measured 8.1 / 9.6 / 12.6″ (1.5 °/s) and 8.2 / 9.8 / 12.4″ (2 °/s): within the paper's
     // 20″, the 12″ not met on Z (the slew axis). Rate 8.6 / 10.7 / 20.9 and 9.1 / 11.2 /
     // 23.2 ″/s: the paper's 18 ″/s is not met about the slew axis, where the filter follows the

@@ -16,8 +16,10 @@ sim::ScenarioSpec slew(std::uint64_t seed, const char* motion) {
 }  // namespace
 
 TEST(Slew, ToOnePointFiveDegPerSecond) {
+  LagPool lag;
   const auto p = pooled("slew 1.5 °/s, slew phase", [](std::uint64_t s) { return slew(s, "slew"); }, "slew", 60,
-                        [](const sim::ScenarioRun& r) {
+                        [&](const sim::ScenarioRun& r) {
+                          lag.add(r);
                           // Fig. 7: M collapses to M0 at the slew's onset and climbs back to Mmax after it.
                           int min_during = 100, max_before = 0, final_m = 0;
                           for (const auto& pt : r.eval.series) {
@@ -31,10 +33,14 @@ TEST(Slew, ToOnePointFiveDegPerSecond) {
                         });
   expect_within(p.attitude_arcsec, 20.0, "attitude (paper: 20″)");
   expect_within(p.rate_arcsec_s, 18.0, "rate (paper: 18 ″/s)");
+  lag.expect_exact("joint slew 1.5 °/s");  // measured -0.27 ms
 }
 
 TEST(Slew, ToTwoDegPerSecond) {
-  const auto p = pooled("slew 2 °/s, slew phase", [](std::uint64_t s) { return slew(s, "slew2"); }, "slew", 60);
+  LagPool lag;
+  const auto p = pooled("slew 2 °/s, slew phase", [](std::uint64_t s) { return slew(s, "slew2"); }, "slew", 60,
+                        [&](const sim::ScenarioRun& r) { lag.add(r); });
   expect_within(p.attitude_arcsec, 20.0, "attitude (paper: 20″)");
   expect_within(p.rate_arcsec_s, 18.0, "rate (paper: 18 ″/s)");
+  lag.expect_exact("joint slew 2 °/s");  // measured -0.26 ms
 }
