@@ -117,6 +117,10 @@ int main(int argc, char** argv) {
   app.add_option("--rate-noise", rate_noise, "arcsec/s, 1 s mean");
   app.add_option("--accel-noise", accel_noise, "arcsec/s^2/sqrt(Hz)");
   app.add_option("--gm", gm, "arcsec/s");
+  double tracker_lf = -1.0;
+  app.add_option("--tracker-lf", tracker_lf,
+                 "simulator: 1 sigma of the trackers' slowly varying error, arcsec (default: the simulator's); 0 shows how much "
+                 "of the attitude error it makes");
   app.add_option("--kind", kind, "joint, kalman or both")->check(CLI::IsMember({"joint", "kalman", "both"}));
   app.add_option("--only", only, "run only these scenarios (names, comma-separated)");
   app.add_option("--seeds", seeds, "seeds 1..N")->check(CLI::Range(1, 20));
@@ -149,6 +153,7 @@ int main(int argc, char** argv) {
       double nees_att = 0, nees_rate = 0, lag_ms = 0, lag_se2 = 0;
       const auto p = sim::run_pooled(seed_list, [&](std::uint64_t seed) {
         auto s = sc.make(seed);
+        if (tracker_lf >= 0.0) s.tracker_lf_sigma_arcsec = tracker_lf;
         s.base_config.kind = k;
         auto& c = s.base_config.kalman;
         c.detect_nis = detect_nis;
