@@ -357,7 +357,8 @@ void JointEstimator::state_sigma(EstimatorOutput& out, const RateEstimate& rate,
 // manoeuvre's onset). Per axis, as a variance per second of prediction horizon (a random walk:
 // between white misses, which do not grow with the horizon, and a steady unmodelled
 // acceleration, which grows with its square), averaged over about 20 epochs; the stated 1σ adds
-// it for the output's own horizon (state_sigma).
+// it for the output's own horizon (state_sigma). A horizon under a second counts as one: with
+// the trackers 0.5 s apart, dividing by 0.5 s doubled white misses into "motion" (NEES 0.4).
 void JointEstimator::track_prediction_error(const Epoch& e) {
   const auto fit = predictor_.fit_at(e.t);
   const auto newest = predictor_.newest_time();
