@@ -450,10 +450,13 @@ EstimatorOutput KalmanEstimator::output_at(Timestamp t) {
                           Mat3::Identity() * (kcfg_.rate_jitter_rad_s * kcfg_.rate_jitter_rad_s);
     // A manoeuvre's first half second: the motion has changed, the detector (1 s of innovations)
     // has not fired yet, and the quiet model's covariance does not know. The newest 0.2 s of
-    // rate-sensor innovations do: when they depart from the filter beyond χ² 16 (3 dof; about 1
-    // in 1000 by chance), the rate's stated variance takes their mean departure as well. This
-    // changes the stated 1σ only, not the estimate. Before it, 98 % of the rate NEES on a slew
-    // came from those outputs (errors up to 200 ″/s against a stated 2 ″/s).
+    // rate-sensor innovations do: when they depart from the filter beyond χ² 16 (3 dof), and the
+    // detector's 1 s statistic is above 8 as well, the rate's stated variance takes their mean
+    // departure too. The second condition matters: the blocks' noise is anti-persistent (larger
+    // over 0.2 s than the model says, cancelling over 1 s), and on χ² 16 alone the term fired in
+    // quiet flight often enough to take the 30 min orbital rate NEES from 2.38 to 1.96 (seed 1;
+    // 2.33 with both). It changes the stated 1σ only, not the estimate. Before it, 98 % of the
+    // rate NEES on a slew came from those outputs (errors up to 200 ″/s against a stated 2 ″/s).
     double onset_chi2 = 0.0;
     const Vec3 onset_nu = pass_.det.recent_mean(kOnsetBlocks, onset_chi2);
     Mat3 onset_cov = Mat3::Zero();
