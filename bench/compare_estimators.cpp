@@ -37,7 +37,8 @@ sim::ScenarioSpec base(const std::string& motion, double duration_s, std::uint64
 constexpr const char* kPlots =
     "\nOver time, seed 1 (`scripts/plot-estimators`): the total error of every output and the 1σ each kind stated "
     "with it. On the slew the kalman kind's rate is an order of magnitude better than the joint kind's outside the "
-    "manoeuvres and about the same inside them; its stated rate 1σ rises with the onset, half a second late.\n\n"
+    "manoeuvres and better inside them too, except in the second after each step of the acceleration, before its "
+    "detector has seen it; its stated rate 1σ rises with the onset, a few tenths of a second late.\n\n"
     "![joint vs kalman, slew to 2 °/s](estimators-slew2.png)\n\n"
     "![joint vs kalman, orbital flight with the attitude-control residual](estimators-orbital_jitter.png)\n";
 
@@ -138,7 +139,9 @@ int main(int argc, char** argv) {
         "estimator's own 1σ (3 degrees of freedom: a consistent estimator averages 3; the joint estimator "
         "fills it from its fit). Lag: the effective lag of the output, from regressing the attitude error on the body "
         "rate (error ≈ −ω·τ; sim/consistency.hpp) over the slew's coast at constant rate (during the acceleration the "
-        "motion model's error grows with the rate too), mean of the seeds ± its 1σ, in ms; negative: ahead of the truth. "
+        "motion model's error grows with the rate too), mean of the seeds ± the regression's 1σ, in ms; negative: ahead "
+        "of the truth. At constant rate a lag cannot be told from a constant attitude error along the slew axis (Λ "
+        "about tracker 1's boresight, the trackers' slow error), so one seed's figure can be ±0.5 ms off the mean. "
         "Cost: wall time per simulated run on this machine (one run, both kinds in it). Phases: \"all\" "
         "is the whole run; slews are evaluated over the slew; a dead tracker from 30 s after its death.\n\n"
         "| scenario | phase | kind | attitude X / Y / Z, ″ | rate X / Y / Z, ″/s | NEES attitude / rate | lag, ms | s per run |\n"

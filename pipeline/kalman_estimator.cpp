@@ -17,7 +17,8 @@ Vec3 diag_sqrt(const Mat3& m) { return m.diagonal().cwiseMax(0.0).cwiseSqrt(); }
 
 constexpr int kOnsetBlocks = 4;        // 0.2 s of 50 ms blocks
 constexpr double kOnsetChi2 = 16.0;      // 3 dof
-constexpr double kOnsetWindowChi2 = 8.0;  // the detector's own 1 s statistic (it fires at kalman.detect_nis)
+constexpr double kOnsetLongChi2 = 8.0;     // ... and their 1 s mean beyond this
+constexpr double kOnsetLong_s = 1.0;
 
 }  // namespace
 
@@ -26,6 +27,7 @@ KalmanEstimator::KalmanEstimator(const EstimatorConfig& cfg)
   const double block_s = kcfg_.block.to_seconds();
   min_block_samples_ = std::max(1, static_cast<int>(std::ceil(0.5 * block_s * cfg.gyro.nominal_rate_hz)));
   detector_blocks_ = std::clamp(static_cast<int>(std::lround(kcfg_.detector_window.to_seconds() / block_s)), 2, 64);
+  onset_long_blocks_ = std::clamp(static_cast<int>(std::lround(kOnsetLong_s / block_s)), 2, 64);
   const auto capacity = static_cast<std::size_t>(std::ceil((kcfg_.horizon.to_seconds() + 2.0) / block_s)) + 8;
   blocks_.resize(capacity);
   pending_.reserve(64);
@@ -174,7 +176,7 @@ double KalmanEstimator::Detector::statistic() const {
 
 Vec3 KalmanEstimator::Detector::recent_mean(int n, double& chi2) const {
   const int cap = static_cast<int>(nu.size());
-  n = std::min(n, size);
+  n = std::min(n, filled);
   chi2 = 0.0;
   if (n <= 0) return Vec3::Zero();
   Vec3 sum_nu_n = Vec3::Zero(), sum_s_n = Vec3::Zero();
@@ -237,6 +239,7 @@ KalmanEstimator::DetectorEvent KalmanEstimator::apply_block(Step& st, const Bloc
   d.sum_nu += in.nu;
   d.sum_s += in.s_diag;
   d.head = (d.head + 1) % cap;
+  d.filled = std::min(d.filled + 1, cap);
   if (d.size < window) return ahead;
   const double stat = d.statistic();
   if (stat > kcfg_.detect_nis) {
@@ -448,19 +451,21 @@ EstimatorOutput KalmanEstimator::output_at(Timestamp t) {
     out.sigma_attitude_rad = diag_sqrt(body_from_ref * P.block<3, 3>(KalmanFilter::kTheta, KalmanFilter::kTheta) * body_from_ref.transpose());
     const Mat3 rate_cov = body_from_ref * P.block<3, 3>(KalmanFilter::kOmega, KalmanFilter::kOmega) * body_from_ref.transpose() +
                           Mat3::Identity() * (kcfg_.rate_jitter_rad_s * kcfg_.rate_jitter_rad_s);
-    // A manoeuvre's first half second: the motion has changed, the detector (1 s of innovations)
-    // has not fired yet, and the quiet model's covariance does not know. The newest 0.2 s of
-    // rate-sensor innovations do: when they depart from the filter beyond χ² 16 (3 dof), and the
-    // detector's 1 s statistic is above 8 as well, the rate's stated variance takes their mean
-    // departure too. The second condition matters: the blocks' noise is anti-persistent (larger
-    // over 0.2 s than the model says, cancelling over 1 s), and on χ² 16 alone the term fired in
-    // quiet flight often enough to take the 30 min orbital rate NEES from 2.38 to 1.96 (seed 1;
-    // 2.33 with both). It changes the stated 1σ only, not the estimate. Before it, 98 % of the
+    // A manoeuvre's first half second: the motion has changed, the detector has not fired yet,
+    // and the quiet model's covariance does not know. The newest 0.2 s of rate-sensor
+    // innovations do: when they depart from the filter beyond χ² 16 (3 dof), and their 1 s mean
+    // is beyond χ² 8 as well, the rate's stated variance takes their mean departure too. The
+    // second condition matters: the blocks' noise is anti-persistent (larger over 0.2 s than the
+    // model says, cancelling over 1 s), and on χ² 16 alone the term fired in quiet flight often
+    // enough to take the 30 min orbital rate NEES from 2.38 to 1.96 (seed 1; 2.33 with both).
+    // The 0.5 s mean, the detector's, cancels less: with it the term fired on 6.4 % of the
+    // quiet-flight outputs instead of 2.3 % (slew 2 °/s, seed 1). It changes the stated 1σ only, not the estimate. Before it, 98 % of the
     // rate NEES on a slew came from those outputs (errors up to 200 ″/s against a stated 2 ″/s).
-    double onset_chi2 = 0.0;
+    double onset_chi2 = 0.0, long_chi2 = 0.0;
     const Vec3 onset_nu = pass_.det.recent_mean(kOnsetBlocks, onset_chi2);
+    pass_.det.recent_mean(onset_long_blocks_, long_chi2);
     Mat3 onset_cov = Mat3::Zero();
-    if (onset_chi2 > kOnsetChi2 && pass_.det.statistic() > kOnsetWindowChi2) {
+    if (onset_chi2 > kOnsetChi2 && long_chi2 > kOnsetLongChi2) {
       const Vec3 onset_body = body_from_ref * (ref_from_sensor_rates_ * onset_nu);
       onset_cov = (onset_body.cwiseAbs2()).asDiagonal();
     }

@@ -47,6 +47,7 @@ class KalmanEstimator final : public Estimator {
     std::array<Vec3, 64> nu{};
     std::array<Vec3, 64> s{};
     int size = 0, head = 0;
+    int filled = 0;  // entries held (up to 64), for means longer than the window
     Vec3 sum_nu = Vec3::Zero(), sum_s = Vec3::Zero();
     bool manoeuvre = false;
     Timestamp until;
@@ -96,6 +97,7 @@ class KalmanEstimator final : public Estimator {
   LambdaEstimator lambda_;
   EstimatorCounters counters_{};
   int detector_blocks_ = 10;
+  int onset_long_blocks_ = 20;  // the onset term's 1 s of blocks
   Mat3 ref_from_sensor_rates_ = Mat3::Identity();  // body rate (ref axes) from the three sensors' rates
   int min_block_samples_ = 1;  // half a block's nominal count: shorter means are not fused
 

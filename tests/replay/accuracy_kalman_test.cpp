@@ -42,7 +42,7 @@ std::function<void(const sim::ScenarioRun&)> consistent(const std::string& what,
 TEST(Kalman, OrbitalThirtyMinutesAndTrackersHalfASecondApart) {
   const auto sync = pooled("kalman orbital 30 min", [](std::uint64_t s) { return kalman(orbital(s)); }, "all", 120,
                            consistent("kalman orbital", "all", 120));
-  // The paper's 2″: the Z axis (tracker 1's boresight, seen by tracker 2 alone) measured 2.04″
+  // The paper's 2″: the Z axis (tracker 1's boresight, seen by tracker 2 alone) measured 2.07″
   // pooled, set by the trackers' slow (minutes) errors and Λ's convergence about that axis, which
   // no estimator can average away (the joint kind measures 1.95″ there). The 1.6″ is not met.
   expect_within(sync.attitude_arcsec, 2.3, "attitude (paper 2″; Z ≈ 2.0″, see comment)");
@@ -59,7 +59,7 @@ TEST(Kalman, OrbitalThirtyMinutesAndTrackersHalfASecondApart) {
 TEST(Kalman, AttitudeControlResidual) {
   const auto p = pooled("kalman orbital_jitter", [](std::uint64_t s) { return motion("orbital_jitter", 1800, s); }, "all", 120,
                         consistent("kalman orbital_jitter", "all", 120));
-  // Measured 3.7 / 4.8 / 6.0″ and 2.5 / 2.9 / 3.9 ″/s (the joint kind: 8.5 / 9.3 / 10.9″ and
+  // Measured 3.8 / 4.8 / 6.0″ and 2.6 / 3.0 / 4.0 ″/s (the joint kind: 8.5 / 9.3 / 10.9″ and
   // 11.5 ″/s). The acceptance (5″; rate 3 ″/s) is not met on Z: that axis is seen by tracker 2
   // alone, 2″ once a second, against a residual up to 0.1 Hz predicted 1.1 s ahead.
   expect_within(p.attitude_arcsec, 7.0, "attitude (acceptance 5″ not met on Z; see comment)");
@@ -74,13 +74,13 @@ TEST(Kalman, SlewsToOneAndAHalfAndTwoDegreesPerSecond) {
                             EXPECT_GE(r.counters.kalman_manoeuvre_starts, 2u) << m;
                             lag.add(r);
                           });
-    lag.expect_exact(std::string("kalman ") + m);  // measured -0.39 and -0.17 ms
-    // Measured 8.1 / 9.6 / 12.6″ (1.5 °/s) and 8.2 / 9.8 / 12.4″ (2 °/s): within the paper's
-    // 20″, the 12″ not met on Z (the slew axis). Rate 8.6 / 10.7 / 20.9 and 9.1 / 11.2 /
-    // 23.2 ″/s: the paper's 18 ″/s is not met about the slew axis, where the filter follows the
-    // newest 50 ms blocks, whose noise is anti-persistent (docs/estimator.md, known limits).
-    expect_within(p.attitude_arcsec, 15.0, std::string(m) + " attitude (paper 20″)");
-    expect_within(p.rate_arcsec_s, 27.0, std::string(m) + " rate (paper 18 ″/s not met about the slew axis; see comment)");
+    lag.expect_exact(std::string("kalman ") + m);  // measured -0.42 and -0.32 ms
+    // Measured 7.9 / 9.1 / 9.9″ (1.5 °/s) and 8.2 / 9.7 / 11.1″ (2 °/s); rate 8.8 / 10.2 / 16.0
+    // and 8.9 / 10.4 / 16.6 ″/s. The bounds are the (12″, 18 ″/s; the paper's 20″ and
+    // 18 ″/s). Most of the slew-axis rate error is the first second after each step of
+    // acceleration, before the detector (0.5 s of innovations) has seen it.
+    expect_within(p.attitude_arcsec, 12.0, std::string(m) + " attitude (acceptance 12″)");
+    expect_within(p.rate_arcsec_s, 18.0, std::string(m) + " rate (acceptance 18 ″/s)");
   }
 }
 
@@ -115,8 +115,8 @@ TEST_F(KalmanBadInput, OutliersFlaggedValid) {
     EXPECT_GT(r.counters.kalman_tracker_gated, 15u);
     EXPECT_EQ(r.counters.kalman_resets, 1u);  // the start only: outliers restart nothing
   });
-  // The acceptance: no axis worse than 1.1× the clean case (measured: 1.50 / 1.99 / 2.18″ against
-  // 1.44 / 2.00 / 2.76″ on the same seeds).
+  // The acceptance: no axis worse than 1.1× the clean case (measured: 1.57 / 2.05 / 2.19″ against
+  // 1.53 / 2.07 / 2.79″ on the same seeds).
   for (int a = 0; a < 3; ++a) EXPECT_LE(p.attitude_arcsec[a], 1.1 * nominal_->attitude_arcsec[a]) << "axis " << a;
 }
 
