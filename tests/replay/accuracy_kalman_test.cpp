@@ -186,3 +186,20 @@ TEST_F(KalmanBadInput, RateSensorGapsOneAndTenSeconds) {
     expect_within_of_nominal(p, 2.0, "gap " + std::to_string(len) + " s");
   }
 }
+
+TEST_F(KalmanBadInput, SixtyArcsecGroundLambdaError) {
+  // The acceptance: within 2× nominal from 120 s, nominal from 600 s (here within 1.2×, as for
+  // the other "nominal" checks). 60″ in all: 34.6″ per axis. Runs of 900 s, so that the second
+  // check has 300 s to average. Measured 1.45 / 1.95 / 2.51″ from 120 s (nominal, 600 s runs:
+  // 1.53 / 2.07 / 2.79″) and 1.29 / 1.75 / 1.94″ from 600 s (nominal 1.28 / 1.75 / 1.93″).
+  const auto lambda60 = [](std::uint64_t s) {
+    auto spec = kalman(orbital(s, 900));
+    spec.lambda_ground_error_arcsec = 60.0 / std::sqrt(3.0);
+    return spec;
+  };
+  const auto early = pooled("kalman ground Λ 60″ off, from 120 s", lambda60, "all", 120);
+  for (int a = 0; a < 3; ++a) EXPECT_LE(early.attitude_arcsec[a], 2.0 * nominal_->attitude_arcsec[a]) << "axis " << a;
+  const auto late = pooled("kalman ground Λ 60″ off, from 600 s", lambda60, "all", 600);
+  const auto nominal_late = pooled("kalman orbital 900 s, from 600 s", [](std::uint64_t s) { return kalman(orbital(s, 900)); }, "all", 600);
+  for (int a = 0; a < 3; ++a) EXPECT_LE(late.attitude_arcsec[a], 1.2 * nominal_late.attitude_arcsec[a]) << "axis " << a;
+}
