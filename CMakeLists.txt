@@ -41,6 +41,7 @@ if(ORIENTD_WERROR)
 endif()
 if(ORIENTD_SANITIZE)
   add_compile_options(-fsanitize=${ORIENTD_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_compile_definitions(ORIENTD_CONTRACTS)  # pipeline/contract.hpp: contract checks on
   add_link_options(-fsanitize=${ORIENTD_SANITIZE})
 endif()
 # Deterministic floating point: never -ffast-math; keep FMA contraction off so replay output

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "daemon/clock.hpp"
+#include "daemon/can_drain.hpp"
 #include "pipeline/quat.hpp"
 
 namespace orientd {
@@ -25,37 +25,28 @@ bool CanInputs::own_id(std::uint32_t id) const {
 }
 
 void CanInputs::drain(Timestamp now) {
-  io::CanFrame f;
-  std::uint32_t err = 0, drops = kernel_drops_seen_;
-  std::int64_t rx_realtime_ns = 0;
-  const std::int64_t realtime_minus_mono = realtime_minus_monotonic_ns();
-  for (int i = 0; i < 4096; ++i) {  // bounded: housekeeping still reports during a flood
-    const auto r = rx_.read(f, err, drops, rx_realtime_ns);
-    if (r == io::CanReceiver::Read::kNone) break;
-    if (r == io::CanReceiver::Read::kError) {
-      bump(c_.can_rx_errors);
-      reopen_.failed(now);
-      break;
-    }
-    if (r == io::CanReceiver::Read::kErrorFrame) {
-      bump(c_.can_error_frames);
-      if (err & CAN_ERR_BUSOFF) bump(c_.can_bus_off);
-      if (const auto s = io::bus_state_from_error_frame(err, f.data[1]); s && *s != bus_state_) {
-        if (*s == io::CanBusState::kErrorPassive) bump(c_.can_error_passive);
-        std::fprintf(stderr, "orientd: CAN %s: controller %s (was %s)\n", cfg_.can.interface.c_str(), io::to_string(*s),
-                     io::to_string(bus_state_));
-        bus_state_ = *s;
-        bus_state_since_ = now;
-      }
-      continue;
-    }
-    // A time sync is placed at the frame's kernel receive time: this (not real-time) thread may
-    // read it milliseconds later, and that delay would go straight into every time tag.
-    on_frame(f, place_received(rx_realtime_ns, realtime_minus_mono, now));
+  // Bounded: housekeeping still reports during a flood. A time sync is placed at the frame's
+  // kernel receive time: this (not real-time) thread may read it milliseconds later, and that
+  // delay would go straight into every time tag.
+  const CanDrain d = drain_can(
+      rx_, kernel_drops_seen_, 4096, now, [&](const io::CanFrame& f, ReceiveTime rx) { on_frame(f, rx); },
+      [&](const io::CanFrame& f, std::uint32_t err) { on_error_frame(f, err, now); });
+  if (d.read_error) {
+    bump(c_.can_rx_errors);
+    reopen_.failed(now);
   }
-  if (drops != kernel_drops_seen_) {
-    bump(c_.can_rx_overflow, static_cast<std::uint32_t>(drops - kernel_drops_seen_));
-    kernel_drops_seen_ = drops;
+  if (d.new_kernel_drops != 0) bump(c_.can_rx_overflow, d.new_kernel_drops);
+}
+
+void CanInputs::on_error_frame(const io::CanFrame& f, std::uint32_t err, Timestamp now) {
+  bump(c_.can_error_frames);
+  if (err & CAN_ERR_BUSOFF) bump(c_.can_bus_off);
+  if (const auto s = io::bus_state_from_error_frame(err, f.data[1]); s && *s != bus_state_) {
+    if (*s == io::CanBusState::kErrorPassive) bump(c_.can_error_passive);
+    std::fprintf(stderr, "orientd: CAN %s: controller %s (was %s)\n", cfg_.can.interface.c_str(), io::to_string(*s),
+                 io::to_string(bus_state_));
+    bus_state_ = *s;
+    bus_state_since_ = now;
   }
 }
 

@@ -35,6 +35,7 @@ class CanInputs {
 
  private:
   void on_frame(const io::CanFrame& f, ReceiveTime rx);
+  void on_error_frame(const io::CanFrame& f, std::uint32_t error_class, Timestamp now);
   bool own_id(std::uint32_t id) const;
 
   const OrientdConfig& cfg_;

@@ -2,7 +2,7 @@
 
 #include <limits>
 
-#include "daemon/clock.hpp"
+#include "daemon/can_drain.hpp"
 
 namespace orientd {
 
@@ -35,32 +35,24 @@ Timestamp CanTrackerSource::next_due() const {
 }
 
 void CanTrackerSource::read_frames(Timestamp now) {
-  io::CanFrame f;
-  std::uint32_t err = 0, drops = kernel_drops_seen_;
-  std::int64_t rx_realtime_ns = 0;
-  const std::int64_t realtime_minus_mono = realtime_minus_monotonic_ns();  // vDSO clock reads: no syscall
   // Bounded: 64 frames are 16 results, far beyond two trackers at 1 Hz; a flood on the tracker
-  // IDs is read on the next passes while the thread keeps its heartbeat.
-  for (int i = 0; i < 64; ++i) {
-    const auto r = rx_.read(f, err, drops, rx_realtime_ns);
-    if (r == io::CanReceiver::Read::kNone) break;
-    if (r == io::CanReceiver::Read::kError) {
-      bump(c_.tracker_link_errors);
-      alive_ = false;  // e.g. the interface went away: left out of the poll set, counted once
-      break;
-    }
-    if (r != io::CanReceiver::Read::kFrame) continue;
-    bump(c_.tracker_can_frames);
-    io::TrackerMessage m;
-    // A result arrives with its last frame, at that frame's kernel receive time.
-    const Timestamp rx = place_received(rx_realtime_ns, realtime_minus_mono, now).t;
-    for (int t = 0; t < 2; ++t)
-      if (assemblers_[static_cast<std::size_t>(t)].push(f, m)) intake_.accept(t + 1, m, io::kTrackerCanTimeBits, rx);
+  // IDs is read on the next passes while the thread keeps its heartbeat. This socket filters on the
+  // tracker IDs and asks for no error frames.
+  const CanDrain d = drain_can(
+      rx_, kernel_drops_seen_, 64, now,
+      [&](const io::CanFrame& f, ReceiveTime rx) {
+        bump(c_.tracker_can_frames);
+        io::TrackerMessage m;
+        // A result arrives with its last frame, at that frame's kernel receive time.
+        for (int t = 0; t < 2; ++t)
+          if (assemblers_[static_cast<std::size_t>(t)].push(f, m)) intake_.accept(t + 1, m, io::kTrackerCanTimeBits, rx.t);
+      },
+      [](const io::CanFrame&, std::uint32_t) {});
+  if (d.read_error) {
+    bump(c_.tracker_link_errors);
+    alive_ = false;  // e.g. the interface went away: left out of the poll set, counted once
   }
-  if (drops != kernel_drops_seen_) {
-    bump(c_.tracker_can_overflow, static_cast<std::uint32_t>(drops - kernel_drops_seen_));
-    kernel_drops_seen_ = drops;
-  }
+  if (d.new_kernel_drops != 0) bump(c_.tracker_can_overflow, d.new_kernel_drops);
   publish_counters();
 }
 

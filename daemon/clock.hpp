@@ -46,12 +46,16 @@ inline ReceiveTime place_received(std::int64_t rx_realtime_ns, std::int64_t real
   return {t, rx_realtime_ns != 0 && t != read_at};
 }
 
-inline timespec to_timespec(Timestamp t) {
+// The one Timestamp/Duration → timespec conversion (an absolute deadline, a relative timeout;
+// both non-negative here).
+inline timespec to_timespec(std::int64_t ns) {
   timespec ts{};
-  ts.tv_sec = static_cast<time_t>(t.ns() / 1000000000);
-  ts.tv_nsec = static_cast<long>(t.ns() % 1000000000);
+  ts.tv_sec = static_cast<time_t>(ns / 1000000000);
+  ts.tv_nsec = static_cast<long>(ns % 1000000000);
   return ts;
 }
+inline timespec to_timespec(Timestamp t) { return to_timespec(t.ns()); }
+inline timespec to_timespec(Duration d) { return to_timespec(d.ns()); }
 
 // Sleeps until `t` (absolute, so a late wake-up never shifts later deadlines). Signals are
 // blocked in every thread (they arrive through signalfd), so EINTR only comes from a debugger.

@@ -17,7 +17,7 @@ TriggerSource::Result GpioTrigger::wait(Timestamp& edge_time) {
       return Result::kEdge;
     }
     pollfd fds[2] = {{stop_fd_, POLLIN, 0}, {line_.fd(), POLLIN, 0}};
-    const timespec ts{static_cast<time_t>(timeout_.ns() / 1000000000), static_cast<long>(timeout_.ns() % 1000000000)};
+    const timespec ts = to_timespec(timeout_);
     const int n = ppoll(fds, 2, &ts, nullptr);
     if (fds[0].revents & POLLIN) return Result::kStop;
     if (n == 0) return Result::kTimeout;

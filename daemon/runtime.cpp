@@ -276,7 +276,7 @@ struct Runtime::Impl {
       Duration wait = tracker_src->next_due() - now;
       if (wait > Duration::from_ms(100)) wait = Duration::from_ms(100);  // heartbeat at least 10 Hz
       if (wait < Duration{}) wait = Duration{};
-      const timespec ts{static_cast<time_t>(wait.ns() / 1000000000), static_cast<long>(wait.ns() % 1000000000)};
+      const timespec ts = to_timespec(wait);
       ppoll(fds, nfds, &ts, nullptr);
       if (stop.load(std::memory_order_acquire)) break;
       const Timestamp woke = monotonic_now();

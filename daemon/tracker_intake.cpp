@@ -1,5 +1,7 @@
 #include "daemon/tracker_intake.hpp"
 
+#include "pipeline/contract.hpp"
+
 namespace orientd {
 
 bool TrackerIntake::exposure_time(const io::TrackerMessage& m, unsigned time_bits, Timestamp now, Timestamp& out) const noexcept {
@@ -23,6 +25,9 @@ bool TrackerIntake::exposure_time(const io::TrackerMessage& m, unsigned time_bit
 }
 
 void TrackerIntake::accept(int link_tracker, const io::TrackerMessage& m, unsigned time_bits, Timestamp now) noexcept {
+  // The link's own side (its wiring), not the message's: the message is checked below.
+  ORIENTD_EXPECT(link_tracker == 1 || link_tracker == 2, "TrackerIntake::accept: a link belongs to tracker 1 or 2");
+  ORIENTD_EXPECT(time_bits >= 1 && time_bits <= 64, "TrackerIntake::accept: a time field of 1-64 bits");
   if (m.tracker_id != link_tracker) {
     bump(c_.tracker_id_mismatch);  // a result of the other tracker on this link: wiring or config
     return;
@@ -48,6 +53,7 @@ void TrackerIntake::accept(int link_tracker, const io::TrackerMessage& m, unsign
 }
 
 bool TrackerIntake::take(TrackerSample& out) noexcept {
+  ORIENTD_EXPECT(size_ <= pending_.size() && head_ < pending_.size(), "TrackerIntake: queue indices in range");
   if (size_ == 0) return false;
   out = pending_[head_];
   head_ = (head_ + 1) % pending_.size();

@@ -32,6 +32,7 @@
 #include <new>
 #include <type_traits>
 
+#include "pipeline/contract.hpp"
 #include "pipeline/cpu_relax.hpp"
 
 namespace orientd {
@@ -76,6 +77,7 @@ class SpscRing {
 
   // Consumer. Removes the element front() returned; only after a non-null front().
   void pop() noexcept {
+    ORIENTD_EXPECT(tail_local_ != head_cache_, "SpscRing::pop() on a ring that front() saw empty");
     const std::size_t t = tail_local_ + 1;
     tail_local_ = t;
     tail_.store(t, std::memory_order_release);

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "pipeline/contract.hpp"
+
 namespace orientd {
 namespace {
 
@@ -94,6 +96,17 @@ TEST_F(IntakeTest, RefusalsAreCounted) {
   while (in.take(s)) ++taken;
   EXPECT_EQ(taken, 8);
 }
+
+// The link's own tracker number and time width are the wiring's promise, not input (on in Debug
+// and the sanitizer builds; death tests fork, so not under ThreadSanitizer).
+#if ORIENTD_CONTRACTS_ACTIVE && !defined(__SANITIZE_THREAD__)
+TEST_F(IntakeTest, ALinkOfNoTrackerIsABrokenContract) {
+  TrackerIntake in(cfg, sync, c);
+  const Timestamp now = Timestamp::from_ns(1'000'000'000);
+  EXPECT_DEATH(in.accept(3, msg(3, 1, 0), 64, now), "contract broken.*tracker 1 or 2");
+  EXPECT_DEATH(in.accept(1, msg(1, 1, 0), 65, now), "contract broken.*1-64 bits");
+}
+#endif
 
 }  // namespace
 }  // namespace orientd

@@ -26,6 +26,19 @@ TEST(SpscRing, FifoFullAndEmpty) {
   EXPECT_FALSE(r.try_pop(v));
 }
 
+// The contract checks (pipeline/contract.hpp) are on in Debug and the sanitizer builds, off in
+// Release; death tests fork, which ThreadSanitizer does not follow well, so not under it.
+#if ORIENTD_CONTRACTS_ACTIVE && !defined(__SANITIZE_THREAD__)
+TEST(SpscRingDeathTest, PopWithoutAnElementIsABrokenContract) {
+  SpscRing<int, 4> r;
+  EXPECT_DEATH(r.pop(), "contract broken.*front\\(\\) saw empty");
+  ASSERT_TRUE(r.try_push(1));
+  ASSERT_NE(r.front(), nullptr);
+  r.pop();
+  EXPECT_DEATH(r.pop(), "contract broken");
+}
+#endif
+
 TEST(SpscRing, WrapsAroundManyTimes) {
   SpscRing<std::uint64_t, 8> r;
   std::uint64_t next_in = 0, next_out = 0;
