@@ -8,27 +8,21 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <utility>
 
 namespace orientd {
 
-InstanceLock::~InstanceLock() {
-  if (fd_ >= 0) close(fd_);
-}
-
 std::string InstanceLock::take(const std::string& path) {
   const std::string lock = path + ".lock";
-  const int fd = open(lock.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC, 0644);
+  io::UniqueFd owned(open(lock.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC, 0644));
+  const int fd = owned.get();
   if (fd < 0) return "cannot open " + lock + ": " + std::strerror(errno);
   struct stat st {};
-  if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    close(fd);
-    return lock + " is not a regular file";
-  }
+  if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) return lock + " is not a regular file";
   if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
     const int e = errno;
     char buf[32] = {};
     const ssize_t n = pread(fd, buf, sizeof buf - 1, 0);
-    close(fd);
     if (e != EWOULDBLOCK) return "cannot lock " + lock + ": " + std::strerror(e);
     const long pid = n > 0 ? std::strtol(buf, nullptr, 10) : 0;
     return "another orientd" + (pid > 0 ? " (pid " + std::to_string(pid) + ")" : std::string()) + " is running with " + path +
@@ -38,7 +32,7 @@ std::string InstanceLock::take(const std::string& path) {
   if (ftruncate(fd, 0) != 0 || pwrite(fd, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
     // The lock holds without the pid; a second instance then says "another orientd" unnamed.
   }
-  fd_ = fd;
+  fd_ = std::move(owned);
   return {};
 }
 

@@ -7,12 +7,13 @@
 
 #include <string>
 
+#include "io/unique_fd.hpp"
+
 namespace orientd {
 
 class InstanceLock {
  public:
   InstanceLock() = default;
-  ~InstanceLock();
   InstanceLock(const InstanceLock&) = delete;
   InstanceLock& operator=(const InstanceLock&) = delete;
 
@@ -21,7 +22,7 @@ class InstanceLock {
   [[nodiscard]] std::string take(const std::string& path);
 
  private:
-  int fd_ = -1;
+  io::UniqueFd fd_;
 };
 
 }  // namespace orientd

@@ -26,6 +26,7 @@
 #include "daemon/gpio_trigger.hpp"
 #include "daemon/housekeeping.hpp"
 #include "daemon/instance_lock.hpp"
+#include "io/unique_fd.hpp"
 #include "daemon/rings.hpp"
 #include "daemon/rt_setup.hpp"
 #include "daemon/sd_notify.hpp"
@@ -518,34 +519,35 @@ RunResult Runtime::run() {
   // (threads inherit the mask).
   if (!block_stop_signals()) return fail("cannot block SIGTERM/SIGINT");
   const sigset_t sigs = stop_signals();
-  const int sig_fd = signalfd(-1, &sigs, SFD_CLOEXEC | SFD_NONBLOCK);
+  const io::UniqueFd sig_fd_owner(signalfd(-1, &sigs, SFD_CLOEXEC | SFD_NONBLOCK));  // closed on every return
+  const int sig_fd = sig_fd_owner.get();
   if (sig_fd < 0) return fail(std::string("signalfd: ") + std::strerror(errno));
   m.stop_fd = eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
-  if (m.stop_fd < 0) return close(sig_fd), fail(std::string("eventfd: ") + std::strerror(errno));
+  if (m.stop_fd < 0) return fail(std::string("eventfd: ") + std::strerror(errno));
 
   // One daemon per status socket and state file, decided before either is touched.
   if (m.cfg.status.enabled)
-    if (const std::string e = m.status_lock.take(m.cfg.status.socket); !e.empty()) return close(sig_fd), fail(e);
+    if (const std::string e = m.status_lock.take(m.cfg.status.socket); !e.empty()) return fail(e);
   if (m.cfg.persist.enabled)
-    if (const std::string e = m.state_lock.take(m.cfg.persist.path); !e.empty()) return close(sig_fd), fail(e);
+    if (const std::string e = m.state_lock.take(m.cfg.persist.path); !e.empty()) return fail(e);
 
   // Devices first: a missing one fails start-up before the long set-up steps.
   if (m.cfg.io.output == OutputSinkKind::kCan)
     if (const std::string e = m.can_socket.open(m.cfg.can.interface, m.cfg.can.fd); !e.empty())
-      return close(sig_fd), fail("io.output = \"can\": " + e);
+      return fail("io.output = \"can\": " + e);
   if (m.cfg.io.trigger == TriggerKind::kGpio) {
     utsname un{};
     if (uname(&un) == 0 && !io::gpio_events_on_monotonic(un.release))
-      return close(sig_fd), fail(std::string("io.trigger = \"gpio\": kernel ") + un.release +
+      return fail(std::string("io.trigger = \"gpio\": kernel ") + un.release +
                                  " stamps GPIO edges on CLOCK_REALTIME (before 5.7), which steps with the wall clock; "
                                  "the sample times need CLOCK_MONOTONIC: run a kernel 5.7 or later");
     if (const std::string e = m.gpio_line.open(m.cfg.gpio.chip, m.cfg.gpio.line, "orientd"); !e.empty())
-      return close(sig_fd), fail("io.trigger = \"gpio\": " + e);
+      return fail("io.trigger = \"gpio\": " + e);
   }
   m.tracker_intake = std::make_unique<TrackerIntake>(m.cfg.tracker_link, m.time_sync, m.counters);
   if (m.cfg.io.trackers == TrackerSourceKind::kCan) {
     auto src = std::make_unique<CanTrackerSource>(m.cfg.tracker_link, *m.tracker_intake, m.counters);
-    if (const std::string e = src->open(); !e.empty()) return close(sig_fd), fail("io.trackers = \"can\": " + e);
+    if (const std::string e = src->open(); !e.empty()) return fail("io.trackers = \"can\": " + e);
     m.tracker_src = std::move(src);
   }
   if (m.cfg.io.trackers == TrackerSourceKind::kSerial)
@@ -553,13 +555,13 @@ RunResult Runtime::run() {
       if (const std::string e = m.tracker_ports[i].open(i == 0 ? m.cfg.tracker_link.device1 : m.cfg.tracker_link.device2,
                                                        m.cfg.tracker_link.baud);
           !e.empty())
-        return close(sig_fd), fail("io.trackers = \"serial\": tracker " + std::to_string(i + 1) + ": " + e);
+        return fail("io.trackers = \"serial\": tracker " + std::to_string(i + 1) + ": " + e);
   if (m.cfg.io.gyro == GyroSourceKind::kAds8688) {
     if (const std::string e = m.spi.open(m.cfg.adc.device, 1, static_cast<std::uint32_t>(m.cfg.adc.speed_hz)); !e.empty())
-      return close(sig_fd), fail("io.gyro = \"ads8688\": " + e);
+      return fail("io.gyro = \"ads8688\": " + e);
     m.adc = std::make_unique<io::Ads8688>(m.spi);
     if (const std::string e = m.adc->init(to_ads8688(m.cfg.adc.range)); !e.empty())
-      return close(sig_fd), fail("io.gyro = \"ads8688\": " + m.cfg.adc.device + ": " + e);
+      return fail("io.gyro = \"ads8688\": " + m.cfg.adc.device + ": " + e);
   }
   // The built-in simulator pre-computes the run (allocation happens here, not on a real-time thread).
   const bool sim = m.cfg.io.gyro == GyroSourceKind::kSim || m.cfg.io.trackers == TrackerSourceKind::kSim;
@@ -568,7 +570,6 @@ RunResult Runtime::run() {
     m.world = generate_world_until_signal(m.cfg, sig_fd, stop);
     if (!m.world) {
       // SIGTERM/SIGINT while the run was being simulated: a clean stop, nothing was started.
-      close(sig_fd);
       std::fprintf(stderr, "orientd: %s during start-up: stopped before the run began\n", stop.c_str());
       result.stop_reason = stop;
       return result;
@@ -578,7 +579,7 @@ RunResult Runtime::run() {
     m.estimator_cfg = m.cfg.estimator;  // all hardware: the config file describes the hardware
   }
   m.est = make_estimator(m.estimator_cfg);
-  if (!m.est) return close(sig_fd), fail("unknown estimator kind");
+  if (!m.est) return fail("unknown estimator kind");
   m.ground_calibration = m.est->calibration();
   m.ground_lambda = m.estimator_cfg.fusion.lambda_ground;
   if (m.cfg.persist.enabled) {
@@ -621,7 +622,7 @@ RunResult Runtime::run() {
 
   Housekeeping hk(m.opt, m.counters, m.hist, m.snapshot, *m.output_ring, *m.frame_ring, *m.record_gyro,
                   *m.record_trackers, m.acq_health, m.trk_health, m.out_health);
-  if (const std::string e = hk.open_files(m.estimator_cfg); !e.empty()) return close(sig_fd), fail(e);
+  if (const std::string e = hk.open_files(m.estimator_cfg); !e.empty()) return fail(e);
 
   std::vector<std::string> warnings;
   if (m.cfg.threads.lock_memory)
@@ -653,7 +654,6 @@ RunResult Runtime::run() {
       m.go.store(true, std::memory_order_release);
       m.go.notify_all();
       join_all();
-      close(sig_fd);
       result.exit_code = 1;
       result.stop_reason = "setup";
       std::fprintf(stderr, "orientd: refusing to start without real-time privileges (--require-rt)\n");
@@ -760,7 +760,6 @@ RunResult Runtime::run() {
   m.request_stop();
   join_all();
   hk.drain();
-  close(sig_fd);
   for (std::atomic<int>* left : {&m.can_handoff.fresh, &m.can_handoff.retired})
     if (const int fd = left->exchange(-1); fd >= 0) close(fd);
   result.counters = m.counters.load();

@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <utility>
 
 namespace orientd {
 namespace {
@@ -33,11 +34,10 @@ void set_timeouts(int fd, int ms) {
 }  // namespace
 
 StatusServer::~StatusServer() {
-  for (std::size_t i = 0; i < clients_.size(); ++i)
-    if (clients_[i].fd >= 0) close(clients_[i].fd);
-  if (epoll_fd_ >= 0) close(epoll_fd_);
-  if (fd_ >= 0) {
-    close(fd_);
+  // The clients and the epoll set close with their members; the listening socket first here, so
+  // that its file is removed only once nothing listens on it.
+  if (fd_.valid()) {
+    fd_.reset();
     // Only the socket this server bound: if another process has replaced it since, it stays.
     struct stat st {};
     if (lstat(path_.c_str(), &st) == 0 && S_ISSOCK(st.st_mode) && st.st_dev == dev_ && st.st_ino == ino_) unlink(path_.c_str());
@@ -47,69 +47,65 @@ StatusServer::~StatusServer() {
 std::string StatusServer::open(const std::string& path) {
   sockaddr_un a;
   if (!make_address(path, a)) return "status socket path too long or empty: " + path;
-  const int fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
+  io::UniqueFd owned(socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0));
+  const int fd = owned.get();
   if (fd < 0) return std::string("status socket: ") + std::strerror(errno);
   // Only a socket is ever removed here, and only a dead one (left by a killed daemon): a live
   // one belongs to another orientd, and anything else at the path is not ours.
   struct stat st {};
   if (lstat(path.c_str(), &st) == 0) {
     if (!S_ISSOCK(st.st_mode)) {
-      close(fd);
       return "refusing to replace " + path + ": it exists and is not a socket";
     }
-    const int probe = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
-    const bool live = probe >= 0 && connect(probe, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
-    if (probe >= 0) close(probe);
+    const io::UniqueFd probe(socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0));
+    const bool live = probe.valid() && connect(probe.get(), reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
     if (live) {
-      close(fd);
       return path + " is served by another running orientd (stop it, or give this one another status.socket)";
     }
     unlink(path.c_str());
   }
   if (bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || listen(fd, SOMAXCONN) != 0) {
-    const std::string e = std::strerror(errno);
-    close(fd);
-    return "cannot listen on " + path + ": " + e;
+    return "cannot listen on " + path + ": " + std::strerror(errno);
   }
   chmod(path.c_str(), 0660);
   if (lstat(path.c_str(), &st) == 0) dev_ = st.st_dev, ino_ = st.st_ino;
-  fd_ = fd;
+  fd_ = std::move(owned);
   path_ = path;
-  epoll_fd_ = epoll_create1(EPOLL_CLOEXEC);
+  epoll_fd_.reset(epoll_create1(EPOLL_CLOEXEC));
   epoll_event ev{};
   ev.events = EPOLLIN;
   ev.data.u64 = kListenTag;
-  if (epoll_fd_ < 0 || epoll_ctl(epoll_fd_, EPOLL_CTL_ADD, fd_, &ev) != 0)
+  if (!epoll_fd_.valid() || epoll_ctl(epoll_fd_.get(), EPOLL_CTL_ADD, fd_.get(), &ev) != 0)
     return std::string("status socket: epoll: ") + std::strerror(errno);  // the destructor cleans up
   return {};
 }
 
 std::size_t StatusServer::clients() const {
   std::size_t n = 0;
-  for (const auto& c : clients_) n += c.fd >= 0 ? 1 : 0;
+  for (const auto& c : clients_) n += c.fd.valid() ? 1 : 0;
   return n;
 }
 
 void StatusServer::serve(Timestamp now, const std::function<std::string(bool json)>& render) {
-  if (epoll_fd_ < 0) return;
+  if (!epoll_fd_.valid()) return;
   epoll_event ev[kMaxClients + 1];
-  const int n = epoll_wait(epoll_fd_, ev, static_cast<int>(kMaxClients + 1), 0);
+  const int n = epoll_wait(epoll_fd_.get(), ev, static_cast<int>(kMaxClients + 1), 0);
   for (int i = 0; i < n; ++i) {
     if (ev[i].data.u64 == kListenTag) accept_pending(now);
-    else if (ev[i].data.u64 < clients_.size() && clients_[ev[i].data.u64].fd >= 0) on_ready(ev[i].data.u64, ev[i].events, render);
+    else if (ev[i].data.u64 < clients_.size() && clients_[ev[i].data.u64].fd.valid()) on_ready(ev[i].data.u64, ev[i].events, render);
   }
   for (std::size_t i = 0; i < clients_.size(); ++i)
-    if (clients_[i].fd >= 0 && now >= clients_[i].deadline) finish(i, false);
+    if (clients_[i].fd.valid() && now >= clients_[i].deadline) finish(i, false);
 }
 
 void StatusServer::accept_pending(Timestamp now) {
   // Bounded per call, so a flood of connections cannot hold housekeeping either.
   for (std::size_t k = 0; k < 4 * kMaxClients; ++k) {
-    const int c = accept4(fd_, nullptr, nullptr, SOCK_CLOEXEC | SOCK_NONBLOCK);
+    const int c = accept4(fd_.get(), nullptr, nullptr, SOCK_CLOEXEC | SOCK_NONBLOCK);
     if (c < 0) return;  // EAGAIN: none left (or a transient error: the next call retries)
     std::size_t slot = clients_.size();
     for (std::size_t i = 0; i < clients_.size(); ++i)
-      if (clients_[i].fd < 0) { slot = i; break; }
+      if (!clients_[i].fd.valid()) { slot = i; break; }
     if (slot == clients_.size()) {  // all taken: the longest waiting client makes room
       slot = 0;
       for (std::size_t i = 1; i < clients_.size(); ++i)
@@ -117,7 +113,7 @@ void StatusServer::accept_pending(Timestamp now) {
       finish(slot, false);
     }
     Client& cl = clients_[slot];
-    cl.fd = c;
+    cl.fd.reset(c);
     cl.deadline = now + kClientTime;
     cl.order = ++accepted_;
     cl.got = 0;
@@ -126,7 +122,7 @@ void StatusServer::accept_pending(Timestamp now) {
     epoll_event ev{};
     ev.events = EPOLLIN | EPOLLRDHUP;
     ev.data.u64 = slot;
-    if (epoll_ctl(epoll_fd_, EPOLL_CTL_ADD, c, &ev) != 0) finish(slot, false);
+    if (epoll_ctl(epoll_fd_.get(), EPOLL_CTL_ADD, c, &ev) != 0) finish(slot, false);
   }
 }
 
@@ -136,7 +132,7 @@ void StatusServer::on_ready(std::size_t slot, std::uint32_t events, const std::f
     if (events & (EPOLLERR | EPOLLHUP)) return finish(slot, false);
     return send_some(slot);
   }
-  const ssize_t n = recv(c.fd, c.request.data() + c.got, c.request.size() - 1 - c.got, 0);
+  const ssize_t n = recv(c.fd.get(), c.request.data() + c.got, c.request.size() - 1 - c.got, 0);
   if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) return;
   if (n < 0 || (n == 0 && c.got == 0)) return finish(slot, false);  // error, or closed without asking
   c.got += static_cast<std::size_t>(n);
@@ -149,14 +145,14 @@ void StatusServer::on_ready(std::size_t slot, std::uint32_t events, const std::f
   epoll_event ev{};
   ev.events = EPOLLOUT;
   ev.data.u64 = slot;
-  epoll_ctl(epoll_fd_, EPOLL_CTL_MOD, c.fd, &ev);
+  epoll_ctl(epoll_fd_.get(), EPOLL_CTL_MOD, c.fd.get(), &ev);
   send_some(slot);
 }
 
 void StatusServer::send_some(std::size_t slot) {
   Client& c = clients_[slot];
   while (c.sent < c.answer.size()) {
-    const ssize_t w = send(c.fd, c.answer.data() + c.sent, c.answer.size() - c.sent, MSG_NOSIGNAL | MSG_DONTWAIT);
+    const ssize_t w = send(c.fd.get(), c.answer.data() + c.sent, c.answer.size() - c.sent, MSG_NOSIGNAL | MSG_DONTWAIT);
     if (w < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) return;  // wait for EPOLLOUT
     if (w <= 0) return finish(slot, false);
     c.sent += static_cast<std::size_t>(w);
@@ -166,10 +162,9 @@ void StatusServer::send_some(std::size_t slot) {
 
 void StatusServer::finish(std::size_t slot, bool answered) {
   Client& c = clients_[slot];
-  if (c.fd < 0) return;
-  epoll_ctl(epoll_fd_, EPOLL_CTL_DEL, c.fd, nullptr);
-  close(c.fd);
-  c.fd = -1;
+  if (!c.fd.valid()) return;
+  epoll_ctl(epoll_fd_.get(), EPOLL_CTL_DEL, c.fd.get(), nullptr);
+  c.fd.reset();
   c.answer.clear();
   ++(answered ? served_ : dropped_);
 }
@@ -178,24 +173,22 @@ bool query_status(const std::string& path, bool json, std::string& answer, std::
   answer.clear();
   sockaddr_un a;
   if (!make_address(path, a)) return why = "bad socket path " + path, false;
-  const int fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  const io::UniqueFd owned(socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0));
+  const int fd = owned.get();
   if (fd < 0) return why = std::strerror(errno), false;
   set_timeouts(fd, 2000);
   if (connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
     why = "cannot reach the daemon at " + path + ": " + std::strerror(errno) + " (is it running? see status.socket)";
-    close(fd);
     return false;
   }
   const char* req = json ? "json\n" : "text\n";
   if (send(fd, req, std::strlen(req), MSG_NOSIGNAL) < 0) {
     why = std::strerror(errno);
-    close(fd);
     return false;
   }
   char buf[4096];
   ssize_t n;
   while ((n = recv(fd, buf, sizeof buf, 0)) > 0) answer.append(buf, static_cast<std::size_t>(n));
-  close(fd);
   if (answer.empty()) return why = "no answer from " + path, false;
   return true;
 }

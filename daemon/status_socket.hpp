@@ -14,6 +14,7 @@
 #include <functional>
 #include <string>
 
+#include "io/unique_fd.hpp"
 #include "pipeline/time.hpp"
 
 namespace orientd {
@@ -32,7 +33,7 @@ class StatusServer {
   // orientd) or anything that is not a socket is refused. "" on success, else why.
   std::string open(const std::string& path);
   // Readable (POLLIN) when a client connects or a client's socket is ready; -1 before open().
-  int fd() const { return epoll_fd_; }
+  int fd() const { return epoll_fd_.get(); }
   // Accepts, reads, answers and times out whatever is ready at `now`; never blocks. Call it when
   // fd() is readable and at least every few tens of ms, so late clients are dropped on time.
   void serve(Timestamp now, const std::function<std::string(bool json)>& render);
@@ -43,7 +44,7 @@ class StatusServer {
 
  private:
   struct Client {
-    int fd = -1;
+    io::UniqueFd fd;
     Timestamp deadline;
     std::uint64_t order = 0;  // accept order: the lowest is the longest waiting
     std::size_t got = 0;
@@ -56,8 +57,8 @@ class StatusServer {
   void send_some(std::size_t slot);
   void finish(std::size_t slot, bool answered);
 
-  int fd_ = -1;        // the listening socket
-  int epoll_fd_ = -1;  // the listening socket and every client
+  io::UniqueFd fd_;        // the listening socket
+  io::UniqueFd epoll_fd_;  // the listening socket and every client
   std::string path_;
   dev_t dev_ = 0;  // the bound socket file: the destructor removes only this one
   ino_t ino_ = 0;

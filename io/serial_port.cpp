@@ -35,16 +35,12 @@ speed_t speed_of(int baud) {
 
 }  // namespace
 
-SerialPort::~SerialPort() {
-  if (fd_ >= 0) ::close(fd_);
-}
-
 std::string SerialPort::open(const std::string& path, int baud) {
   if (!supported_baud(baud)) return path + ": unsupported speed " + std::to_string(baud);
-  fd_ = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
-  if (fd_ < 0) return "cannot open " + path + ": " + std::strerror(errno);
+  fd_.reset(::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC));
+  if (!fd_.valid()) return "cannot open " + path + ": " + std::strerror(errno);
   termios t{};
-  if (tcgetattr(fd_, &t) != 0) return path + " is not a serial line: " + std::strerror(errno);
+  if (tcgetattr(fd_.get(), &t) != 0) return path + " is not a serial line: " + std::strerror(errno);
   cfmakeraw(&t);
   t.c_cflag &= ~static_cast<tcflag_t>(CSTOPB | PARENB | CRTSCTS);
   t.c_cflag |= CLOCAL | CREAD | CS8;
@@ -52,14 +48,14 @@ std::string SerialPort::open(const std::string& path, int baud) {
   // (hang-up). With VMIN = 0 the two would look the same.
   t.c_cc[VMIN] = 1;
   t.c_cc[VTIME] = 0;
-  if (cfsetispeed(&t, speed_of(baud)) != 0 || cfsetospeed(&t, speed_of(baud)) != 0 || tcsetattr(fd_, TCSANOW, &t) != 0)
+  if (cfsetispeed(&t, speed_of(baud)) != 0 || cfsetospeed(&t, speed_of(baud)) != 0 || tcsetattr(fd_.get(), TCSANOW, &t) != 0)
     return path + ": cannot configure 8N1 raw at " + std::to_string(baud) + " baud: " + std::strerror(errno);
-  tcflush(fd_, TCIFLUSH);  // bytes from before the daemon started belong to no result it can time
+  tcflush(fd_.get(), TCIFLUSH);  // bytes from before the daemon started belong to no result it can time
   return {};
 }
 
 long SerialPort::read(std::uint8_t* buf, std::size_t n) noexcept {
-  const ssize_t r = ::read(fd_, buf, n);
+  const ssize_t r = ::read(fd_.get(), buf, n);
   if (r > 0) return static_cast<long>(r);
   if (r == 0) {
     // Non-blocking with VMIN = 1, an empty line is EAGAIN: end-of-file is a hang-up.

@@ -7,25 +7,26 @@
 #include <cstdint>
 #include <string>
 
+#include "io/unique_fd.hpp"
+
 namespace orientd::io {
 
 class SerialPort {
  public:
   SerialPort() = default;
-  ~SerialPort();
   SerialPort(const SerialPort&) = delete;
   SerialPort& operator=(const SerialPort&) = delete;
 
   // Opens `path` at `baud` (one of kSupportedBauds). "" on success, else one line why.
   std::string open(const std::string& path, int baud);
-  int fd() const { return fd_; }
+  int fd() const { return fd_.get(); }
   // Reads what is there, never blocks: bytes read, 0 when nothing is waiting, -1 on an error
   // (errno in last_errno(); EIO or EPIPE when the line hung up, e.g. the other end of a pty closed).
   long read(std::uint8_t* buf, std::size_t n) noexcept;
   int last_errno() const { return last_errno_; }
 
  private:
-  int fd_ = -1;
+  UniqueFd fd_;
   int last_errno_ = 0;
 };
 

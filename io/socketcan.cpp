@@ -20,10 +20,6 @@ bool valid_ifname(const std::string& name) {
   return true;
 }
 
-CanSocket::~CanSocket() {
-  if (fd_ >= 0) close(fd_);
-}
-
 namespace {
 
 // A non-blocking CAN_RAW socket bound to `ifname`, configured by `setup(fd)` before the bind
@@ -50,15 +46,15 @@ int open_bound(const std::string& ifname, std::string& err, Setup&& setup) {
 
 std::string CanSocket::open(const std::string& ifname, bool fd) {
   std::string err;
-  if (fd_ >= 0) close(fd_), fd_ = -1;
-  fd_ = open_bound(ifname, err, [&](int s) -> std::string {
+  fd_.reset();
+  fd_.reset(open_bound(ifname, err, [&](int s) -> std::string {
     const int on = 1;
     if (fd && setsockopt(s, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof on) != 0)
       return "CAN FD not available on " + ifname + " (" + std::strerror(errno) + "): set its MTU to 72 or use can.fd = false";
     // Only transmit here: receive nothing (time sync and commands are a separate socket).
     setsockopt(s, SOL_CAN_RAW, CAN_RAW_FILTER, nullptr, 0);
     return {};
-  });
+  }));
   fd_frames_ = fd;
   return err;
 }
@@ -74,14 +70,14 @@ CanSocket::Write CanSocket::write(const CanFrame& f) noexcept {
     cf.flags = CANFD_BRS;
     std::memcpy(cf.data, f.data.data(), f.len);
     want = sizeof cf;
-    n = ::write(fd_, &cf, want);
+    n = ::write(fd_.get(), &cf, want);
   } else {
     can_frame cf{};
     cf.can_id = f.id | (f.extended ? CAN_EFF_FLAG : 0u);
     cf.len = f.len;
     std::memcpy(cf.data, f.data.data(), f.len);
     want = sizeof cf;
-    n = ::write(fd_, &cf, want);
+    n = ::write(fd_.get(), &cf, want);
   }
   if (n == static_cast<ssize_t>(want)) return Write::kOk;
   last_errno_ = n < 0 ? errno : EIO;
@@ -89,16 +85,12 @@ CanSocket::Write CanSocket::write(const CanFrame& f) noexcept {
   return Write::kError;
 }
 
-CanReceiver::~CanReceiver() {
-  if (fd_ >= 0) close(fd_);
-}
-
 std::string CanReceiver::open(const std::string& ifname, std::span<const std::uint32_t> only_ids) {
   std::string err;
-  if (fd_ >= 0) close(fd_), fd_ = -1;
+  fd_.reset();
   constexpr std::size_t kMaxIds = 16;
   if (only_ids.size() > kMaxIds) return "at most 16 receive IDs";
-  fd_ = open_bound(ifname, err, [&](int s) -> std::string {
+  fd_.reset(open_bound(ifname, err, [&](int s) -> std::string {
     const int on = 1;
     int rc = setsockopt(s, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on);
     rc |= setsockopt(s, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on);
@@ -114,7 +106,7 @@ std::string CanReceiver::open(const std::string& ifname, std::span<const std::ui
     }
     if (rc != 0) return "cannot configure the receive socket on " + ifname + " (" + std::strerror(errno) + ")";
     return {};
-  });
+  }));
   return err;
 }
 
@@ -128,7 +120,7 @@ CanReceiver::Read CanReceiver::read(CanFrame& out, std::uint32_t& error_class, s
   msg.msg_iovlen = 1;
   msg.msg_control = control;
   msg.msg_controllen = sizeof control;
-  const ssize_t n = recvmsg(fd_, &msg, MSG_DONTWAIT);
+  const ssize_t n = recvmsg(fd_.get(), &msg, MSG_DONTWAIT);
   if (n < 0) return errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR ? Read::kNone : Read::kError;
   rx_realtime_ns = 0;
   for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c; c = CMSG_NXTHDR(&msg, c)) {

@@ -8,25 +8,25 @@
 #include <string>
 
 #include "io/can_frame.hpp"
+#include "io/unique_fd.hpp"
 
 namespace orientd::io {
 
 class CanSocket {
  public:
   CanSocket() = default;
-  ~CanSocket();
   CanSocket(const CanSocket&) = delete;
   CanSocket& operator=(const CanSocket&) = delete;
 
   // Opens `ifname` (e.g. "vcan0"), FD frames enabled when `fd`. "" on success, else one line why.
   // A socket already open is closed first (a re-open after the interface failed).
   std::string open(const std::string& ifname, bool fd);
-  int fd() const { return fd_; }
+  int fd() const { return fd_.get(); }
   // Gives up the descriptor without closing it (-1 after), to hand it to another socket object.
-  int release() noexcept { const int f = fd_; fd_ = -1; return f; }
+  int release() noexcept { return fd_.release(); }
   // Takes `fd` (same interface and FD setting) and returns the old descriptor, not closed: the
   // output thread adopts a re-opened socket this way and leaves the close to housekeeping.
-  int exchange(int fd) noexcept { const int old = fd_; fd_ = fd; return old; }
+  int exchange(int fd) noexcept { return fd_.exchange(fd); }
 
   enum class Write { kOk, kQueueFull, kError };
   // One frame; never blocks. kQueueFull: ENOBUFS/EAGAIN (count and go on); kError: anything else
@@ -35,7 +35,7 @@ class CanSocket {
   int last_errno() const { return last_errno_; }
 
  private:
-  int fd_ = -1;
+  UniqueFd fd_;
   bool fd_frames_ = false;
   int last_errno_ = 0;
 };
@@ -50,13 +50,12 @@ class CanSocket {
 class CanReceiver {
  public:
   CanReceiver() = default;
-  ~CanReceiver();
   CanReceiver(const CanReceiver&) = delete;
   CanReceiver& operator=(const CanReceiver&) = delete;
 
   // A socket already open is closed first (a re-open after the interface failed).
   std::string open(const std::string& ifname, std::span<const std::uint32_t> only_ids = {});
-  int fd() const { return fd_; }
+  int fd() const { return fd_.get(); }
 
   enum class Read { kFrame, kErrorFrame, kNone, kError };
   // kFrame: `out` holds it. kErrorFrame: `error_class` holds the CAN_ERR_* bits of its ID and
@@ -66,7 +65,7 @@ class CanReceiver {
   Read read(CanFrame& out, std::uint32_t& error_class, std::uint32_t& kernel_drops, std::int64_t& rx_realtime_ns) noexcept;
 
  private:
-  int fd_ = -1;
+  UniqueFd fd_;
 };
 
 // A valid interface name (1..15 of [A-Za-z0-9_.-]).

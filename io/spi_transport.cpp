@@ -10,18 +10,14 @@
 
 namespace orientd::io {
 
-SpidevTransport::~SpidevTransport() {
-  if (fd_ >= 0) ::close(fd_);
-}
-
 std::string SpidevTransport::open(const std::string& path, int mode, std::uint32_t speed_hz) {
   if (mode < 0 || mode > 3) return path + ": SPI mode must be 0..3";
-  fd_ = ::open(path.c_str(), O_RDWR | O_CLOEXEC);
-  if (fd_ < 0) return "cannot open " + path + ": " + std::strerror(errno);
+  fd_.reset(::open(path.c_str(), O_RDWR | O_CLOEXEC));
+  if (!fd_.valid()) return "cannot open " + path + ": " + std::strerror(errno);
   const std::uint8_t m = static_cast<std::uint8_t>(mode), bits = 8;
-  if (ioctl(fd_, SPI_IOC_WR_MODE, &m) < 0) return path + ": cannot set SPI mode " + std::to_string(mode) + ": " + std::strerror(errno);
-  if (ioctl(fd_, SPI_IOC_WR_BITS_PER_WORD, &bits) < 0) return path + ": cannot set 8-bit words: " + std::strerror(errno);
-  if (ioctl(fd_, SPI_IOC_WR_MAX_SPEED_HZ, &speed_hz) < 0)
+  if (ioctl(fd_.get(), SPI_IOC_WR_MODE, &m) < 0) return path + ": cannot set SPI mode " + std::to_string(mode) + ": " + std::strerror(errno);
+  if (ioctl(fd_.get(), SPI_IOC_WR_BITS_PER_WORD, &bits) < 0) return path + ": cannot set 8-bit words: " + std::strerror(errno);
+  if (ioctl(fd_.get(), SPI_IOC_WR_MAX_SPEED_HZ, &speed_hz) < 0)
     return path + ": cannot set " + std::to_string(speed_hz) + " Hz: " + std::strerror(errno);
   speed_hz_ = speed_hz;
   return {};
@@ -41,7 +37,7 @@ bool SpidevTransport::transfer(const std::uint8_t* tx, std::uint8_t* rx, std::si
   }
   // SPI_IOC_MESSAGE(n) with a run-time n (the macro's array type would be a VLA in C++).
   const unsigned long request = _IOC(_IOC_WRITE, SPI_IOC_MAGIC, 0, frames * sizeof(spi_ioc_transfer));
-  if (ioctl(fd_, request, t) < 0) {
+  if (ioctl(fd_.get(), request, t) < 0) {
     last_errno_ = errno;
     return false;
   }

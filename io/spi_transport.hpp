@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <string>
 
+#include "io/unique_fd.hpp"
+
 namespace orientd::io {
 
 class SpiTransport {
@@ -21,7 +23,6 @@ class SpidevTransport final : public SpiTransport {
  public:
   static constexpr std::size_t kMaxFrames = 8;
   SpidevTransport() = default;
-  ~SpidevTransport() override;
   SpidevTransport(const SpidevTransport&) = delete;
   SpidevTransport& operator=(const SpidevTransport&) = delete;
 
@@ -31,7 +32,7 @@ class SpidevTransport final : public SpiTransport {
   int last_errno() const { return last_errno_; }
 
  private:
-  int fd_ = -1;
+  UniqueFd fd_;
   std::uint32_t speed_hz_ = 0;
   int last_errno_ = 0;
 };
