@@ -144,8 +144,8 @@ struct KalmanConfig {
   // model is used until it has stayed below for `manoeuvre_hold`.
   // Why 0.5 s: a step of acceleration Δa shows in the window's mean as Δa·T²/(2W) after T, so
   // it is seen after T ∝ √(W·σ_W), σ_W the rate noise of a W-long mean (18.5 ″/s at 0.5 s,
-  // about 12 at 1 s): 0.5 s sees it about 15 % sooner, and the filter's error grows as Δa·T
-  // until then. Measured over 12 seeds of each slew: the slew-axis rate error 20.5 → 15.7 ″/s
+  // 11.6 at 1 s): 0.5 s sees it about 11 % sooner, and the filter's error grows as Δa·T until
+  // then (its squared error over the onset as T³). Measured over 12 seeds of each slew: the slew-axis rate error 20.5 → 15.7 ″/s
   // (1.5 °/s) and 22.9 → 16.5 (2 °/s); in quiet flight the rate error rises 0.57 → 0.77 ″/s,
   // the cost of the detector's false alarms (docs/estimator.md).
   Duration detector_window = Duration::from_ms(500);
