@@ -308,7 +308,8 @@ void JointEstimator::process_epoch(const Epoch& e) {
 //    the fit's reduced χ² when the epochs scatter more than their σ say (Predictor), plus what
 //    the fit cannot average: the trackers' slow error (tracker.slow_sigma_arcsec) and Λ's own 1σ
 //    in the share tracker 2 has on each axis of the newest epoch (all of it for tracker 2 alone,
-//    none for tracker 1 alone); and the fit's measured misses of new epochs beyond their noise,
+//    none for tracker 1 alone), with both trackers' slow error in that share too (Λ is their
+//    difference); and the fit's measured misses of new epochs beyond their noise,
 //    scaled to the output's horizon (track_prediction_error);
 //  - attitude from the gyro path: the newest epoch's σ and the rate's error integrated over its
 //    age (linearly for the first second, as a random walk after);
@@ -344,6 +345,11 @@ void JointEstimator::state_sigma(EstimatorOutput& out, const RateEstimate& rate,
                           ? Vec3((Vec3::Ones() - last_epoch_->sigma_rad.cwiseAbs2().cwiseQuotient(s1.cwiseAbs2())).cwiseMax(0.0))
                           : Vec3(Vec3::Ones());
       att_var_ref += w2.cwiseProduct(lambda_.sigma_st1_rad()).cwiseAbs2();
+      // Λ's 1σ is its pairs' white scatter over the window; the trackers' slow errors (minutes)
+      // do not average there, and Λ carries both trackers' (it is their difference): twice
+      // tracker.slow_sigma_arcsec² more in tracker 2's share. Without it the slew attitude NEES
+      // was 6.09 / 6.02 (1.5 / 2 °/s; 5.12 / 5.10 with it) and orbital 2.86 (2.30).
+      att_var_ref += w2.cwiseAbs2() * (2.0 * cfg_.tracker.slow_sigma_rad * cfg_.tracker.slow_sigma_rad);
     }
   }
   const Mat3 body_from_ref = cfg_.q_ref_from_body.conjugate().toRotationMatrix();

@@ -11,7 +11,7 @@ TEST(Orbital, ThirtyMinutesWithinThePaper) {
   const auto p = pooled("orbital 30 min", [](std::uint64_t s) { return orbital(s); }, "all", 120, nees.collect("all", 120));
   expect_within(p.attitude_arcsec, 2.0, "attitude (paper: 2″)");
   expect_within(p.rate_arcsec_s, 12.0, "rate (paper: 12 ″/s)");
-  nees.expect_consistent("orbital 30 min, joint's stated 1 sigma");  // measured 2.86 / 2.91 (compare_estimators, 5 seeds)
+  nees.expect_consistent("orbital 30 min, joint's stated 1 sigma");  // measured 2.30 / 2.91 (compare_estimators, 5 seeds)
 }
 
 TEST(Orbital, SixtyArcsecGroundLambdaError) {
