@@ -145,9 +145,10 @@ struct KalmanConfig {
   // Why 0.5 s: a step of acceleration Δa shows in the window's mean as Δa·T²/(2W) after T, so
   // it is seen after T ∝ √(W·σ_W), σ_W the rate noise of a W-long mean (18.5 ″/s at 0.5 s,
   // 11.6 at 1 s): 0.5 s sees it about 11 % sooner, and the filter's error grows as Δa·T until
-  // then (its squared error over the onset as T³). Measured over 12 seeds of each slew: the slew-axis rate error 20.5 → 15.7 ″/s
-  // (1.5 °/s) and 22.9 → 16.5 (2 °/s); in quiet flight the rate error rises 0.57 → 0.77 ″/s,
-  // the cost of the detector's false alarms (docs/estimator.md).
+  // then (its squared error over the onset as T³). Measured over 12 seeds of each slew: the
+  // slew-axis rate error 20.5 → 15.7 ″/s (1.5 °/s) and 22.9 → 16.5 (2 °/s); in quiet flight
+  // the rate error rises 0.57 → 0.77 ″/s, the cost of the detector's false alarms
+  // (docs/estimator.md).
   Duration detector_window = Duration::from_ms(500);
   double detect_nis = 40.0;
   Duration manoeuvre_hold = Duration::from_s(3);

@@ -459,8 +459,8 @@ EstimatorOutput KalmanEstimator::output_at(Timestamp t) {
     // model says, cancelling over 1 s), and on χ² 16 alone the term fired in quiet flight often
     // enough to take the 30 min orbital rate NEES from 2.38 to 1.96 (seed 1; 2.33 with both).
     // The 0.5 s mean, the detector's, cancels less: with it the term fired on 6.4 % of the
-    // quiet-flight outputs instead of 2.3 % (slew 2 °/s, seed 1). It changes the stated 1σ only, not the estimate. Before it, 98 % of the
-    // rate NEES on a slew came from those outputs (errors up to 200 ″/s against a stated 2 ″/s).
+    // quiet-flight outputs instead of 2.3 % (slew 2 °/s, seed 1). It changes the stated 1σ only,
+    // not the estimate. Before it, 98 % of the rate NEES on a slew came from those outputs (errors up to 200 ″/s against a stated 2 ″/s).
     double onset_chi2 = 0.0, long_chi2 = 0.0;
     const Vec3 onset_nu = pass_.det.recent_mean(kOnsetBlocks, onset_chi2);
     pass_.det.recent_mean(onset_long_blocks_, long_chi2);
