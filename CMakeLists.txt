@@ -19,6 +19,7 @@ if(ORIENTD_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
 endif()
 set(ORIENTD_SANITIZE "" CACHE STRING "Sanitizers: empty, 'address,undefined' or 'thread'")
 include(CTest)
+include(GNUInstallDirs)  # bin, share/doc/orientd, and /etc when the prefix is /usr
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
@@ -55,10 +56,12 @@ add_subdirectory(sim)
 add_subdirectory(daemon)
 
 # The service: unit, system user, docs (paths relative to CMAKE_INSTALL_PREFIX, /usr for the .deb).
+# systemd's unit and sysusers directories are lib/… under the prefix on every architecture, not
+# CMAKE_INSTALL_LIBDIR (lib/x86_64-linux-gnu on Debian), which GNUInstallDirs has no name for.
 install(FILES systemd/orientd.service DESTINATION lib/systemd/system)
 install(FILES systemd/orientd.sysusers DESTINATION lib/sysusers.d RENAME orientd.conf)
 install(FILES README.md docs/runtime.md docs/config.md docs/can-interface.md docs/orientd.dbc docs/tracker-protocol.md docs/adc-ads8688.md docs/systemd.md
-        DESTINATION share/doc/orientd)
+        DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 # `cpack -G DEB` in a build configured with -DCMAKE_INSTALL_PREFIX=/usr: scripts/build-deb.
 set(CPACK_GENERATOR DEB)

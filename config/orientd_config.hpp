@@ -55,7 +55,7 @@ struct ThreadsConfig {
   bool lock_memory = true;            // mlockall(MCL_CURRENT | MCL_FUTURE) at start-up
 };
 
-// Where samples come from and frames go (hardware sources join in issue 4).
+// Where samples come from and frames go: the built-in simulator or hardware.
 enum class TriggerKind : int { kTimer = 0, kGpio = 1 };
 enum class GyroSourceKind : int { kSim = 0, kAds8688 = 1 };
 enum class TrackerSourceKind : int { kSim = 0, kSerial = 1, kCan = 2 };
@@ -128,14 +128,14 @@ struct SimConfig {
   double outlier_probability = 0.0;
 };
 
-// Persistent calibration (daemon/state_file.hpp).
+// Persistent calibration (daemon/services/state_file.hpp).
 struct PersistConfig {
   bool enabled = false;                                   // the shipped hardware config turns it on
   std::string path = "/var/lib/orientd/calibration.state";  // in systemd's StateDirectory
   Duration interval = Duration::from_s(60);               // save this often, and at shutdown
 };
 
-// `orientd status` answers here (daemon/status_socket.hpp).
+// `orientd status` answers here (daemon/services/status_socket.hpp).
 struct StatusConfig {
   bool enabled = true;
   std::string socket = "/run/orientd/status.sock";  // systemd's RuntimeDirectory

@@ -2,6 +2,7 @@
 // the documentation test, so the three cannot drift apart.
 #pragma once
 
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -23,7 +24,19 @@ struct KeySpec {
   // kEnum: store / read the index of the choice in the field.
   void (*set_choice)(void* field, int index) = nullptr;
   int (*get_choice)(const void* field) = nullptr;
+  // SIGHUP may change it while the daemon runs (read only by the supervisor); every other key is
+  // fixed at start-up (threads, rings, sources, estimator) and needs a restart.
+  bool reloadable = false;
 };
+
+// The same key, reloadable on SIGHUP.
+inline KeySpec reloadable(KeySpec k) {
+  k.reloadable = true;
+  return k;
+}
+
+// The key's value in `c` as the TOML writer writes it (file units).
+std::string value_text(const KeySpec& s, OrientdConfig& c);
 
 const std::vector<KeySpec>& key_specs();
 

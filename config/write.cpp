@@ -44,6 +44,26 @@ std::string seconds(Duration d) {
   return (ns < 0 ? "-" : "") + std::to_string(mag / 1000000000) + "." + frac;
 }
 
+
+const char* kind_name(Kind k) {
+  switch (k) {
+    case Kind::kBool: return "bool";
+    case Kind::kInt: return "integer";
+    case Kind::kDouble: return "float";
+    case Kind::kDuration: return "float (s)";
+    case Kind::kEnum: return "string";
+    case Kind::kPath: return "string (path)";
+    case Kind::kIfName: return "string (interface)";
+    case Kind::kVec3: return "array of 3 floats";
+    case Kind::kUnitVec3: return "unit vector (3 floats)";
+    case Kind::kQuat: return "quaternion (4 floats)";
+  }
+  return "";
+}
+
+}  // namespace
+
+namespace config_detail {
 std::string value_text(const KeySpec& s, OrientdConfig& c) {
   void* f = s.field(c);
   switch (s.kind) {
@@ -77,24 +97,7 @@ std::string value_text(const KeySpec& s, OrientdConfig& c) {
   }
   return {};
 }
-
-const char* kind_name(Kind k) {
-  switch (k) {
-    case Kind::kBool: return "bool";
-    case Kind::kInt: return "integer";
-    case Kind::kDouble: return "float";
-    case Kind::kDuration: return "float (s)";
-    case Kind::kEnum: return "string";
-    case Kind::kPath: return "string (path)";
-    case Kind::kIfName: return "string (interface)";
-    case Kind::kVec3: return "array of 3 floats";
-    case Kind::kUnitVec3: return "unit vector (3 floats)";
-    case Kind::kQuat: return "quaternion (4 floats)";
-  }
-  return "";
-}
-
-}  // namespace
+}  // namespace config_detail
 
 const char* to_string(SimMotion m) {
   switch (m) {
@@ -120,7 +123,7 @@ std::string to_toml(const OrientdConfig& cfg_in) {
       out += "\n[" + sec + "]\n";
       section = sec;
     }
-    out += std::string(s.key.substr(dot + 1)) + " = " + value_text(s, cfg) + "  # " + std::string(s.unit) + "\n";
+    out += std::string(s.key.substr(dot + 1)) + " = " + config_detail::value_text(s, cfg) + "  # " + std::string(s.unit) + "\n";
   }
   return out;
 }
@@ -133,7 +136,7 @@ std::vector<KeyDoc> config_keys() {
     d.key = s.key;
     d.type = kind_name(s.kind);
     d.unit = s.unit;
-    d.default_value = value_text(s, defaults);
+    d.default_value = config_detail::value_text(s, defaults);
     if (s.kind == Kind::kEnum) d.range = std::string(s.choices);
     else if (s.kind == Kind::kBool) d.range = "true, false";
     else if (s.kind == Kind::kPath) d.range = "absolute path";
@@ -141,6 +144,7 @@ std::vector<KeyDoc> config_keys() {
     else if (s.kind == Kind::kQuat || s.kind == Kind::kUnitVec3) d.range = "unit norm";
     else d.range = "[" + num(s.min) + ", " + num(s.max) + "]";
     d.help = s.help;
+    if (s.reloadable) d.help += " (reloaded on SIGHUP)";
     docs.push_back(d);
   }
   return docs;

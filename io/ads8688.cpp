@@ -28,27 +28,27 @@ bool Ads8688::frames(const std::uint16_t* commands, std::uint16_t* results, std:
   return true;
 }
 
-std::string Ads8688::init(Ads8688Range range) {
+Status Ads8688::init(Ads8688Range range) {
   range_ = range;
   std::uint16_t cmd[kChannels + 1], res[kChannels + 1];
   cmd[0] = ads8688::kReset;
-  if (!frames(cmd, res, 1)) return "ADS8688: SPI transfer failed (reset)";
+  if (!frames(cmd, res, 1)) return Status::failure("ADS8688: SPI transfer failed (reset)");
   for (int ch = 0; ch < kChannels; ++ch) cmd[ch] = ads8688::write_register(ads8688::range_register(ch), static_cast<std::uint8_t>(range));
-  if (!frames(cmd, res, kChannels)) return "ADS8688: SPI transfer failed (range registers)";
+  if (!frames(cmd, res, kChannels)) return Status::failure("ADS8688: SPI transfer failed (range registers)");
   for (int ch = 0; ch < kChannels; ++ch) {
     cmd[0] = ads8688::read_register(ads8688::range_register(ch));
-    if (!frames(cmd, res, 1)) return "ADS8688: SPI transfer failed (read-back)";
+    if (!frames(cmd, res, 1)) return Status::failure("ADS8688: SPI transfer failed (read-back)");
     const auto got = static_cast<std::uint8_t>(res[0] >> 8);
     if (got != static_cast<std::uint8_t>(range)) {
       char b[160];
       std::snprintf(b, sizeof b, "ADS8688: channel %d range register reads back 0x%02X instead of 0x%02X (no device, or wrong SPI mode or wiring)",
                     ch, got, static_cast<unsigned>(range));
-      return b;
+      return Status::failure(b);
     }
   }
   // Select channel 0 for the first frame of the first read().
   cmd[0] = ads8688::man_channel(0);
-  if (!frames(cmd, res, 1)) return "ADS8688: SPI transfer failed (channel select)";
+  if (!frames(cmd, res, 1)) return Status::failure("ADS8688: SPI transfer failed (channel select)");
   return {};
 }
 

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "io/spi_transport.hpp"
+#include "pipeline/status.hpp"
 
 namespace orientd::io {
 
@@ -57,7 +58,7 @@ class Ads8688 {
   explicit Ads8688(SpiTransport& spi) : spi_(spi) {}
   // Resets the device, sets every used channel's range and reads the ranges back (a wrong or
   // missing device fails here, at start-up). Primes the pipeline so read() starts at channel 0.
-  std::string init(Ads8688Range range);
+  Status init(Ads8688Range range);
   // One sample of the three channels, in mV, converted back to back. false on a transfer error.
   bool read(std::array<double, 3>& mv) noexcept;
 

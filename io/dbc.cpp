@@ -10,9 +10,9 @@ namespace orientd::io {
 // -Werror makes that an error):
 //   BO_ <id> <name>: <dlc> <sender>
 //    SG_ <name> [M|m<N>] : <start>|<length>@1<+|-> (<factor>,<offset>) ...
-bool load_dbc(const std::string& path, Dbc& out, std::string& why) {
+Status load_dbc(const std::string& path, Dbc& out) {
   std::ifstream in(path);
-  if (!in) return why = "cannot read " + path, false;
+  if (!in) return Status::failure("cannot read " + path);
   out.clear();
   std::string line;
   std::uint32_t current = 0;
@@ -23,7 +23,7 @@ bool load_dbc(const std::string& path, Dbc& out, std::string& why) {
     if (tag == "BO_" && line.rfind("BO_ ", 0) == 0) {
       std::string name;
       ls >> current >> name;
-      if (!ls || name.empty() || name.back() != ':') return why = path + ":" + std::to_string(n) + ": unreadable message line", false;
+      if (!ls || name.empty() || name.back() != ':') return Status::failure(path + ":" + std::to_string(n) + ": unreadable message line");
       name.pop_back();
       out[current].name = name;
     } else if (tag == "SG_" && line.rfind(" SG_ ", 0) == 0) {
@@ -45,12 +45,12 @@ bool load_dbc(const std::string& path, Dbc& out, std::string& why) {
       sc >> lp >> sig.factor >> comma >> sig.offset >> rp;
       if (colon != ":" || bar != '|' || at != '@' || order != 1 || (sign != '+' && sign != '-') || lp != '(' || comma != ',' ||
           rp != ')' || sig.length == 0 || sig.length > 64 || sig.start + sig.length > 512)
-        return why = path + ":" + std::to_string(n) + ": unreadable signal line (Intel order only)", false;
+        return Status::failure(path + ":" + std::to_string(n) + ": unreadable signal line (Intel order only)");
       sig.is_signed = sign == '-';
       out[current].signals.push_back(sig);
     }
   }
-  return true;
+  return {};
 }
 
 double decode_signal(const CanFrame& f, const DbcSignal& s) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "io/can_frame.hpp"
+#include "pipeline/status.hpp"
 
 namespace orientd::io {
 
@@ -31,7 +32,7 @@ using Dbc = std::map<std::uint32_t, DbcMessage>;
 
 // Reads `path`; false with `why` ("file:line: what") on a signal line it cannot read, a byte
 // order other than Intel, or a missing file.
-bool load_dbc(const std::string& path, Dbc& out, std::string& why);
+Status load_dbc(const std::string& path, Dbc& out);
 
 // The physical value of `s` in `f` (raw · factor + offset).
 double decode_signal(const CanFrame& f, const DbcSignal& s);

@@ -26,21 +26,21 @@ GpioEdgeLine::~GpioEdgeLine() {
   if (chip_) gpiod_chip_close(chip_);
 }
 
-std::string GpioEdgeLine::open(const std::string& chip_path, int offset, const char* consumer) {
+Status GpioEdgeLine::open(const std::string& chip_path, int offset, const char* consumer) {
   const std::string what = chip_path + " line " + std::to_string(offset);
   chip_ = gpiod_chip_open(chip_path.c_str());
-  if (!chip_) return "cannot open GPIO chip " + chip_path + ": " + std::strerror(errno);
+  if (!chip_) return Status::failure("cannot open GPIO chip " + chip_path + ": " + std::strerror(errno));
   if (offset < 0 || static_cast<unsigned>(offset) >= gpiod_chip_num_lines(chip_))
-    return what + ": the chip has lines 0.." + std::to_string(gpiod_chip_num_lines(chip_) - 1);
+    return Status::failure(what + ": the chip has lines 0.." + std::to_string(gpiod_chip_num_lines(chip_) - 1));
   line_ = gpiod_chip_get_line(chip_, static_cast<unsigned>(offset));
-  if (!line_) return what + ": " + std::strerror(errno);
+  if (!line_) return Status::failure(what + ": " + std::strerror(errno));
   if (gpiod_line_request_rising_edge_events(line_, consumer) != 0) {
     const int e = errno;
     line_ = nullptr;  // not requested: nothing to release
-    return what + ": cannot request rising-edge events: " + std::strerror(e) + (e == EBUSY ? " (line in use by another consumer)" : "");
+    return Status::failure(what + ": cannot request rising-edge events: " + std::strerror(e) + (e == EBUSY ? " (line in use by another consumer)" : ""));
   }
   fd_ = gpiod_line_event_get_fd(line_);
-  if (fd_ < 0) return what + ": no event file descriptor";
+  if (fd_ < 0) return Status::failure(what + ": no event file descriptor");
   return {};
 }
 

@@ -9,6 +9,8 @@
 #include <string>
 #include <string_view>
 
+#include "pipeline/status.hpp"
+
 struct gpiod_chip;
 struct gpiod_line;
 
@@ -34,8 +36,8 @@ class GpioEdgeLine {
   GpioEdgeLine& operator=(const GpioEdgeLine&) = delete;
 
   // Opens chip `chip_path` (e.g. /dev/gpiochip0) and requests rising-edge events on `offset`
-  // as `consumer`. "" on success, else one line naming the chip, the line and the reason.
-  std::string open(const std::string& chip_path, int offset, const char* consumer);
+  // as `consumer`. Success on success, or a failure of one line naming the chip, the line and the reason.
+  Status open(const std::string& chip_path, int offset, const char* consumer);
   // Readable when edges are queued (poll it; reading with nothing queued would block).
   int fd() const { return fd_; }
   // Reads the queued edges (call when fd() is readable): up to `max` (≤ kMaxBatch) into `out`.

@@ -35,12 +35,12 @@ speed_t speed_of(int baud) {
 
 }  // namespace
 
-std::string SerialPort::open(const std::string& path, int baud) {
-  if (!supported_baud(baud)) return path + ": unsupported speed " + std::to_string(baud);
+Status SerialPort::open(const std::string& path, int baud) {
+  if (!supported_baud(baud)) return Status::failure(path + ": unsupported speed " + std::to_string(baud));
   fd_.reset(::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC));
-  if (!fd_.valid()) return "cannot open " + path + ": " + std::strerror(errno);
+  if (!fd_.valid()) return Status::failure("cannot open " + path + ": " + std::strerror(errno));
   termios t{};
-  if (tcgetattr(fd_.get(), &t) != 0) return path + " is not a serial line: " + std::strerror(errno);
+  if (tcgetattr(fd_.get(), &t) != 0) return Status::failure(path + " is not a serial line: " + std::strerror(errno));
   cfmakeraw(&t);
   t.c_cflag &= ~static_cast<tcflag_t>(CSTOPB | PARENB | CRTSCTS);
   t.c_cflag |= CLOCAL | CREAD | CS8;
@@ -49,7 +49,7 @@ std::string SerialPort::open(const std::string& path, int baud) {
   t.c_cc[VMIN] = 1;
   t.c_cc[VTIME] = 0;
   if (cfsetispeed(&t, speed_of(baud)) != 0 || cfsetospeed(&t, speed_of(baud)) != 0 || tcsetattr(fd_.get(), TCSANOW, &t) != 0)
-    return path + ": cannot configure 8N1 raw at " + std::to_string(baud) + " baud: " + std::strerror(errno);
+    return Status::failure(path + ": cannot configure 8N1 raw at " + std::to_string(baud) + " baud: " + std::strerror(errno));
   tcflush(fd_.get(), TCIFLUSH);  // bytes from before the daemon started belong to no result it can time
   return {};
 }

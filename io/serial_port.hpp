@@ -8,6 +8,7 @@
 #include <string>
 
 #include "io/unique_fd.hpp"
+#include "pipeline/status.hpp"
 
 namespace orientd::io {
 
@@ -17,8 +18,8 @@ class SerialPort {
   SerialPort(const SerialPort&) = delete;
   SerialPort& operator=(const SerialPort&) = delete;
 
-  // Opens `path` at `baud` (one of kSupportedBauds). "" on success, else one line why.
-  std::string open(const std::string& path, int baud);
+  // Opens `path` at `baud` (one of kSupportedBauds). Success on success, or a failure of one line why.
+  Status open(const std::string& path, int baud);
   int fd() const { return fd_.get(); }
   // Reads what is there, never blocks: bytes read, 0 when nothing is waiting, -1 on an error
   // (errno in last_errno(); EIO or EPIPE when the line hung up, e.g. the other end of a pty closed).

@@ -44,7 +44,7 @@ int open_bound(const std::string& ifname, std::string& err, Setup&& setup) {
 
 }  // namespace
 
-std::string CanSocket::open(const std::string& ifname, bool fd) {
+Status CanSocket::open(const std::string& ifname, bool fd) {
   std::string err;
   fd_.reset();
   fd_.reset(open_bound(ifname, err, [&](int s) -> std::string {
@@ -56,7 +56,7 @@ std::string CanSocket::open(const std::string& ifname, bool fd) {
     return {};
   }));
   fd_frames_ = fd;
-  return err;
+  return err.empty() ? Status() : Status::failure(err);
 }
 
 CanSocket::Write CanSocket::write(const CanFrame& f) noexcept {
@@ -85,11 +85,11 @@ CanSocket::Write CanSocket::write(const CanFrame& f) noexcept {
   return Write::kError;
 }
 
-std::string CanReceiver::open(const std::string& ifname, std::span<const std::uint32_t> only_ids) {
+Status CanReceiver::open(const std::string& ifname, std::span<const std::uint32_t> only_ids) {
   std::string err;
   fd_.reset();
   constexpr std::size_t kMaxIds = 16;
-  if (only_ids.size() > kMaxIds) return "at most 16 receive IDs";
+  if (only_ids.size() > kMaxIds) return Status::failure("at most 16 receive IDs");
   fd_.reset(open_bound(ifname, err, [&](int s) -> std::string {
     const int on = 1;
     int rc = setsockopt(s, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on);
@@ -107,7 +107,7 @@ std::string CanReceiver::open(const std::string& ifname, std::span<const std::ui
     if (rc != 0) return "cannot configure the receive socket on " + ifname + " (" + std::strerror(errno) + ")";
     return {};
   }));
-  return err;
+  return err.empty() ? Status() : Status::failure(err);
 }
 
 CanReceiver::Read CanReceiver::read(CanFrame& out, std::uint32_t& error_class, std::uint32_t& kernel_drops,

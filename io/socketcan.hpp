@@ -9,6 +9,7 @@
 
 #include "io/can_frame.hpp"
 #include "io/unique_fd.hpp"
+#include "pipeline/status.hpp"
 
 namespace orientd::io {
 
@@ -18,14 +19,14 @@ class CanSocket {
   CanSocket(const CanSocket&) = delete;
   CanSocket& operator=(const CanSocket&) = delete;
 
-  // Opens `ifname` (e.g. "vcan0"), FD frames enabled when `fd`. "" on success, else one line why.
+  // Opens `ifname` (e.g. "vcan0"), FD frames enabled when `fd`. Success on success, or a failure of one line why.
   // A socket already open is closed first (a re-open after the interface failed).
-  std::string open(const std::string& ifname, bool fd);
+  Status open(const std::string& ifname, bool fd);
   int fd() const { return fd_.get(); }
   // Gives up the descriptor without closing it (-1 after), to hand it to another socket object.
   int release() noexcept { return fd_.release(); }
   // Takes `fd` (same interface and FD setting) and returns the old descriptor, not closed: the
-  // output thread adopts a re-opened socket this way and leaves the close to housekeeping.
+  // output thread adopts a re-opened socket this way and leaves the close to the supervisor.
   int exchange(int fd) noexcept { return fd_.exchange(fd); }
 
   enum class Write { kOk, kQueueFull, kError };
@@ -54,7 +55,7 @@ class CanReceiver {
   CanReceiver& operator=(const CanReceiver&) = delete;
 
   // A socket already open is closed first (a re-open after the interface failed).
-  std::string open(const std::string& ifname, std::span<const std::uint32_t> only_ids = {});
+  Status open(const std::string& ifname, std::span<const std::uint32_t> only_ids = {});
   int fd() const { return fd_.get(); }
 
   enum class Read { kFrame, kErrorFrame, kNone, kError };

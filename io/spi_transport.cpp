@@ -10,15 +10,15 @@
 
 namespace orientd::io {
 
-std::string SpidevTransport::open(const std::string& path, int mode, std::uint32_t speed_hz) {
-  if (mode < 0 || mode > 3) return path + ": SPI mode must be 0..3";
+Status SpidevTransport::open(const std::string& path, int mode, std::uint32_t speed_hz) {
+  if (mode < 0 || mode > 3) return Status::failure(path + ": SPI mode must be 0..3");
   fd_.reset(::open(path.c_str(), O_RDWR | O_CLOEXEC));
-  if (!fd_.valid()) return "cannot open " + path + ": " + std::strerror(errno);
+  if (!fd_.valid()) return Status::failure("cannot open " + path + ": " + std::strerror(errno));
   const std::uint8_t m = static_cast<std::uint8_t>(mode), bits = 8;
-  if (ioctl(fd_.get(), SPI_IOC_WR_MODE, &m) < 0) return path + ": cannot set SPI mode " + std::to_string(mode) + ": " + std::strerror(errno);
-  if (ioctl(fd_.get(), SPI_IOC_WR_BITS_PER_WORD, &bits) < 0) return path + ": cannot set 8-bit words: " + std::strerror(errno);
+  if (ioctl(fd_.get(), SPI_IOC_WR_MODE, &m) < 0) return Status::failure(path + ": cannot set SPI mode " + std::to_string(mode) + ": " + std::strerror(errno));
+  if (ioctl(fd_.get(), SPI_IOC_WR_BITS_PER_WORD, &bits) < 0) return Status::failure(path + ": cannot set 8-bit words: " + std::strerror(errno));
   if (ioctl(fd_.get(), SPI_IOC_WR_MAX_SPEED_HZ, &speed_hz) < 0)
-    return path + ": cannot set " + std::to_string(speed_hz) + " Hz: " + std::strerror(errno);
+    return Status::failure(path + ": cannot set " + std::to_string(speed_hz) + " Hz: " + std::strerror(errno));
   speed_hz_ = speed_hz;
   return {};
 }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "io/unique_fd.hpp"
+#include "pipeline/status.hpp"
 
 namespace orientd::io {
 
@@ -26,8 +27,8 @@ class SpidevTransport final : public SpiTransport {
   SpidevTransport(const SpidevTransport&) = delete;
   SpidevTransport& operator=(const SpidevTransport&) = delete;
 
-  // SPI mode 0..3, 8-bit words, `speed_hz`. "" on success, else one line why.
-  std::string open(const std::string& path, int mode, std::uint32_t speed_hz);
+  // SPI mode 0..3, 8-bit words, `speed_hz`. Success on success, or a failure of one line why.
+  Status open(const std::string& path, int mode, std::uint32_t speed_hz);
   bool transfer(const std::uint8_t* tx, std::uint8_t* rx, std::size_t frame_bytes, std::size_t frames) noexcept override;
   int last_errno() const { return last_errno_; }
 

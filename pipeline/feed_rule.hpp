@@ -1,5 +1,5 @@
 // The feed rule: which inputs the output at t_j may use. One definition, called by the live
-// output thread (daemon/runtime.cpp), `orientd replay`, the simulator's in-memory runs, the
+// output thread (daemon/runtime/runtime.cpp), `orientd replay`, the simulator's in-memory runs, the
 // benchmarks and every accuracy test, so what is measured is what the daemon does.
 //
 // Output instants are t_j = j·period + phase. The output at t_j uses every gyro sample stamped

@@ -1,29 +1,47 @@
 find_package(GTest REQUIRED)
 
-function(orientd_test name)
-  add_executable(${name} ${ARGN})
+# One executable per test file, named after it, linked with only the libraries it uses (LIBS),
+# so a test that reaches past its layer does not link.
+function(orientd_test name src)
+  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${src})
   find_package(Threads REQUIRED)
-  target_link_libraries(${name} PRIVATE Threads::Threads GTest::gtest_main orientd_sim orientd_io orientd_config orientd_daemon orientd_warnings)
+  target_link_libraries(${name} PRIVATE Threads::Threads GTest::gtest_main ${T_LIBS} orientd_warnings)
   target_compile_definitions(${name} PRIVATE ORIENTD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
+function(orientd_tests libs)
+  foreach(src ${ARGN})
+    get_filename_component(name ${src} NAME)
+    orientd_test(${name} ${src}.cpp LIBS ${libs})
+  endforeach()
+endfunction()
 
-# One executable per test file; the test is named after the file.
-foreach(src pipeline/quat_test pipeline/rate_filters_test pipeline/pair_fusion_test pipeline/predictor_test
-            pipeline/calibration_test pipeline/gyro_history_test pipeline/estimator_input_test pipeline/kalman_filter_test pipeline/spsc_ring_test sim/gyro_noise_test sim/evaluate_test sim/paper_tables_test
-            io/output_codec_test io/dbc_decode_test io/dbc_second_reader_test io/can_bus_state_test io/tracker_protocol_test io/ads8688_test io/gpio_event_clock_test io/command_codec_test io/tracker_can_test io/housekeeping_codec_test daemon/histogram_test daemon/clock_test daemon/tracker_intake_test daemon/state_file_test daemon/status_socket_test daemon/cli_suggest_test daemon/phase_table_test daemon/can_reopen_test daemon/adc_timing_test daemon/serial_trackers_test
-            io/csv_test config/config_test replay/accuracy_orbital_test replay/accuracy_slew_test replay/accuracy_gap_test
-            replay/accuracy_bad_input_test replay/accuracy_kalman_test replay/lambda_startup_test replay/golden_test)
-  get_filename_component(name ${src} NAME)
-  orientd_test(${name} ${src}.cpp)
-endforeach()
+orientd_tests(orientd_pipeline pipeline/rate_filters_test pipeline/predictor_test pipeline/gyro_history_test
+              pipeline/kalman_filter_test pipeline/spsc_ring_test)
+# These draw their data with the simulator's random generator or scenarios.
+orientd_tests(orientd_sim pipeline/quat_test pipeline/calibration_test pipeline/pair_fusion_test pipeline/estimator_input_test
+              sim/gyro_noise_test sim/evaluate_test sim/paper_tables_test)
+orientd_tests(orientd_io io/output_codec_test io/dbc_decode_test io/dbc_second_reader_test io/can_bus_state_test
+              io/tracker_protocol_test io/ads8688_test io/gpio_event_clock_test io/command_codec_test io/tracker_can_test
+              io/housekeeping_codec_test io/csv_test)
+orientd_tests(orientd_config config/config_test config/config_diff_test)
+orientd_tests(orientd_daemon_rt daemon/clock_test)
+orientd_tests(orientd_daemon_sources daemon/tracker_intake_test daemon/adc_timing_test daemon/serial_trackers_test)
+orientd_tests(orientd_daemon_services daemon/state_file_test daemon/status_socket_test daemon/phase_table_test daemon/can_reopen_test)
+orientd_tests(orientd_daemon_runtime daemon/output_cycle_test daemon/acquisition_cycle_test daemon/tracker_cycle_test)
+# histogram_test also reads cyclictest's histogram through the latency command's parser.
+orientd_tests(orientd_cli daemon/histogram_test daemon/cli_suggest_test)
+orientd_tests(orientd_sim replay/accuracy_orbital_test replay/accuracy_slew_test replay/accuracy_gap_test
+              replay/accuracy_bad_input_test replay/accuracy_kalman_test replay/lambda_startup_test replay/golden_test)
+
 set_tests_properties(accuracy_orbital_test accuracy_slew_test accuracy_gap_test accuracy_bad_input_test accuracy_kalman_test lambda_startup_test
                      paper_tables_test PROPERTIES LABELS accuracy TIMEOUT 1200)
 
 # Real-time threads allocate nothing after start-up (62 s live run). The sanitizers interpose the
 # allocator themselves, so this test exists only in plain builds.
 if(NOT ORIENTD_SANITIZE)
-  orientd_test(rt_alloc_test daemon/rt_alloc_test.cpp)
+  orientd_test(rt_alloc_test daemon/rt_alloc_test.cpp LIBS orientd_daemon)
   set_tests_properties(rt_alloc_test PROPERTIES TIMEOUT 300)
 endif()
 
@@ -43,6 +61,9 @@ set_tests_properties(replay_streaming_cli PROPERTIES LABELS long TIMEOUT 600)
 add_test(NAME live_cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon/live_cli_test.sh $<TARGET_FILE:orientd>
          ${CMAKE_CURRENT_BINARY_DIR}/live_cli ${PROJECT_SOURCE_DIR})
 set_tests_properties(live_cli_test PROPERTIES TIMEOUT 300)
+
+# daemon/'s layering, file and function sizes (tests/daemon/layout_test.sh says the rules).
+add_test(NAME daemon_layout_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon/layout_test.sh ${PROJECT_SOURCE_DIR})
 
 # CTest starts the most expensive tests first using its cost data (Testing/Temporary/
 # CTestCostData.txt), which a clean clone does not have; it would then start the 300 s orbital

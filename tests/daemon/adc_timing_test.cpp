@@ -2,7 +2,7 @@
 // (tests/io/fake_ads8688.hpp): the acquisition thread wakes late after the trigger edge, the
 // driver takes its time before and after the three frames, and the stamp must still be the
 // middle channel's conversion instant to within the model's stated error, not the edge's time.
-#include "daemon/adc_gyro_source.hpp"
+#include "daemon/sources/adc_gyro_source.hpp"
 
 #include <gtest/gtest.h>
 
@@ -20,7 +20,7 @@ Timestamp model_clock() { return Timestamp::from_ns(FakeAds8688::now_ns); }
 TEST(AdcTiming, StampIsTheMiddleChannelsConversionNotTheEdge) {
   FakeAds8688 dev;
   io::Ads8688 adc(dev);
-  ASSERT_EQ(adc.init(io::Ads8688Range::kUnipolar5V12), "");
+  ASSERT_TRUE(adc.init(io::Ads8688Range::kUnipolar5V12).ok());
   struct Case {
     std::uint32_t speed_hz;
     std::int64_t wake_late_ns, setup_ns, gap_ns, return_ns;

@@ -1,6 +1,6 @@
-// The CAN sockets' re-open schedule (daemon/can_reopen.hpp): quick at first, doubling to 10 s
+// The CAN sockets' re-open schedule (daemon/services/can_reopen.hpp): quick at first, doubling to 10 s
 // while the interface stays broken, quick again once it has worked for a second.
-#include "daemon/can_reopen.hpp"
+#include "daemon/services/can_reopen.hpp"
 
 #include <gtest/gtest.h>
 
@@ -53,7 +53,7 @@ TEST(ReopenIfDue, TriesOnlyWhenDueAndCountsWhatCameOfIt) {
   std::atomic<std::uint64_t> reopens{0}, failures{0};
   int opens = 0;
   std::string result = "No such device";
-  auto open = [&] { return ++opens, result; };
+  auto open = [&] { return ++opens, result.empty() ? Status() : Status::failure(result); };
   EXPECT_FALSE(reopen_if_due(b, at_ms(0), "test", reopens, failures, open));  // nothing failed
   EXPECT_EQ(opens, 0);
   b.failed(at_ms(0));

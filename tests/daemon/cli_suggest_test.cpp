@@ -1,6 +1,6 @@
 // Mistyped sub-commands and flags get the nearest valid ones; nothing is suggested for a word far
 // from every candidate; with no sub-command the list of them is printed.
-#include "daemon/cli_suggest.hpp"
+#include "daemon/cli/cli_suggest.hpp"
 
 #include <gtest/gtest.h>
 

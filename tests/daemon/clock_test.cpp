@@ -1,4 +1,4 @@
-#include "daemon/clock.hpp"
+#include "daemon/rt/clock.hpp"
 
 #include <gtest/gtest.h>
 

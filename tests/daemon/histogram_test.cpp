@@ -2,8 +2,8 @@
 // cyclictest histogram parser on cyclictest's own output format.
 #include <gtest/gtest.h>
 
-#include "daemon/histogram.hpp"
-#include "daemon/latency_command.hpp"
+#include "daemon/rt/histogram.hpp"
+#include "daemon/cli/latency_command.hpp"
 
 using namespace orientd;
 

@@ -1,4 +1,4 @@
-#include "daemon/phase_table.hpp"
+#include "daemon/services/phase_table.hpp"
 
 #include <gtest/gtest.h>
 

@@ -10,8 +10,8 @@
 #include <new>
 #include <thread>
 
-#include "daemon/run_command.hpp"
-#include "daemon/runtime.hpp"
+#include "daemon/cli/run_command.hpp"
+#include "daemon/runtime/runtime.hpp"
 
 extern "C" void* __libc_malloc(std::size_t);
 extern "C" void* __libc_calloc(std::size_t, std::size_t);

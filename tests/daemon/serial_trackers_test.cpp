@@ -1,7 +1,7 @@
 // The serial tracker link end to end over pseudo-terminal pairs (the kernel's tty layer in raw
 // mode, as a UART would be): frames split across writes, noise, a corrupted frame, a frame with
 // the wrong tracker id, a sequence gap, and a hang-up, each delivered or counted as it should be.
-#include "daemon/serial_trackers.hpp"
+#include "daemon/sources/serial_trackers.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "daemon/clock.hpp"
+#include "daemon/rt/clock.hpp"
 
 namespace orientd {
 namespace {
@@ -65,8 +65,8 @@ class SerialTrackers : public ::testing::Test {
   void SetUp() override {
     ASSERT_FALSE(t1.slave.empty());
     ASSERT_FALSE(t2.slave.empty());
-    ASSERT_EQ(p1.open(t1.slave, 460800), "");
-    ASSERT_EQ(p2.open(t2.slave, 460800), "");
+    ASSERT_TRUE(p1.open(t1.slave, 460800).ok());
+    ASSERT_TRUE(p2.open(t2.slave, 460800).ok());
   }
   Pty t1, t2;
   io::SerialPort p1, p2;
@@ -134,11 +134,11 @@ TEST_F(SerialTrackers, AHangUpIsOneCountedErrorAndTheOtherLineCarriesOn) {
 
 TEST(SerialPortOpen, ClearErrors) {
   io::SerialPort p;
-  EXPECT_EQ(p.open("/dev/orientd-no-such-tty", 115200), "cannot open /dev/orientd-no-such-tty: No such file or directory");
+  EXPECT_EQ(p.open("/dev/orientd-no-such-tty", 115200).message(), "cannot open /dev/orientd-no-such-tty: No such file or directory");
   io::SerialPort q;
-  EXPECT_EQ(q.open("/dev/null", 115200).rfind("/dev/null is not a serial line", 0), 0u);
+  EXPECT_EQ(q.open("/dev/null", 115200).message().rfind("/dev/null is not a serial line", 0), 0u);
   io::SerialPort r;
-  EXPECT_EQ(r.open("/dev/null", 12345), "/dev/null: unsupported speed 12345");
+  EXPECT_EQ(r.open("/dev/null", 12345).message(), "/dev/null: unsupported speed 12345");
 }
 
 }  // namespace

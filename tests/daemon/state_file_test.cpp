@@ -15,7 +15,7 @@
 #include <fstream>
 #include <random>
 
-#include "daemon/state_file.hpp"
+#include "daemon/services/state_file.hpp"
 #include "temp_files.hpp"
 
 using namespace orientd;
@@ -47,8 +47,8 @@ TEST(StateFile, RoundTripsExactly) {
   const PersistentState s = sample_state(7);
   const std::string text = encode_state(s, ground_fingerprint(cfg));
   PersistentState back;
-  std::string err;
-  ASSERT_TRUE(decode_state(text, cfg, back, err)) << err;
+  const Status decoded = decode_state(text, cfg, back);
+  ASSERT_TRUE(decoded.ok()) << decoded.message();
   EXPECT_EQ(back.calibration.params.scale_per_rad_s, s.calibration.params.scale_per_rad_s);
   EXPECT_EQ(back.calibration.params.offset, s.calibration.params.offset);
   EXPECT_EQ(back.calibration.offset_updates, s.calibration.offset_updates);
@@ -60,24 +60,24 @@ TEST(StateFile, RejectsDamagedAndForeignFilesWithAReason) {
   const EstimatorConfig cfg;
   const std::string good = encode_state(sample_state(1), ground_fingerprint(cfg));
   PersistentState out;
-  std::string err;
   // Every truncation and every single flipped bit.
-  for (std::size_t n = 0; n < good.size(); ++n) EXPECT_FALSE(decode_state(good.substr(0, n), cfg, out, err)) << n;
+  for (std::size_t n = 0; n < good.size(); ++n) EXPECT_FALSE(decode_state(good.substr(0, n), cfg, out).ok()) << n;
   for (std::size_t i = 0; i < good.size(); ++i)
     for (int bit = 0; bit < 8; ++bit) {
       std::string bad = good;
       bad[i] = static_cast<char>(bad[i] ^ (1 << bit));
-      EXPECT_FALSE(decode_state(bad, cfg, out, err)) << "byte " << i << " bit " << bit;
-      EXPECT_FALSE(err.empty());
+      const Status s = decode_state(bad, cfg, out);
+      EXPECT_FALSE(s.ok()) << "byte " << i << " bit " << bit;
+      EXPECT_FALSE(s.message().empty());
     }
   // Well-formed but foreign: other ground values, implausible values, another version.
   EstimatorConfig other = cfg;
   other.gyro.sensors[1].offset += 1.0;
-  EXPECT_FALSE(decode_state(good, other, out, err));
+  std::string err = decode_state(good, other, out).message();
   EXPECT_NE(err.find("other ground values"), std::string::npos) << err;
   PersistentState far = sample_state(1);
   far.calibration.params.scale_per_rad_s[2] *= 1.5;
-  EXPECT_FALSE(decode_state(encode_state(far, ground_fingerprint(cfg)), cfg, out, err));
+  err = decode_state(encode_state(far, ground_fingerprint(cfg)), cfg, out).message();
   EXPECT_NE(err.find("10 %"), std::string::npos) << err;
   std::string v2 = good;
   v2.replace(v2.find("state 1"), 7, "state 2");
@@ -85,10 +85,10 @@ TEST(StateFile, RejectsDamagedAndForeignFilesWithAReason) {
   char line[32];
   std::snprintf(line, sizeof line, "crc32 %08x\n", crc32_ieee(v2.substr(0, crc_at)));
   v2 = v2.substr(0, crc_at) + line;
-  EXPECT_FALSE(decode_state(v2, cfg, out, err));
+  err = decode_state(v2, cfg, out).message();
   EXPECT_NE(err.find("version 2"), std::string::npos) << err;
   for (const char* garbage : {"", "\x7f" "ELF\x02\x01", "crc32 00000000\n", "orientd-state 1\ncrc32 zzzz\n"})
-    EXPECT_FALSE(decode_state(garbage, cfg, out, err));
+    EXPECT_FALSE(decode_state(garbage, cfg, out).ok());
 }
 
 TEST(StateFile, MissingFileIsNotAnError) {
@@ -108,9 +108,9 @@ TEST(StateFile, KilledWriterLeavesOldOrNewState) {
   const std::uint32_t ground = ground_fingerprint(cfg);
   const std::string path = temp_dir("state_kill") + "/calibration.state";
   std::string err;
-  ASSERT_TRUE(save_state_atomic(path, sample_state(0), ground, err)) << err;
+  ASSERT_TRUE(save_state_atomic(path, sample_state(0), ground).ok());
   const auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < 20; ++i) ASSERT_TRUE(save_state_atomic(path, sample_state(0), ground, err)) << err;
+  for (int i = 0; i < 20; ++i) ASSERT_TRUE(save_state_atomic(path, sample_state(0), ground).ok());
   const auto save_us = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0).count() / 20;
   const int window_us = static_cast<int>(std::max<long long>(3000, 3 * save_us));
   std::mt19937 rng(12345);
@@ -122,9 +122,8 @@ TEST(StateFile, KilledWriterLeavesOldOrNewState) {
     ASSERT_GE(pid, 0);
     if (pid == 0) {
       close(ready[0]);
-      std::string e;
       for (std::uint32_t i = 0;; ++i) {
-        save_state_atomic(path, sample_state(round * 100000 + i), ground, e);
+        (void)save_state_atomic(path, sample_state(round * 100000 + i), ground);
         if (i == 0 && write(ready[1], "x", 1) != 1) _exit(1);
       }
     }
@@ -149,7 +148,7 @@ TEST(StateFile, KilledWriterLeavesOldOrNewState) {
   EXPECT_GT(saves_seen, 40u) << "one save took " << save_us << " us; kill window " << window_us << " us";
 }
 
-// Hostile paths (issue: no file clobbered, no hang): what is at the state path and its temporary
+// Hostile paths (no file clobbered, no hang): what is at the state path and its temporary
 // is checked before it is read, replaced or written through.
 TEST(StateFilePaths, NonRegularFilesAreRefusedAtOnceAndNeverReplaced) {
   const std::string d = temp_dir("state_paths");
@@ -162,14 +161,14 @@ TEST(StateFilePaths, NonRegularFilesAreRefusedAtOnceAndNeverReplaced) {
   std::filesystem::create_directory(d + "/dir.state");
   EXPECT_EQ(load_state(d + "/dir.state", cfg, out, err), StateLoad::kUnreadable);
   EXPECT_NE(err.find("a directory"), std::string::npos) << err;
-  EXPECT_FALSE(save_state_atomic(d + "/dir.state", sample_state(1), ground, err));
+  EXPECT_FALSE(save_state_atomic(d + "/dir.state", sample_state(1), ground).ok());
   EXPECT_TRUE(std::filesystem::is_directory(d + "/dir.state"));
 
   // A FIFO with no writer: the open does not block (the test would hang), and it stays a FIFO.
   ASSERT_EQ(mkfifo((d + "/fifo.state").c_str(), 0600), 0);
   EXPECT_EQ(load_state(d + "/fifo.state", cfg, out, err), StateLoad::kUnreadable);
   EXPECT_NE(err.find("FIFO"), std::string::npos) << err;
-  EXPECT_FALSE(save_state_atomic(d + "/fifo.state", sample_state(1), ground, err));
+  EXPECT_FALSE(save_state_atomic(d + "/fifo.state", sample_state(1), ground).ok());
   EXPECT_TRUE(std::filesystem::is_fifo(d + "/fifo.state"));
 
   // A device: refused without reading it (/dev/zero would never end).
@@ -179,7 +178,7 @@ TEST(StateFilePaths, NonRegularFilesAreRefusedAtOnceAndNeverReplaced) {
   { std::ofstream(d + "/victim") << "precious\n"; }
   std::filesystem::create_symlink(d + "/victim", d + "/link.state");
   EXPECT_EQ(load_state(d + "/link.state", cfg, out, err), StateLoad::kUnreadable);
-  EXPECT_FALSE(save_state_atomic(d + "/link.state", sample_state(1), ground, err));
+  EXPECT_FALSE(save_state_atomic(d + "/link.state", sample_state(1), ground).ok());
   EXPECT_EQ(first_line(d + "/victim"), "precious");
 }
 
@@ -189,7 +188,7 @@ TEST(StateFilePaths, PlantedTemporarySymlinkIsRemovedNotFollowed) {
   std::string err;
   { std::ofstream(d + "/victim") << "precious\n"; }
   std::filesystem::create_symlink(d + "/victim", d + "/cal.state.tmp");
-  ASSERT_TRUE(save_state_atomic(d + "/cal.state", sample_state(4), ground_fingerprint(cfg), err)) << err;
+  ASSERT_TRUE(save_state_atomic(d + "/cal.state", sample_state(4), ground_fingerprint(cfg)).ok());
   EXPECT_EQ(first_line(d + "/victim"), "precious");
   PersistentState out;
   EXPECT_EQ(load_state(d + "/cal.state", cfg, out, err), StateLoad::kLoaded) << err;

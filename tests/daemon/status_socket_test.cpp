@@ -20,9 +20,9 @@
 #include <thread>
 #include <vector>
 
-#include "daemon/clock.hpp"
-#include "daemon/instance_lock.hpp"
-#include "daemon/status_socket.hpp"
+#include "daemon/rt/clock.hpp"
+#include "daemon/services/instance_lock.hpp"
+#include "daemon/services/status_socket.hpp"
 #include "temp_files.hpp"
 
 using namespace orientd;
@@ -49,7 +49,7 @@ TEST(StatusSocket, RegularFileAtThePathIsRefusedAndKept) {
   const std::string path = temp_dir("status_file") + "/status.sock";
   { std::ofstream(path) << "precious\n"; }
   StatusServer s;
-  const std::string e = s.open(path);
+  const std::string e = s.open(path).message();
   EXPECT_NE(e.find("not a socket"), std::string::npos) << e;
   EXPECT_TRUE(std::filesystem::is_regular_file(path));
 }
@@ -57,10 +57,10 @@ TEST(StatusSocket, RegularFileAtThePathIsRefusedAndKept) {
 TEST(StatusSocket, LiveSocketIsRefusedAndSurvivesTheSecondServer) {
   const std::string path = temp_dir("status_live") + "/status.sock";
   StatusServer first;
-  ASSERT_EQ(first.open(path), "");
+  ASSERT_TRUE(first.open(path).ok());
   {
     StatusServer second;
-    const std::string e = second.open(path);
+    const std::string e = second.open(path).message();
     EXPECT_NE(e.find("another running orientd"), std::string::npos) << e;
   }
   EXPECT_TRUE(std::filesystem::is_socket(path));
@@ -69,7 +69,8 @@ TEST(StatusSocket, LiveSocketIsRefusedAndSurvivesTheSecondServer) {
   std::atomic<bool> done{false};
   bool ok = false;
   std::thread client([&] {
-    ok = query_status(path, false, answer, why);
+    const Status s = query_status(path, false, answer);
+    ok = s.ok(), why = s.message();
     done.store(true);
   });
   while (!done.load()) {
@@ -86,7 +87,7 @@ TEST(StatusSocket, DeadSocketIsReplacedAndOnlyOursIsRemoved) {
   const std::string path = d + "/status.sock";
   make_dead_socket(path);
   auto a = std::make_unique<StatusServer>();
-  ASSERT_EQ(a->open(path), "");
+  ASSERT_TRUE(a->open(path).ok());
   // Someone else's socket replaces ours at the path: a's destructor must leave it.
   ASSERT_EQ(unlink(path.c_str()), 0);
   make_dead_socket(path);
@@ -97,22 +98,22 @@ TEST(StatusSocket, DeadSocketIsReplacedAndOnlyOursIsRemoved) {
 TEST(InstanceLock, SecondHolderIsRefusedWithThePid) {
   const std::string path = temp_dir("instance_lock") + "/status.sock";
   InstanceLock first;
-  ASSERT_EQ(first.take(path), "");
+  ASSERT_TRUE(first.take(path).ok());
   InstanceLock second;
-  const std::string e = second.take(path);
+  const std::string e = second.take(path).message();
   EXPECT_NE(e.find("pid " + std::to_string(getpid())), std::string::npos) << e;
   // A symlink planted as the lock file is not followed.
   const std::string other = temp_dir("instance_lock_link") + "/x";
   { std::ofstream(other + ".target") << "precious\n"; }
   std::filesystem::create_symlink(other + ".target", other + ".lock");
   InstanceLock third;
-  EXPECT_NE(third.take(other), "");
+  EXPECT_FALSE(third.take(other).ok());
   EXPECT_EQ(first_line(other + ".target"), "precious");
 }
 
 namespace {
 
-// Serves `server` as housekeeping does (poll with a 20 ms timeout, then serve) until stopped.
+// Serves `server` as the supervisor does (poll with a 20 ms timeout, then serve) until stopped.
 class ServingThread {
  public:
   explicit ServingThread(StatusServer& s) : thread_([this, &s] {
@@ -152,7 +153,7 @@ int connect_idle(const std::string& path) {
 TEST(StatusSocket, HundredIdleClientsDoNotDelayARealOne) {
   const std::string path = temp_dir("status_idle") + "/status.sock";
   StatusServer s;
-  ASSERT_EQ(s.open(path), "");
+  ASSERT_TRUE(s.open(path).ok());
   ServingThread serving(s);
   std::vector<double> ms;
   std::vector<int> idle;
@@ -162,9 +163,10 @@ TEST(StatusSocket, HundredIdleClientsDoNotDelayARealOne) {
       ASSERT_GE(fd, 0) << "connect " << i;
       idle.push_back(fd);
     }
-    std::string answer, why;
+    std::string answer;
     const auto t0 = std::chrono::steady_clock::now();
-    ASSERT_TRUE(query_status(path, false, answer, why)) << why;
+    const Status queried = query_status(path, false, answer);
+    ASSERT_TRUE(queried.ok()) << queried.message();
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     EXPECT_EQ(answer, "answer\n");
   }
@@ -183,7 +185,7 @@ TEST(StatusSocket, HundredIdleClientsDoNotDelayARealOne) {
 TEST(StatusSocket, SlowClientIsClosedAfterItsTime) {
   const std::string path = temp_dir("status_slow") + "/status.sock";
   StatusServer s;
-  ASSERT_EQ(s.open(path), "");
+  ASSERT_TRUE(s.open(path).ok());
   ServingThread serving(s);
   const int fd = connect_idle(path);
   ASSERT_GE(fd, 0);

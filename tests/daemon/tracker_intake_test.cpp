@@ -2,7 +2,7 @@
 // result's own time field on the flight computer's clock through the time sync (64-bit serial
 // field, 56-bit CAN field taken at the nearest lap), plus the counted refusals: wrong tracker on
 // a link, sequence gaps, no time sync yet, queue overflow.
-#include "daemon/tracker_intake.hpp"
+#include "daemon/sources/tracker_intake.hpp"
 
 #include <gtest/gtest.h>
 

@@ -4,7 +4,7 @@ foreach(t config_fuzz state_fuzz can_fuzz tracker_fuzz command_fuzz tracker_can_
   target_link_options(${t} PRIVATE -fsanitize=fuzzer)
 endforeach()
 target_link_libraries(config_fuzz PRIVATE orientd_config)
-target_link_libraries(state_fuzz PRIVATE orientd_daemon)
+target_link_libraries(state_fuzz PRIVATE orientd_daemon_services)
 target_link_libraries(can_fuzz PRIVATE orientd_io)
 target_link_libraries(tracker_fuzz PRIVATE orientd_io)
 target_link_libraries(command_fuzz PRIVATE orientd_io)

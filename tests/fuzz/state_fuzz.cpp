@@ -3,12 +3,12 @@
 #include <cstdint>
 #include <string>
 
-#include "daemon/state_file.hpp"
+#include "daemon/services/state_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const orientd::EstimatorConfig cfg{};
   orientd::PersistentState s;
   std::string err;
-  (void)orientd::decode_state(std::string_view(reinterpret_cast<const char*>(data), size), cfg, s, err);
+  (void)orientd::decode_state(std::string_view(reinterpret_cast<const char*>(data), size), cfg, s);
   return 0;
 }

@@ -17,7 +17,7 @@ namespace {
 TEST(Ads8688, InitResetsSetsAndVerifiesRanges) {
   FakeAds8688 dev;
   Ads8688 adc(dev);
-  ASSERT_EQ(adc.init(Ads8688Range::kUnipolar5V12), "");
+  ASSERT_TRUE(adc.init(Ads8688Range::kUnipolar5V12).ok());
   ASSERT_GE(dev.commands.size(), 8u);
   EXPECT_EQ(dev.commands[0], 0x8500);                       // reset
   EXPECT_EQ(dev.commands[1], (0x05 << 9) | 0x100 | 0x06);   // channel 0 range
@@ -31,7 +31,7 @@ TEST(Ads8688, InitResetsSetsAndVerifiesRanges) {
 TEST(Ads8688, PipelinedReadsKeepChannelOrderAndResolution) {
   FakeAds8688 dev;
   Ads8688 adc(dev);
-  ASSERT_EQ(adc.init(Ads8688Range::kUnipolar5V12), "");
+  ASSERT_TRUE(adc.init(Ads8688Range::kUnipolar5V12).ok());
   const double lsb_mv = 5120.0 / 65536.0;  // 78.125 µV
   for (int k = 0; k < 50; ++k) {
     dev.input_mv = {2500.0 + 3.1 * k, 2400.0 - 1.7 * k, 2600.0 + 0.01 * k, 4000, 4000, 4000, 4000, 4000};
@@ -65,15 +65,15 @@ TEST(Ads8688, FailuresAreClearAtStartAndCountableAfter) {
   FakeAds8688 absent;
   absent.absent = true;
   Ads8688 a(absent);
-  const std::string e = a.init(Ads8688Range::kUnipolar5V12);
+  const std::string e = a.init(Ads8688Range::kUnipolar5V12).message();
   EXPECT_NE(e.find("reads back 0xFF instead of 0x06"), std::string::npos) << e;
   FakeAds8688 broken;
   broken.fail = true;
   Ads8688 b(broken);
-  EXPECT_EQ(b.init(Ads8688Range::kBipolar10V24), "ADS8688: SPI transfer failed (reset)");
+  EXPECT_EQ(b.init(Ads8688Range::kBipolar10V24).message(), "ADS8688: SPI transfer failed (reset)");
   FakeAds8688 dev;
   Ads8688 c(dev);
-  ASSERT_EQ(c.init(Ads8688Range::kBipolar10V24), "");
+  ASSERT_TRUE(c.init(Ads8688Range::kBipolar10V24).ok());
   dev.fail = true;
   std::array<double, 3> mv{};
   EXPECT_FALSE(c.read(mv));  // the acquisition loop counts gyro_read_failures
@@ -81,9 +81,9 @@ TEST(Ads8688, FailuresAreClearAtStartAndCountableAfter) {
 
 TEST(Spidev, OpenErrorsAreOneLine) {
   SpidevTransport t;
-  EXPECT_EQ(t.open("/dev/orientd-no-such-spidev", 1, 1000000), "cannot open /dev/orientd-no-such-spidev: No such file or directory");
+  EXPECT_EQ(t.open("/dev/orientd-no-such-spidev", 1, 1000000).message(), "cannot open /dev/orientd-no-such-spidev: No such file or directory");
   SpidevTransport u;
-  EXPECT_EQ(u.open("/dev/null", 1, 1000000).rfind("/dev/null: cannot set SPI mode 1", 0), 0u);
+  EXPECT_EQ(u.open("/dev/null", 1, 1000000).message().rfind("/dev/null: cannot set SPI mode 1", 0), 0u);
 }
 
 }  // namespace

@@ -31,8 +31,7 @@ using Message = DbcMessage;
 
 Dbc load_dbc(const std::string& path) {
   Dbc d;
-  std::string why;
-  if (!io::load_dbc(path, d, why)) ADD_FAILURE() << why;
+  if (const Status s = io::load_dbc(path, d); !s) ADD_FAILURE() << s.message();
   return d;
 }
 

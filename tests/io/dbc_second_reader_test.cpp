@@ -102,8 +102,7 @@ std::vector<CanFrame> every_frame_kind() {
 TEST(DbcSecondReader, ReadsTheShippedFileWithTheSameLayout) {
   const auto mini = read_mini(kDbc);
   Dbc first;
-  std::string why;
-  ASSERT_TRUE(load_dbc(kDbc, first, why)) << why;
+  ASSERT_TRUE(load_dbc(kDbc, first).ok());
   ASSERT_EQ(mini.size(), first.size());
   std::size_t signals = 0;
   for (const auto& [id, m] : first) {
@@ -129,8 +128,7 @@ TEST(DbcSecondReader, ReadsTheShippedFileWithTheSameLayout) {
 TEST(DbcSecondReader, BothReadersDecodeEveryFrameKindAlike) {
   const auto mini = read_mini(kDbc);
   Dbc first;
-  std::string why;
-  ASSERT_TRUE(load_dbc(kDbc, first, why)) << why;
+  ASSERT_TRUE(load_dbc(kDbc, first).ok());
   std::map<std::uint32_t, int> seen;
   for (const CanFrame& f : every_frame_kind()) {
     std::map<std::string, double> a, b;

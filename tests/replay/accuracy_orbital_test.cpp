@@ -62,7 +62,7 @@ TEST(Orbital, AttitudeControlResidual) {
   // The acceptance asks 5″. Measured ≈ 9–12″: the 1–2 s prediction horizon cannot follow 10″ of
   // motion at up to 0.1 Hz with a polynomial, and the gyro's angle noise over that horizon is
   // 12–17″ (docs/estimator.md). Held here at what the joint estimator does, so it cannot get
-  // worse unseen; the Kalman estimator (issue 12) is the way to 5″.
+  // worse unseen; the Kalman estimator (estimator.kind = "kalman") is the way to 5″.
   expect_within(p.attitude_arcsec, 14.0, "attitude (acceptance: 5″, not met; see comment)");
   expect_within(p.rate_arcsec_s, 12.0, "rate");
 }

@@ -13,7 +13,7 @@
 # The rate sensors run at 350 Hz here, not the flight 700 Hz: under TCG one rising edge through
 # gpio-sim, the line's IRQ thread and the daemon's acquisition costs about 1.2 ms of the guest's
 # one CPU in the kernel (measured: 91 % busy at 700 Hz with 30 % of the stimulus's periods woken
-# late, and the daemon's housekeeping, the status client and the tracker feed starved by the
+# late, and the daemon's supervisor, the status client and the tracker feed starved by the
 # real-time threads; 2-4 % late at 350 Hz). Latency at 700 Hz is measured natively (orientd latency).
 #   tests/vm/gpio_trigger_test.sh ORIENTD WORKDIR SOURCEDIR
 set -euo pipefail
@@ -84,7 +84,7 @@ echo "trackers: $fed results fed, $samples read, $bad bad frames, $incomplete in
 [ "$mode_dropped" -ge 3 ] || fail "select mode (tracker 1 only) left out $mode_dropped results of tracker 2"
 grep -q "^VM: mode 1: .*mode tracker1" <<< "$c" || fail "status did not show the selected mode"
 sed -nE 's/^VM: (mode 1 for .*)/\1/p' <<< "$c"
-# Time syncs are placed at their kernel receive time (SO_TIMESTAMPNS), not when housekeeping reads
+# Time syncs are placed at their kernel receive time (SO_TIMESTAMPNS), not when the supervisor reads
 # them: none untimed, and the offset the daemon holds is the feed's 1000 s to within the feed's own
 # clock-read-to-write time (10 ms allows for emulation).
 untimed=$(counter time_sync_untimed)

@@ -42,7 +42,7 @@ sed -e 's/^output = "none"/output = "can"/' -e 's/^duration_s = 7200.0/duration_
   "$src/config/orientd.toml" > "$root/etc/orientd/orientd.toml"
 printf '\n[can]\ninterface = "vcan0"\n' >> "$root/etc/orientd/orientd.toml"
 # The simulated rate sensors at 350 Hz, as in gpio_trigger_test: at 700 Hz the FIFO threads of
-# this one-CPU TCG guest overran every cycle and left systemd and housekeeping (SCHED_OTHER) so
+# this one-CPU TCG guest overran every cycle and left systemd and the supervisor (SCHED_OTHER) so
 # little CPU that `systemctl stop` took 1977–2094 ms in two runs here. What this test checks is
 # the service protocol, not the rate; 700 Hz latency is measured natively (docs/benchmarks.md).
 printf '\n[gyro]\nnominal_rate_hz = 350.0\nmax_gap_s = %s\n' "$(awk 'BEGIN { print 1.5 / 350 }')" >> "$root/etc/orientd/orientd.toml"
