@@ -37,53 +37,50 @@ bool parse_int(std::string_view s, long& out) {
   return !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size();
 }
 
-// Reads `path` line by line; checks the header's first columns; calls row(fields, n, err) for
-// each data line. Blank lines are errors too (a truncated file should not pass silently), except
+// Reads `path` line by line; checks the header's first columns; calls row(fields) for
+// each data line, which returns a Status. Blank lines are errors too (a truncated file should not pass silently), except
 // a final newline.
 template <class Row>
-std::string read_lines(const std::string& path, std::string_view expected_header, std::size_t columns, Row&& row) {
+Status read_lines(const std::string& path, std::string_view expected_header, std::size_t columns, Row&& row) {
   std::ifstream in(path);
-  if (!in) return path + ": cannot open";
+  if (!in) return Status::failure(path + ": cannot open");
   std::string line;
-  if (!std::getline(in, line)) return path + ":1: empty file (expected header '" + std::string(expected_header) + "')";
+  if (!std::getline(in, line)) return Status::failure(path + ":1: empty file (expected header '" + std::string(expected_header) + "')");
   if (!line.empty() && line.back() == '\r') line.pop_back();
   if (line.compare(0, expected_header.size(), expected_header) != 0 ||
       (line.size() > expected_header.size() && line[expected_header.size()] != ','))
-    return path + ":1: header must start with '" + std::string(expected_header) + "'";
+    return Status::failure(path + ":1: header must start with '" + std::string(expected_header) + "'");
   std::string_view fields[24];
   long lineno = 1;
   while (std::getline(in, line)) {
     ++lineno;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) return path + ":" + std::to_string(lineno) + ": empty line";
+    if (line.empty()) return Status::failure(path + ":" + std::to_string(lineno) + ": empty line");
     const std::size_t n = split(line, fields, 24);
     if (n < columns)
-      return path + ":" + std::to_string(lineno) + ": expected " + std::to_string(columns) + " columns, got " +
-             std::to_string(n);
-    std::string err;
-    if (!row(fields, err)) return path + ":" + std::to_string(lineno) + ": " + err;
+      return Status::failure(path + ":" + std::to_string(lineno) + ": expected " + std::to_string(columns) + " columns, got " +
+             std::to_string(n));
+    if (const Status r = row(fields); !r) return r.prefixed(path + ":" + std::to_string(lineno) + ": ");
   }
   return {};
 }
 
-bool parse_quat(const std::string_view* f, Quat& q, std::string& err) {
+Status parse_quat(const std::string_view* f, Quat& q) {
   double v[4];
   for (int i = 0; i < 4; ++i)
     if (!parse_double(f[i], v[i])) {
-      err = "q" + std::to_string(i) + " is not a finite number: '" + std::string(f[i]) + "'";
-      return false;
+      return Status::failure("q" + std::to_string(i) + " is not a finite number: '" + std::string(f[i]) + "'");
     }
   q = quat_wxyz(v[0], v[1], v[2], v[3]);
-  return true;
+  return {};
 }
 
-bool parse_vec3(const std::string_view* f, const char* name, Vec3& w, std::string& err) {
+Status parse_vec3(const std::string_view* f, const char* name, Vec3& w) {
   for (int i = 0; i < 3; ++i)
     if (!parse_double(f[i], w[i])) {
-      err = std::string(name) + std::to_string(i + 1) + " is not a finite number: '" + std::string(f[i]) + "'";
-      return false;
+      return Status::failure(std::string(name) + std::to_string(i + 1) + " is not a finite number: '" + std::string(f[i]) + "'");
     }
-  return true;
+  return {};
 }
 
 }  // namespace
@@ -134,57 +131,57 @@ std::string format_seconds(Timestamp t) {
   return buf;
 }
 
-bool parse_gyro_row(const std::string_view* f, GyroSample& s, std::string& err) {
-  if (!parse_seconds(f[0], s.t)) return err = "t_s is not a time in seconds: '" + std::string(f[0]) + "'", false;
+Status parse_gyro_row(const std::string_view* f, GyroSample& s) {
+  if (!parse_seconds(f[0], s.t)) return Status::failure("t_s is not a time in seconds: '" + std::string(f[0]) + "'");
   for (int i = 0; i < 3; ++i)
     if (!parse_double(f[1 + i], s.u[i]))
-      return err = "u" + std::to_string(i + 1) + " is not a finite number: '" + std::string(f[1 + i]) + "'", false;
-  return true;
+      return Status::failure("u" + std::to_string(i + 1) + " is not a finite number: '" + std::string(f[1 + i]) + "'");
+  return {};
 }
 
-bool parse_tracker_row(const std::string_view* f, TrackerSample& s, std::string& err) {
-  if (!parse_seconds(f[0], s.t_exposure)) return err = "t_exposure_s is not a time: '" + std::string(f[0]) + "'", false;
-  if (!parse_seconds(f[1], s.t_arrival)) return err = "t_arrival_s is not a time: '" + std::string(f[1]) + "'", false;
+Status parse_tracker_row(const std::string_view* f, TrackerSample& s) {
+  if (!parse_seconds(f[0], s.t_exposure)) return Status::failure("t_exposure_s is not a time: '" + std::string(f[0]) + "'");
+  if (!parse_seconds(f[1], s.t_arrival)) return Status::failure("t_arrival_s is not a time: '" + std::string(f[1]) + "'");
   long id = 0, valid = 0;
-  if (!parse_int(f[2], id) || (id != 1 && id != 2)) return err = "tracker must be 1 or 2: '" + std::string(f[2]) + "'", false;
+  if (!parse_int(f[2], id) || (id != 1 && id != 2)) return Status::failure("tracker must be 1 or 2: '" + std::string(f[2]) + "'");
   s.tracker = static_cast<int>(id);
-  if (!parse_quat(f + 3, s.q_inertial_from_st, err)) return false;
-  if (!parse_int(f[7], valid) || (valid != 0 && valid != 1)) return err = "valid must be 0 or 1: '" + std::string(f[7]) + "'", false;
+  if (Status r = parse_quat(f + 3, s.q_inertial_from_st); !r) return r;
+  if (!parse_int(f[7], valid) || (valid != 0 && valid != 1)) return Status::failure("valid must be 0 or 1: '" + std::string(f[7]) + "'");
   s.valid = valid == 1;
-  return true;
+  return {};
 }
 
 Parsed<std::vector<GyroSample>> read_gyro_csv(const std::string& path) {
   Parsed<std::vector<GyroSample>> p;
-  p.error = read_lines(path, kGyroHeader, 4, [&](const std::string_view* f, std::string& err) {
+  p.status = read_lines(path, kGyroHeader, 4, [&](const std::string_view* f) -> Status {
     GyroSample s;
-    if (!parse_gyro_row(f, s, err)) return false;
+    if (Status r = parse_gyro_row(f, s); !r) return r;
     p.value.push_back(s);
-    return true;
+    return {};
   });
   return p;
 }
 
 Parsed<std::vector<TrackerSample>> read_trackers_csv(const std::string& path) {
   Parsed<std::vector<TrackerSample>> p;
-  p.error = read_lines(path, kTrackersHeader, 8, [&](const std::string_view* f, std::string& err) {
+  p.status = read_lines(path, kTrackersHeader, 8, [&](const std::string_view* f) -> Status {
     TrackerSample s;
-    if (!parse_tracker_row(f, s, err)) return false;
+    if (Status r = parse_tracker_row(f, s); !r) return r;
     p.value.push_back(s);
-    return true;
+    return {};
   });
   return p;
 }
 
 Parsed<std::vector<TruthSample>> read_truth_csv(const std::string& path) {
   Parsed<std::vector<TruthSample>> p;
-  p.error = read_lines(path, "t_s,q0,q1,q2,q3,wx,wy,wz", 8, [&](const std::string_view* f, std::string& err) {
+  p.status = read_lines(path, "t_s,q0,q1,q2,q3,wx,wy,wz", 8, [&](const std::string_view* f) -> Status {
     TruthSample s;
-    if (!parse_seconds(f[0], s.t)) return err = "t_s is not a time: '" + std::string(f[0]) + "'", false;
-    if (!parse_quat(f + 1, s.q_inertial_from_body, err)) return false;
-    if (!parse_vec3(f + 5, "w", s.omega_body_rad_s, err)) return false;
+    if (!parse_seconds(f[0], s.t)) return Status::failure("t_s is not a time: '" + std::string(f[0]) + "'");
+    if (Status r = parse_quat(f + 1, s.q_inertial_from_body); !r) return r;
+    if (Status r = parse_vec3(f + 5, "w", s.omega_body_rad_s); !r) return r;
     p.value.push_back(s);
-    return true;
+    return {};
   });
   return p;
 }
@@ -199,29 +196,29 @@ Parsed<std::vector<EstimatorOutput>> read_output_csv(const std::string& path) {
     std::getline(head, line);
     with_sigma = line.rfind(kOutputHeaderWithSigma, 0) == 0;
   }
-  p.error = read_lines(path, "t_s,q0,q1,q2,q3,wx,wy,wz,source,window", with_sigma ? 19 : 10,
-                       [&](const std::string_view* f, std::string& err) {
+  p.status = read_lines(path, "t_s,q0,q1,q2,q3,wx,wy,wz,source,window", with_sigma ? 19 : 10,
+                       [&](const std::string_view* f) -> Status {
     EstimatorOutput o;
-    if (!parse_seconds(f[0], o.t)) return err = "t_s is not a time: '" + std::string(f[0]) + "'", false;
-    if (!parse_quat(f + 1, o.q_inertial_from_body, err)) return false;
-    if (!parse_vec3(f + 5, "w", o.omega_body_rad_s, err)) return false;
+    if (!parse_seconds(f[0], o.t)) return Status::failure("t_s is not a time: '" + std::string(f[0]) + "'");
+    if (Status r = parse_quat(f + 1, o.q_inertial_from_body); !r) return r;
+    if (Status r = parse_vec3(f + 5, "w", o.omega_body_rad_s); !r) return r;
     const std::string_view src = f[8];
     if (src == "predict") o.source = OutputSource::kPredict;
     else if (src == "gyro") o.source = OutputSource::kGyro;
     else if (src == "single") o.source = OutputSource::kSingle;
     else if (src == "none") o.source = OutputSource::kNone;
-    else return err = "source must be predict|gyro|single|none: '" + std::string(src) + "'", false;
+    else return Status::failure("source must be predict|gyro|single|none: '" + std::string(src) + "'");
     long w = 0;
-    if (!parse_int(f[9], w) || w < 0 || w > 1000) return err = "window is not a count: '" + std::string(f[9]) + "'", false;
+    if (!parse_int(f[9], w) || w < 0 || w > 1000) return Status::failure("window is not a count: '" + std::string(f[9]) + "'");
     o.window = static_cast<int>(w);
     if (with_sigma) {
-      if (!parse_vec3(f + 13, "sigma_att_", o.sigma_attitude_rad, err)) return false;
-      if (!parse_vec3(f + 16, "sigma_w", o.sigma_rate_rad_s, err)) return false;
+      if (Status r = parse_vec3(f + 13, "sigma_att_", o.sigma_attitude_rad); !r) return r;
+      if (Status r = parse_vec3(f + 16, "sigma_w", o.sigma_rate_rad_s); !r) return r;
       if (o.sigma_attitude_rad.minCoeff() < 0.0 || o.sigma_rate_rad_s.minCoeff() < 0.0)
-        return err = "a 1 sigma column is negative", false;
+        return Status::failure("a 1 sigma column is negative");
     }
     p.value.push_back(o);
-    return true;
+    return {};
   });
   return p;
 }

@@ -10,14 +10,15 @@
 #include <vector>
 
 #include "pipeline/samples.hpp"
+#include "pipeline/status.hpp"
 
 namespace orientd::io {
 
 template <class T>
 struct Parsed {
   T value{};
-  std::string error;  // "file:line: what" when not ok
-  bool ok() const { return error.empty(); }
+  Status status;  // failure: "file:line: what"
+  bool ok() const { return status.ok(); }
 };
 
 struct TruthSample {
@@ -37,8 +38,8 @@ inline constexpr const char* kOutputHeaderWithSigma =
 inline constexpr std::string_view kTrackersHeader = "t_exposure_s,t_arrival_s,tracker,q0,q1,q2,q3,valid";
 
 // One data row's fields (at least 4 / 8) into a sample; false with `err` saying what is wrong.
-bool parse_gyro_row(const std::string_view* fields, GyroSample& s, std::string& err);
-bool parse_tracker_row(const std::string_view* fields, TrackerSample& s, std::string& err);
+Status parse_gyro_row(const std::string_view* fields, GyroSample& s);
+Status parse_tracker_row(const std::string_view* fields, TrackerSample& s);
 // Splits a line on commas into at most `max` fields; returns the count.
 std::size_t split_fields(std::string_view line, std::string_view* fields, std::size_t max);
 

@@ -63,8 +63,7 @@ GyroCsvStream::GyroCsvStream(const std::string& path, Duration max_jump) : lines
 bool GyroCsvStream::next(GyroSample& s) {
   const std::string_view* f = nullptr;
   if (!lines_.next(f)) return false;
-  std::string err;
-  if (!parse_gyro_row(f, s, err)) return lines_.fail(err), false;
+  if (const Status r = parse_gyro_row(f, s); !r) return lines_.fail(r.message()), false;
   if (have_prev_ && s.t <= prev_)
     return lines_.fail("t_s " + format_seconds(s.t) + " is not after the previous row's " + format_seconds(prev_) +
                        " (rows must be in time order)"),
@@ -84,8 +83,7 @@ TrackerCsvStream::TrackerCsvStream(const std::string& path) : lines_(path, kTrac
 bool TrackerCsvStream::next(TrackerSample& s) {
   const std::string_view* f = nullptr;
   if (!lines_.next(f)) return false;
-  std::string err;
-  if (!parse_tracker_row(f, s, err)) return lines_.fail(err), false;
+  if (const Status r = parse_tracker_row(f, s); !r) return lines_.fail(r.message()), false;
   if (have_prev_ && s.t_arrival < prev_arrival_)
     return lines_.fail("t_arrival_s " + format_seconds(s.t_arrival) + " is before the previous row's " +
                        format_seconds(prev_arrival_) + " (rows must be in arrival order)"),

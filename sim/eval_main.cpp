@@ -21,13 +21,13 @@ int main(int argc, char** argv) {
                  "a live recording's times are on the monotonic clock, not from 0");
   CLI11_PARSE(app, argc, argv);
   const auto truth = io::read_truth_csv(truth_path);
-  if (!truth.ok()) return std::fprintf(stderr, "orientd-eval: %s\n", truth.error.c_str()), 1;
+  if (!truth.ok()) return std::fprintf(stderr, "orientd-eval: %s\n", truth.status.message().c_str()), 1;
   const auto out = io::read_output_csv(output_path);
-  if (!out.ok()) return std::fprintf(stderr, "orientd-eval: %s\n", out.error.c_str()), 1;
+  if (!out.ok()) return std::fprintf(stderr, "orientd-eval: %s\n", out.status.message().c_str()), 1;
   std::vector<sim::Phase> phases;
   if (!phases_path.empty()) {
     auto p = sim::read_phases_csv(phases_path);
-    if (!p.ok()) return std::fprintf(stderr, "orientd-eval: %s\n", p.error.c_str()), 1;
+    if (!p.ok()) return std::fprintf(stderr, "orientd-eval: %s\n", p.status.message().c_str()), 1;
     phases = p.value;
   }
   const Timestamp first = truth.value.empty() ? Timestamp{} : truth.value.front().t;

@@ -149,7 +149,7 @@ io::Parsed<std::vector<Phase>> read_phases_csv(const std::string& path) {
   io::Parsed<std::vector<Phase>> p;
   std::ifstream in(path);
   if (!in) {
-    p.error = path + ": cannot open";
+    p.status = Status::failure(path + ": cannot open");
     return p;
   }
   std::string line;
@@ -162,7 +162,7 @@ io::Parsed<std::vector<Phase>> read_phases_csv(const std::string& path) {
     Phase ph;
     if (c2 == std::string::npos || !io::parse_seconds(line.substr(c1 + 1, c2 - c1 - 1), ph.start) ||
         !io::parse_seconds(line.substr(c2 + 1), ph.end)) {
-      p.error = path + ":" + std::to_string(n) + ": expected name,start_s,end_s";
+      p.status = Status::failure(path + ":" + std::to_string(n) + ": expected name,start_s,end_s");
       return p;
     }
     ph.name = line.substr(0, c1);

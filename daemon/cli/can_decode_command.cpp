@@ -102,7 +102,7 @@ int run_can_decode_command(const CanDecodeOptions& o) {
   TruthComparison cmp;
   if (!o.truth_path.empty()) {
     auto t = io::read_truth_csv(o.truth_path);
-    if (!t.ok()) return std::fprintf(stderr, "orientd can-decode: %s\n", t.error.c_str()), 1;
+    if (!t.ok()) return std::fprintf(stderr, "orientd can-decode: %s\n", t.status.message().c_str()), 1;
     cmp.truth = std::move(t.value);
   }
   const Duration fc_offset = Duration::from_seconds(o.fc_offset_s);

@@ -34,17 +34,17 @@ TEST(Csv, MalformedRowsNameTheirLine) {
   const auto p = write_tmp("g.csv", "t_s,u1,u2,u3\n0.0,1,2,3\n0.1,1,x,3\n");
   const auto r = io::read_gyro_csv(p);
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.error.find(":3:"), std::string::npos) << r.error;
-  EXPECT_NE(r.error.find("u2"), std::string::npos) << r.error;
+  EXPECT_NE(r.status.message().find(":3:"), std::string::npos) << r.status.message();
+  EXPECT_NE(r.status.message().find("u2"), std::string::npos) << r.status.message();
 
   const auto t = io::read_trackers_csv(write_tmp("t.csv", "t_exposure_s,t_arrival_s,tracker,q0,q1,q2,q3,valid\n1,2,3,1,0,0,0,1\n"));
-  EXPECT_NE(t.error.find(":2: tracker must be 1 or 2"), std::string::npos) << t.error;
+  EXPECT_NE(t.status.message().find(":2: tracker must be 1 or 2"), std::string::npos) << t.status.message();
   const auto n = io::read_trackers_csv(write_tmp("n.csv", "t_exposure_s,t_arrival_s,tracker,q0,q1,q2,q3,valid\n1,2,1,nan,0,0,0,1\n"));
-  EXPECT_NE(n.error.find(":2: q0"), std::string::npos) << n.error;
+  EXPECT_NE(n.status.message().find(":2: q0"), std::string::npos) << n.status.message();
   const auto short_row = io::read_gyro_csv(write_tmp("s.csv", "t_s,u1,u2,u3\n0.0,1,2\n"));
-  EXPECT_NE(short_row.error.find(":2: expected 4 columns"), std::string::npos) << short_row.error;
+  EXPECT_NE(short_row.status.message().find(":2: expected 4 columns"), std::string::npos) << short_row.status.message();
   const auto hdr = io::read_gyro_csv(write_tmp("h.csv", "time,u1\n"));
-  EXPECT_NE(hdr.error.find(":1: header"), std::string::npos) << hdr.error;
+  EXPECT_NE(hdr.status.message().find(":1: header"), std::string::npos) << hdr.status.message();
   EXPECT_FALSE(io::read_gyro_csv(write_tmp("e.csv", "")).ok());
   EXPECT_FALSE(io::read_gyro_csv("/nonexistent/gyro.csv").ok());
 }
@@ -62,7 +62,7 @@ TEST(Csv, OutputRoundTripsAndExtraColumnsAreAllowed) {
   io::write_output_row(f, o);
   std::fclose(f);
   const auto r = io::read_output_csv(p);
-  ASSERT_TRUE(r.ok()) << r.error;
+  ASSERT_TRUE(r.ok()) << r.status.message();
   ASSERT_EQ(r.value.size(), 1u);
   EXPECT_EQ(r.value[0].t, o.t);
   EXPECT_EQ(r.value[0].window, 17);
@@ -125,7 +125,7 @@ TEST(CsvStream, ReadsWhatTheWholeFileReaderReads) {
   for (int k = 0; k < 1000; ++k) text += std::to_string(k) + ".5,1.25," + std::to_string(k) + ",3,x\n";
   const auto p = write_tmp("same.csv", text);
   const auto whole = io::read_gyro_csv(p);
-  ASSERT_TRUE(whole.ok()) << whole.error;
+  ASSERT_TRUE(whole.ok()) << whole.status.message();
   io::GyroCsvStream s(p, Duration::from_s(600));
   GyroSample g;
   std::size_t i = 0;
