@@ -33,10 +33,9 @@ RunEstimator make_run_estimator(const OrientdConfig& cfg, const EstimatorConfig&
     case StateLoad::kRejected: {
       // Kept, not overwritten by the first save: it may hold a calibration a person wants back
       // (e.g. one written by a newer version).
-      std::string e;
-      const std::string aside = set_aside_rejected(path, e);
+      const Status aside = set_aside_rejected(path);
       std::fprintf(stderr, "orientd: warning: ignoring %s; kept as %s; starting from the ground values\n", why.c_str(),
-                   aside.empty() ? e.c_str() : aside.c_str());
+                   aside ? rejected_path(path).c_str() : aside.message().c_str());
       break;
     }
     case StateLoad::kUnreadable:

@@ -218,10 +218,10 @@ StateLoad load_state(const std::string& path, const EstimatorConfig& cfg, Persis
   return StateLoad::kLoaded;
 }
 
-std::string set_aside_rejected(const std::string& path, std::string& error) {
-  const std::string aside = path + ".rejected";
-  if (rename(path.c_str(), aside.c_str()) != 0) return error = "cannot rename " + path + " to " + aside + ": " + errno_text(), "";
-  return aside;
+Status set_aside_rejected(const std::string& path) {
+  const std::string aside = rejected_path(path);
+  if (rename(path.c_str(), aside.c_str()) != 0) return Status::failure("cannot rename " + path + " to " + aside + ": " + errno_text());
+  return {};
 }
 
 }  // namespace orientd

@@ -50,8 +50,9 @@ inline constexpr long kMaxStateBytes = 64 * 1024;
 // kMaxStateBytes, so no path makes start-up hang or read without end.
 enum class StateLoad { kLoaded, kMissing, kRejected, kUnreadable };
 StateLoad load_state(const std::string& path, const EstimatorConfig& cfg, PersistentState& out, std::string& error);
-// Renames a rejected state file to `path`.rejected (replacing an older one); returns the new name,
-// or "" with `error` set.
-std::string set_aside_rejected(const std::string& path, std::string& error);
+// Where a rejected state file is kept: `path`.rejected.
+inline std::string rejected_path(const std::string& path) { return path + ".rejected"; }
+// Renames a rejected state file to rejected_path(path), replacing an older one.
+Status set_aside_rejected(const std::string& path);
 
 }  // namespace orientd

@@ -203,8 +203,10 @@ TEST(StateFilePaths, RejectedFileIsKeptAsideAndOversizeIsRejectedUnread) {
   const std::string path = d + "/cal.state";
   { std::ofstream(path) << "orientd-state 2\nfrom a newer version\n"; }
   ASSERT_EQ(load_state(path, cfg, out, err), StateLoad::kRejected);
-  const std::string aside = set_aside_rejected(path, err);
-  ASSERT_EQ(aside, path + ".rejected") << err;
+  const Status set_aside = set_aside_rejected(path);
+  ASSERT_TRUE(set_aside.ok()) << set_aside.message();
+  const std::string aside = rejected_path(path);
+  ASSERT_EQ(aside, path + ".rejected");
   EXPECT_FALSE(std::filesystem::exists(path));
   EXPECT_EQ(first_line(aside), "orientd-state 2");
 
