@@ -60,7 +60,7 @@ add_subdirectory(daemon)
 # CMAKE_INSTALL_LIBDIR (lib/x86_64-linux-gnu on Debian), which GNUInstallDirs has no name for.
 install(FILES systemd/orientd.service DESTINATION lib/systemd/system)
 install(FILES systemd/orientd.sysusers DESTINATION lib/sysusers.d RENAME orientd.conf)
-install(FILES README.md docs/runtime.md docs/config.md docs/can-interface.md docs/orientd.dbc docs/tracker-protocol.md docs/adc-ads8688.md docs/systemd.md
+install(FILES README.md docs/runtime.md docs/config.md docs/can-interface.md docs/orientd.dbc docs/tracker-protocol.md docs/adc-ads8688.md docs/systemd.md docs/board-bringup.md board/cm4/orientd-cm4.dts
         DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 # `cpack -G DEB` in a build configured with -DCMAKE_INSTALL_PREFIX=/usr: scripts/build-deb.

@@ -28,7 +28,8 @@ orientd_tests(orientd_io io/output_codec_test io/dbc_decode_test io/dbc_second_r
 orientd_tests(orientd_config config/config_test config/config_diff_test)
 orientd_tests(orientd_daemon_rt daemon/clock_test)
 orientd_tests(orientd_daemon_sources daemon/tracker_intake_test daemon/adc_timing_test daemon/serial_trackers_test)
-orientd_tests(orientd_daemon_services daemon/state_file_test daemon/status_socket_test daemon/phase_table_test daemon/can_reopen_test)
+orientd_tests(orientd_daemon_services daemon/state_file_test daemon/status_socket_test daemon/phase_table_test daemon/can_reopen_test
+              daemon/wire_bytes_test)
 orientd_tests(orientd_daemon_runtime daemon/output_cycle_test daemon/acquisition_cycle_test daemon/tracker_cycle_test)
 # histogram_test also reads cyclictest's histogram through the latency command's parser.
 orientd_tests(orientd_cli daemon/histogram_test daemon/cli_suggest_test)
@@ -45,22 +46,43 @@ if(NOT ORIENTD_SANITIZE)
   set_tests_properties(rt_alloc_test PROPERTIES TIMEOUT 300)
 endif()
 
+# The command-line tools as the script tests run them. In a cross build (preset arm64) each is a
+# wrapper that runs the tool through the emulator (qemu-aarch64), as CTest does for the test
+# executables themselves, so the same scripts test either architecture.
+if(CMAKE_CROSSCOMPILING_EMULATOR)
+  list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " emulator)
+  foreach(tool orientd orientd-sim orientd-eval)
+    file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/emulated/${tool}
+         CONTENT "#!/bin/sh\nexec ${emulator} $<TARGET_FILE:${tool}> \"$@\"\n"
+         FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+    set(run_${tool} ${CMAKE_CURRENT_BINARY_DIR}/emulated/${tool})
+  endforeach()
+else()
+  foreach(tool orientd orientd-sim orientd-eval)
+    set(run_${tool} $<TARGET_FILE:${tool}>)
+  endforeach()
+endif()
+
 # End-to-end through the installed command-line tools: sim → replay twice → byte-identical.
 add_test(NAME replay_determinism_cli
-  COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:orientd-sim> -DORIENTD=$<TARGET_FILE:orientd>
-          -DEVAL=$<TARGET_FILE:orientd-eval> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/determinism
+  COMMAND ${CMAKE_COMMAND} -DSIM=${run_orientd-sim} -DORIENTD=${run_orientd}
+          -DEVAL=${run_orientd-eval} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/determinism
           -P ${CMAKE_CURRENT_SOURCE_DIR}/replay/determinism.cmake)
 
 add_test(NAME replay_streaming_cli
-  COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:orientd-sim> -DORIENTD=$<TARGET_FILE:orientd>
+  COMMAND ${CMAKE_COMMAND} -DSIM=${run_orientd-sim} -DORIENTD=${run_orientd}
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/streaming -P ${CMAKE_CURRENT_SOURCE_DIR}/replay/streaming.cmake)
 # Streams 100 MB: a property of the code, not of the sanitizers, which would take minutes on it.
 set_tests_properties(replay_streaming_cli PROPERTIES LABELS long TIMEOUT 600)
 
 # The live daemon through its command line: frames, record → replay byte for byte, SIGTERM.
-add_test(NAME live_cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon/live_cli_test.sh $<TARGET_FILE:orientd>
+add_test(NAME live_cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon/live_cli_test.sh ${run_orientd}
          ${CMAKE_CURRENT_BINARY_DIR}/live_cli ${PROJECT_SOURCE_DIR})
 set_tests_properties(live_cli_test PROPERTIES TIMEOUT 300)
+
+# The reference board's device-tree overlay compiles and agrees with the hardware example config.
+add_test(NAME board_overlay_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deploy/board_overlay_test.sh ${PROJECT_SOURCE_DIR}
+         ${CMAKE_CURRENT_BINARY_DIR}/board_overlay)
 
 # daemon/'s layering, file and function sizes (tests/daemon/layout_test.sh says the rules).
 add_test(NAME daemon_layout_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon/layout_test.sh ${PROJECT_SOURCE_DIR})
@@ -81,6 +103,9 @@ endwhile()
 
 # Every command in README.md and docs/quickstart.md, as written, on this build tree (live runs
 # shortened to 40 s). Not under the sanitizers: it runs the tools, which the other tests cover.
+# Native builds only: the commands find the tools in the build tree by name.
+if(NOT CMAKE_CROSSCOMPILING)
 add_test(NAME docs_commands_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs/commands_test.sh ${CMAKE_BINARY_DIR}
          ${CMAKE_CURRENT_BINARY_DIR}/docs_commands ${PROJECT_SOURCE_DIR})
 set_tests_properties(docs_commands_test PROPERTIES LABELS long TIMEOUT 900 COST 380)
+endif()
