@@ -2,6 +2,8 @@
 // reviewable diff after scripts/update-golden.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -17,6 +19,28 @@ sim::ScenarioSpec golden_spec() {
   s.seed = 11;
   s.outlier_probability = 0.02;
   return s;
+}
+
+// Field by field: numbers within `tol`, everything else identical, the same rows and columns.
+[[maybe_unused]] static bool csv_fields_match(const std::string& a, const std::string& b, double tol) {
+  std::istringstream ia(a), ib(b);
+  std::string la, lb;
+  while (true) {
+    const bool ga = static_cast<bool>(std::getline(ia, la)), gb = static_cast<bool>(std::getline(ib, lb));
+    if (ga != gb) return false;
+    if (!ga) return true;
+    std::istringstream fa(la), fb(lb);
+    std::string xa, xb;
+    while (true) {
+      const bool ha = static_cast<bool>(std::getline(fa, xa, ',')), hb = static_cast<bool>(std::getline(fb, xb, ','));
+      if (ha != hb) return false;
+      if (!ha) break;
+      if (xa == xb) continue;
+      char *ea = nullptr, *eb = nullptr;
+      const double va = std::strtod(xa.c_str(), &ea), vb = std::strtod(xb.c_str(), &eb);
+      if (*ea != '\0' || *eb != '\0' || std::fabs(va - vb) > tol) return false;
+    }
+  }
 }
 
 TEST(Golden, ReplayTwiceIsByteIdentical) {
@@ -37,9 +61,17 @@ TEST(Golden, MatchesCommittedOutput) {
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string golden = ss.str();
-  if (golden != csv) {
-    std::size_t line = 1, i = 0;
-    for (; i < std::min(golden.size(), csv.size()) && golden[i] == csv[i]; ++i) line += golden[i] == '\n';
-    FAIL() << "output differs from the golden file from line " << line << " (run scripts/update-golden and review the diff)";
-  }
+  if (golden == csv) return;
+  std::size_t line = 1, i = 0;
+  for (; i < std::min(golden.size(), csv.size()) && golden[i] == csv[i]; ++i) line += golden[i] == '\n';
+#if defined(__x86_64__)
+  FAIL() << "output differs from the golden file from line " << line << " (run scripts/update-golden and review the diff)";
+#else
+  // The file is x86-64's output. Another architecture's libm (or Eigen's SIMD order) may round a
+  // few results differently in the last bit: measured on arm64 (qemu-aarch64, Debian 12), 5 of
+  // 1202 rows differ, each by at most 1e-15 in one quaternion component (4e-10 arcsec), rates,
+  // 1 sigma columns, sources, windows and flags identical. Every text field must then match
+  // exactly and every number to 1e-12.
+  EXPECT_TRUE(csv_fields_match(golden, csv, 1e-12)) << "output differs from the golden file beyond 1e-12 from line " << line;
+#endif
 }
