@@ -12,6 +12,11 @@ std::size_t samples_for(Duration span, double rate_hz) {
   return static_cast<std::size_t>(std::ceil(span.to_seconds() * rate_hz * 1.25)) + 16;
 }
 
+// A judgement by the gyro path (condition (6), the outlier limits) is widened to this many times
+// the path's demonstrated error where that is larger than its configured threshold
+// (JointEstimator::track_gyro_error).
+constexpr double kGyroTrustSigma = 3.0;
+
 }  // namespace
 
 JointEstimator::JointEstimator(const EstimatorConfig& cfg)
@@ -187,7 +192,7 @@ void JointEstimator::fuse(const TrackerSample& s1, const Quat& q2) {
     const auto single2 = single_from_tracker2(q2, l, sigma);
     const double e1 = angle_between(s1.q_inertial_from_st, q_prop);
     const double e2 = angle_between(single2.q_inertial_from_st1, q_prop);
-    const double limit = cfg_.predictor.outlier_rad * scale;
+    const double limit = outlier_limit(s1.t_exposure - last_epoch_->t, scale);
     if (e1 <= e2 && e1 < limit) {
       process_epoch(Epoch{s1.t_exposure, s1.q_inertial_from_st, sigma, EpochKind::kSingle1});
     } else if (e2 < e1 && e2 < limit) {
@@ -237,10 +242,11 @@ void JointEstimator::process_epoch(const Epoch& e) {
   // outlier from the motion; across a longer one there is no second opinion, and an epoch that
   // fails condition (4) is held to be the odd one until three in a row say the motion changed.
   std::optional<Quat> q_prop;
-  bool no_opinion = false;
+  bool no_opinion = false, q_prop_clean = false;
   if (last_epoch_ && e.t - last_epoch_->t <= cfg_.predictor.max_epoch_gap) {
     if (const auto d = gyro_delta(last_epoch_->t, e.t)) {
       q_prop = last_epoch_->q_ref * *d;
+      q_prop_clean = true;
     } else if (const auto b = history_.bridged_delta(last_epoch_->t, e.t, cfg_.gyro.max_extrapolation,
                                                      Duration::from_ms(50), filtered_rate_ref_)) {
       q_prop = last_epoch_->q_ref * *b;
@@ -250,7 +256,7 @@ void JointEstimator::process_epoch(const Epoch& e) {
   }
   std::uint64_t* outlier_counter = nullptr;
   if (q_prop) {
-    if (angle_between(e.q_ref, *q_prop) > cfg_.predictor.outlier_rad * scale) {
+    if (angle_between(e.q_ref, *q_prop) > outlier_limit(e.t - last_epoch_->t, scale)) {
       outlier_counter = &counters_.tracker_outlier;
     } else if (const auto fit = predictor_.fit_at(e.t); fit && !predictor_.follows(e.t, e.q_ref, threshold)) {
       if (angle_between(*q_prop, *fit) < angle_between(*q_prop, e.q_ref)) outlier_counter = &counters_.tracker_outlier_cond4;
@@ -267,6 +273,7 @@ void JointEstimator::process_epoch(const Epoch& e) {
     ++counters_.tracker_outlier_forced;
   }
   consecutive_outliers_ = 0;
+  if (q_prop_clean) track_gyro_error(e, *q_prop);
   if (e.kind == EpochKind::kSingle1) ++counters_.epochs_single1;
   if (e.kind == EpochKind::kSingle2) ++counters_.epochs_single2;
   if (e.kind != EpochKind::kSingle2) newest_with_[0] = e.t;
@@ -330,7 +337,10 @@ void JointEstimator::state_sigma(EstimatorOutput& out, const RateEstimate& rate,
   if (out.source == OutputSource::kGyro) {
     if (last_epoch_) {
       const double age_s = std::max(0.0, (out.t - last_epoch_->t).to_seconds());
-      att_var_ref = last_epoch_->sigma_rad.cwiseAbs2() + rate_sigma_ref.cwiseAbs2() * (age_s * std::max(age_s, 1.0));
+      // The rate's stated error, or the path's demonstrated one if larger (an uncalibrated offset).
+      att_var_ref = last_epoch_->sigma_rad.cwiseAbs2() +
+                    (rate_sigma_ref.cwiseAbs2() * (age_s * std::max(age_s, 1.0)))
+                        .cwiseMax(gyro_path_sigma_rad(out.t - last_epoch_->t).cwiseAbs2());
     }
   } else {
     att_var_ref = predictor_.stated_variance_at(out.t) + Vec3::Constant(cfg_.tracker.slow_sigma_rad * cfg_.tracker.slow_sigma_rad);
@@ -381,6 +391,40 @@ void JointEstimator::track_prediction_error(const Epoch& e) {
   unmodelled_rad2_per_s_ += kAlpha * (excess_per_s - unmodelled_rad2_per_s_);
 }
 
+// How far the gyro path actually carries an attitude: each accepted epoch against the previous
+// epoch propagated along a clean path, beyond what the two epochs' noise explains. The rate
+// sensors' offsets start at their ground values, which are tens of ″/s off (the simulator draws
+// 30 ″/s per axis) until the in-flight calibration has converged; an old anchor and a 50 ″/s
+// offset put the gyro path ≈ 90″ from a prediction good to 2″, past condition (6)'s ζ = 76″,
+// and the paper's rule then replaced the good prediction with that path for half a second at
+// a time. Kept as a rate error² per axis (a miss over Δt counts as a rate error over
+// Δt·max(Δt, 1 s), the same growth state_sigma states for the path: linear for a bias, a random
+// walk beyond a second), a running mean over the first 10 epochs and then a 10-epoch average,
+// signed and clipped only where used, as track_prediction_error.
+void JointEstimator::track_gyro_error(const Epoch& e, const Quat& q_prop) {
+  const double dt_s = (e.t - last_epoch_->t).to_seconds();
+  if (dt_s <= 0.0) return;
+  const Vec3 miss = log_rotvec(q_prop.conjugate() * e.q_ref);
+  const Vec3 explained = e.sigma_rad.cwiseAbs2() + last_epoch_->sigma_rad.cwiseAbs2();
+  const Vec3 excess = (miss.cwiseAbs2() - explained) / (dt_s * std::max(dt_s, 1.0));
+  constexpr int kEpochs = 10;
+  if (gyro_error_samples_ < kEpochs) ++gyro_error_samples_;
+  gyro_error_rad2_per_s2_ += (excess - gyro_error_rad2_per_s2_) / gyro_error_samples_;
+}
+
+// The outlier limit for an epoch against the gyro propagation over `span`: the configured one,
+// or the path's demonstrated error over that span if larger. With the ground offsets 60 ″/s off
+// per axis (twice the simulator's default), every epoch a second after the previous one sat
+// past the 120″ limit, only three in a row got in, and the window took 16 s to reach M = 5.
+double JointEstimator::outlier_limit(Duration span, double scale) const {
+  return std::max(cfg_.predictor.outlier_rad * scale, kGyroTrustSigma * gyro_path_sigma_rad(span).norm());
+}
+
+Vec3 JointEstimator::gyro_path_sigma_rad(Duration age) const {
+  const double a_s = std::max(0.0, age.to_seconds());
+  return (gyro_error_rad2_per_s2_.cwiseMax(0.0) * (a_s * std::max(a_s, 1.0))).cwiseSqrt();
+}
+
 bool JointEstimator::tracker_recent(int idx) const {
   return last_epoch_ && newest_with_[idx] && last_epoch_->t - *newest_with_[idx] <= cfg_.predictor.max_epoch_gap;
 }
@@ -414,8 +458,14 @@ EstimatorOutput JointEstimator::output_at(Timestamp t) {
   const bool has1 = tracker_recent(0), has2 = tracker_recent(1);
   const OutputSource predicted_source = has1 && has2 ? OutputSource::kPredict : OutputSource::kSingle;
   const bool gyro_trusted = gyro && gyro->clean;
+  // Condition (6) decides for the gyro path only where that path is better than the
+  // disagreement: ζ, or the path's demonstrated error at its age times kGyroTrustSigma, if
+  // larger (track_gyro_error).
+  const Vec3 agree_rad = anchor_ ? Vec3((kGyroTrustSigma * gyro_path_sigma_rad(t - anchor_->t))
+                                             .cwiseMax(cfg_.predictor.gyro_agree_rad))
+                                 : Vec3::Constant(cfg_.predictor.gyro_agree_rad);
   if (pred && gyro_trusted) {
-    if (predictor_.agrees(*pred, gyro->q)) {
+    if (predictor_.agrees(*pred, gyro->q, agree_rad)) {
       q_ref = *pred;
       out.source = predicted_source;
     } else {

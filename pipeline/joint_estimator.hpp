@@ -45,6 +45,10 @@ class JointEstimator final : public Estimator {
   void resolve_pending(Timestamp now);
   void state_sigma(EstimatorOutput& out, const RateEstimate& rate, bool rate_uncertain) const;
   void track_prediction_error(const Epoch& e);
+  void track_gyro_error(const Epoch& e, const Quat& q_prop);
+  // The gyro path's error per axis expected at `age` past its anchor, from track_gyro_error.
+  Vec3 gyro_path_sigma_rad(Duration age) const;
+  double outlier_limit(Duration span, double scale) const;
   void resolve_tracker1(const TrackerSample& s1);
   void resolve_tracker2_alone(const TrackerSample& s2);
   void fuse(const TrackerSample& s1, const Quat& q2);
@@ -77,6 +81,8 @@ class JointEstimator final : public Estimator {
   std::array<Timestamp, 2> paired_exposure_{};  // the exposures of the newest propagated pair
   std::optional<Epoch> last_epoch_;
   Vec3 unmodelled_rad2_per_s_ = Vec3::Zero();  // track_prediction_error
+  Vec3 gyro_error_rad2_per_s2_ = Vec3::Zero();  // track_gyro_error: the path's rate error², per axis
+  int gyro_error_samples_ = 0;
   // Exposure of the newest epoch with each tracker in it (fused, or that tracker's alone).
   std::array<std::optional<Timestamp>, 2> newest_with_{};
   bool tracker_recent(int idx) const;  // within max_epoch_gap of the newest epoch

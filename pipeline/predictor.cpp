@@ -140,11 +140,11 @@ std::optional<Quat> Predictor::predict(Timestamp t) const {
   return fit_at(t);
 }
 
-bool Predictor::agrees(const Quat& predicted, const Quat& gyro_attitude) const {
+bool Predictor::agrees(const Quat& predicted, const Quat& gyro_attitude, const Vec3& agree_rad) const {
   // In centred coordinates, as the paper: α̃ − α(t) per axis.
   const Vec3 a_pred = log_rotvec(q_c_.conjugate() * predicted);
   const Vec3 a_gyro = log_rotvec(q_c_.conjugate() * gyro_attitude);
-  return ((a_gyro - a_pred).cwiseAbs().array() < cfg_.gyro_agree_rad).all();
+  return ((a_gyro - a_pred).cwiseAbs().array() < agree_rad.array()).all();
 }
 
 }  // namespace orientd

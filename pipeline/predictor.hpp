@@ -43,7 +43,11 @@ class Predictor {
   // Prediction for t, or nullopt (window below M0, paused after a cut, beyond the horizon).
   std::optional<Quat> predict(Timestamp t) const;
   // Condition (6): does the gyro attitude at t agree with the prediction within ζ per axis?
-  bool agrees(const Quat& predicted, const Quat& gyro_attitude) const;
+  bool agrees(const Quat& predicted, const Quat& gyro_attitude) const {
+    return agrees(predicted, gyro_attitude, Vec3::Constant(cfg_.gyro_agree_rad));
+  }
+  // Per-axis threshold instead of ζ.
+  bool agrees(const Quat& predicted, const Quat& gyro_attitude, const Vec3& agree_rad) const;
   // Cut after a failed condition (6).
   void cut();
   // Epochs per tracker tick: 1 for fused pairs (or one tracker), 2 while unsynchronised trackers

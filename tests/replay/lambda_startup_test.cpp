@@ -106,3 +106,43 @@ TEST(LambdaStartup, WithTheSlowTrackerError) {
   expect_within(s.att_120, std::hypot(3.0, std::sqrt(3.0) * lf), "attitude from 120 s");
   expect_within(s.att_300, std::hypot(2.0, std::sqrt(3.0) * lf), "attitude from 300 s");
 }
+
+// The rate sensors before their in-flight calibration: the ground offsets off by twice the
+// simulator's default (60 ″/s per axis, 1σ), Λ 60″ off. A good prediction must not be replaced
+// by the uncalibrated gyro path: condition (6) compares the two, and a 1–1.5 s old anchor with a
+// 60 ″/s offset puts the path ≈ 90″ away, past ζ = 76″. Before the path's demonstrated error
+// widened (6)'s threshold and the outlier limit (JointEstimator::track_gyro_error), the five
+// seeds had 31 such cuts, all in their first 30 s (each up to a second of gyro output 60–450″
+// off), 28 epochs rejected as "outliers" against the biased path (two in a row, until a third
+// forced itself in) and 685 gyro outputs; with it, 0 cuts, 2 outliers and 228 gyro outputs
+// (the first seconds before M0 epochs, and the condition-(4) cuts). Held: no condition-(6) cut at all, and from 30 s (the offsets'
+// in-flight estimates settle within about 30 s, docs/estimator.md) to 120 s no output worse
+// than 25″ on any axis and the pooled RMS within 5″ per axis (Λ is still converging: about 30
+// pairs by 30 s measure it to 20″/√30 ≈ 3.7″ about tracker 1's boresight, Z).
+TEST(StartUp, UncalibratedRateSensorsDoNotOverrideAGoodPrediction) {
+  Vec3 sq = Vec3::Zero();
+  std::uint64_t cuts = 0;
+  for (const auto seed : kSeeds) {
+    auto spec = orbital(seed, 120);
+    spec.offset_error_arcsec_s = 60.0;
+    spec.lambda_ground_error_arcsec = 60.0 / std::sqrt(3.0);
+    const auto r = sim::run_scenario(spec, 30.0);
+    const auto& att = sim::find_phase(r.eval, "all").attitude_arcsec;
+    std::printf("seed %llu  30–120 s, offsets 60″/s off: att RMS %6.2f %6.2f %6.2f ″ max %6.2f %6.2f %6.2f ″  "
+                "condition-(6) cuts %llu, cond4 cuts %llu, outliers %llu, gyro outputs %llu\n",
+                static_cast<unsigned long long>(seed), att.rms[0], att.rms[1], att.rms[2], att.max[0], att.max[1], att.max[2],
+                static_cast<unsigned long long>(r.counters.cond6_fail), static_cast<unsigned long long>(r.counters.cond4_fail),
+                static_cast<unsigned long long>(r.counters.tracker_outlier),
+                static_cast<unsigned long long>(r.counters.outputs_gyro));
+    cuts += r.counters.cond6_fail;
+    for (int a = 0; a < 3; ++a) {
+      sq[a] += att.rms[a] * att.rms[a];
+      EXPECT_LE(att.max[a], 25.0) << "seed " << seed << " axis " << a;
+    }
+  }
+  const Vec3 pooled = (sq / static_cast<double>(kSeeds.size())).cwiseSqrt();
+  std::printf("30–120 s, offsets 60″/s off, POOLED att RMS %6.2f %6.2f %6.2f ″; %llu condition-(6) cuts\n", pooled[0], pooled[1],
+              pooled[2], static_cast<unsigned long long>(cuts));
+  EXPECT_EQ(cuts, 0u);
+  expect_within(pooled, 5.0, "attitude 30-120 s with uncalibrated rate sensors");
+}
