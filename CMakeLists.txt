@@ -63,20 +63,8 @@ install(FILES systemd/orientd.sysusers DESTINATION lib/sysusers.d RENAME orientd
 install(FILES README.md docs/runtime.md docs/config.md docs/can-interface.md docs/orientd.dbc docs/tracker-protocol.md docs/adc-ads8688.md docs/systemd.md docs/board-bringup.md board/cm4/orientd-cm4.dts
         DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
-# `cpack -G DEB` in a build configured with -DCMAKE_INSTALL_PREFIX=/usr: scripts/build-deb.
-set(CPACK_GENERATOR DEB)
-set(CPACK_PACKAGE_NAME orientd)
-set(CPACK_PACKAGE_VENDOR "orientd developers")
-set(CPACK_PACKAGE_CONTACT "orientd developers <orientd@localhost>")
-set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "star-tracker + MEMS rate-sensor attitude daemon (real time, CAN output)")
-set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
-set(CPACK_DEBIAN_PACKAGE_SECTION misc)
-set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
-    ${PROJECT_SOURCE_DIR}/systemd/deb/conffiles ${PROJECT_SOURCE_DIR}/systemd/deb/postinst
-    ${PROJECT_SOURCE_DIR}/systemd/deb/prerm ${PROJECT_SOURCE_DIR}/systemd/deb/postrm)
-set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
-include(CPack)
+# The .deb: changelog, copyright, manual pages and CPack's control fields (scripts/build-deb).
+include(packaging/package.cmake)
 
 option(ORIENTD_FUZZ "Build the libFuzzer targets (clang; scripts/fuzz)" OFF)
 if(ORIENTD_FUZZ)

@@ -22,3 +22,6 @@ set(ENV{PKG_CONFIG_LIBDIR} "/usr/lib/aarch64-linux-gnu/pkgconfig:/usr/share/pkgc
 # which the arm64 loader searches by default).
 find_program(ORIENTD_QEMU_AARCH64 qemu-aarch64 REQUIRED)
 set(CMAKE_CROSSCOMPILING_EMULATOR ${ORIENTD_QEMU_AARCH64} -L /usr/aarch64-linux-gnu)
+
+# The Debian architecture of a package built here (packaging/package.cmake; dpkg's own is amd64).
+set(ORIENTD_DEB_ARCH arm64)

@@ -39,4 +39,5 @@ target_link_libraries(orientd_daemon INTERFACE orientd_cli)
 
 add_executable(orientd cli/main.cpp)
 target_link_libraries(orientd PRIVATE orientd_cli CLI11::CLI11 orientd_warnings)
+target_compile_definitions(orientd PRIVATE ORIENTD_VERSION="${PROJECT_VERSION}")
 install(TARGETS orientd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

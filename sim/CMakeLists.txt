@@ -5,8 +5,10 @@ target_link_libraries(orientd_sim PUBLIC orientd_pipeline orientd_io orientd_con
 
 add_executable(orientd-sim sim_main.cpp)
 target_link_libraries(orientd-sim PRIVATE orientd_sim orientd_io orientd_config CLI11::CLI11 orientd_warnings)
+target_compile_definitions(orientd-sim PRIVATE ORIENTD_VERSION="${PROJECT_VERSION}")
 install(TARGETS orientd-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 add_executable(orientd-eval eval_main.cpp)
 target_link_libraries(orientd-eval PRIVATE orientd_sim orientd_io CLI11::CLI11 orientd_warnings)
+target_compile_definitions(orientd-eval PRIVATE ORIENTD_VERSION="${PROJECT_VERSION}")
 install(TARGETS orientd-eval RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -11,6 +11,7 @@ using namespace orientd;
 
 int main(int argc, char** argv) {
   CLI::App app{"orientd-eval: attitude and rate errors against truth"};
+  app.set_version_flag("--version", "orientd-eval " ORIENTD_VERSION);
   std::string truth_path, output_path, phases_path, plot_path;
   double skip_s = 10.0;
   app.add_option("--truth", truth_path, "truth.csv")->required();

@@ -14,6 +14,7 @@ using namespace orientd;
 
 int main(int argc, char** argv) {
   CLI::App app{"orientd-sim: truth and sensor simulator"};
+  app.set_version_flag("--version", "orientd-sim " ORIENTD_VERSION);
   sim::ScenarioSpec s;
   std::string out_dir;
   std::vector<std::string> steps, gaps;

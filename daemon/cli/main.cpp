@@ -20,6 +20,7 @@ using namespace orientd;
 
 int main(int argc, char** argv) {
   CLI::App app{"orientd: star-tracker + MEMS rate-sensor attitude daemon"};
+  app.set_version_flag("--version", "orientd " ORIENTD_VERSION);
   app.require_subcommand(1);
   const Subcommand subcommands[] = {
       add_run_subcommand(app),         add_latency_subcommand(app),     add_status_subcommand(app),

@@ -55,7 +55,7 @@ check() {
   case "$cmd" in
     "scripts/test")
       echo "    not run: it is the suite this test is part of"; skipped=$((skipped + 1)); return ;;
-    "scripts/build-deb")
+    "scripts/build-deb"*)
       echo "    not run: the deb stage (tests/deploy/deb_test.sh) builds, installs and removes the package"; skipped=$((skipped + 1)); return ;;
     "scripts/bench-ring"*)
       echo "    not run: a benchmark (docs/benchmarks.md); its figures are measured, not asserted"; skipped=$((skipped + 1)); return ;;
