@@ -17,11 +17,14 @@ set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE BOTH)
 set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE BOTH)
 set(ENV{PKG_CONFIG_LIBDIR} "/usr/lib/aarch64-linux-gnu/pkgconfig:/usr/share/pkgconfig")
 
-# The arm64 loader and libraries are found by qemu through -L (the cross toolchain's sysroot
-# holds libc and libstdc++; the multiarch packages put the rest in /usr/lib/aarch64-linux-gnu,
-# which the arm64 loader searches by default).
+# At run time (tests under qemu-aarch64) the loader, libc and libstdc++ all come from Debian's
+# arm64 packages (libc6:arm64, libstdc++6:arm64 in /lib/aarch64-linux-gnu), as on the board:
+# -L /. Not the cross toolchain's sysroot (-L /usr/aarch64-linux-gnu): its loader is
+# libc6-arm64-cross's (2.36-8cross1 here) but found the multiarch libc (2.36-9+deb12u15), and
+# with that mix every pthread_create hung, spinning (a two-line threaded program did too); this
+# was the hang of every threaded or forking test under emulation.
 find_program(ORIENTD_QEMU_AARCH64 qemu-aarch64 REQUIRED)
-set(CMAKE_CROSSCOMPILING_EMULATOR ${ORIENTD_QEMU_AARCH64} -L /usr/aarch64-linux-gnu)
+set(CMAKE_CROSSCOMPILING_EMULATOR ${ORIENTD_QEMU_AARCH64} -L /)
 
 # The Debian architecture of a package built here (packaging/package.cmake; dpkg's own is amd64).
 set(ORIENTD_DEB_ARCH arm64)

@@ -91,8 +91,13 @@ void StatusServer::serve(Timestamp now, const std::function<std::string(bool jso
   epoll_event ev[kMaxClients + 1];
   const int n = epoll_wait(epoll_fd_.get(), ev, static_cast<int>(kMaxClients + 1), 0);
   for (int i = 0; i < n; ++i) {
-    if (ev[i].data.u64 == kListenTag) accept_pending(now);
-    else if (ev[i].data.u64 < clients_.size() && clients_[ev[i].data.u64].fd.valid()) on_ready(ev[i].data.u64, ev[i].events, render);
+    const std::uint64_t tag = ev[i].data.u64;  // 64 bits on every architecture; size_t is 32 on armhf
+    if (tag == kListenTag) {
+      accept_pending(now);
+    } else if (tag < clients_.size()) {
+      const auto slot = static_cast<std::size_t>(tag);
+      if (clients_[slot].fd.valid()) on_ready(slot, ev[i].events, render);
+    }
   }
   for (std::size_t i = 0; i < clients_.size(); ++i)
     if (clients_[i].fd.valid() && now >= clients_[i].deadline) finish(i, false);
