@@ -4,11 +4,16 @@
 
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
-# ORIENTD WORKDIR SOURCEDIR, as every VM test takes them.
+# ORIENTD WORKDIR SOURCEDIR, as every VM test takes them. An arm64 ORIENTD boots the arm64
+# guest (scripts/vm/boot-initramfs, VM_ARCH=arm64); on this machine it runs under qemu-aarch64.
 can_vm_args() {
   orientd=$1 work=$2 src=$3
   mkdir -p "$work"
   work=$(realpath "$work")
+  host_orientd=("$orientd")
+  case "$(file -bL "$orientd")" in
+    *aarch64*) export VM_ARCH=arm64; host_orientd=(qemu-aarch64 -L / "$orientd") ;;
+  esac
 }
 
 # The shipped default with io.output = "can" on vcan0, one CPU (the guest has one), the status
@@ -19,7 +24,7 @@ can_vm_config() {
     "$src/config/default.toml" > "$cfg"
   printf '\n[can]\ninterface = "vcan0"\n' >> "$cfg"
   [ "${1:-no}" = yes ] && printf 'inputs = true\n' >> "$cfg"
-  "$orientd" check-config "$cfg" > /dev/null
+  "${host_orientd[@]}" check-config "$cfg" > /dev/null
 }
 
 # Boots the guest with INIT (tests/vm/*_init.sh, which sources /lib/can_guest.sh), the daemon and

@@ -35,7 +35,9 @@ sleep_until() { while awk -v a="$1" -v d="$2" -v n="$(uptime_s)" 'BEGIN { exit !
 # The select-mode commands are made now, on an idle guest: an orientd process start under
 # emulation takes seconds while the edges run, and must not stretch the mode period below.
 mode1=$(/usr/bin/orientd can-command mode 1 --counter 1); mode0=$(/usr/bin/orientd can-command mode 0 --counter 2)
-candump -L vcan0 > /tmp/capture.log &
+# A 4 MiB receive buffer: on the PREEMPT_RT guest the capture, a SCHED_OTHER task on the one
+# CPU the real-time threads share, was once starved long enough to lose part of a set.
+candump -L -r 4194304 vcan0 > /tmp/capture.log &
 dump=$!
 # The run outlasts the stimulus however slow the guest is; SIGTERM ends it after the last edge.
 /usr/bin/orientd run --config /etc/orientd/vm.toml --duration 110 --no-frames --quiet --record /tmp/rec > /tmp/run.log 2> /tmp/run.err &

@@ -15,14 +15,22 @@
 # one CPU in the kernel (measured: 91 % busy at 700 Hz with 30 % of the stimulus's periods woken
 # late, and the daemon's supervisor, the status client and the tracker feed starved by the
 # real-time threads; 2-4 % late at 350 Hz). Latency at 700 Hz is measured natively (orientd latency).
+# An arm64 ORIENTD runs the same on Debian's arm64 kernel (VM_ARCH=arm64, qemu-system-aarch64
+# -M virt; VM_KERNEL_FLAVOUR=rt-arm64 for PREEMPT_RT), gpio-sim and the stimulus cross-built.
 #   tests/vm/gpio_trigger_test.sh ORIENTD WORKDIR SOURCEDIR
 set -euo pipefail
 orientd=$1; work=$2; src=$3
 mkdir -p "$work"; work=$(realpath "$work")
 fail() { echo "FAIL: $*" >&2; exit 1; }
-kver=$(apt-cache depends linux-image-amd64 | awk '/Depends: linux-image-[0-9]/ { sub("linux-image-", "", $2); print $2; exit }')
-ko=$("$src/scripts/vm/build-gpio-sim" "$kver" "$src/build/vm/gpio-sim-$kver" | tail -1)
-cc -O2 -Wall -Wextra -Werror -o "$work/gpio_stimulus" "$src/tests/vm/gpio_stimulus.c"
+arch=amd64 cc=cc host_orientd=("$orientd") pkg_arch=""
+case "$(file -bL "$orientd")" in
+  *aarch64*) arch=arm64 cc=aarch64-linux-gnu-gcc host_orientd=(qemu-aarch64 -L / "$orientd") pkg_arch=":arm64" ;;
+esac
+export VM_ARCH=$arch
+flavour=${VM_KERNEL_FLAVOUR:-$arch}
+kver=$(apt-cache depends "linux-image-$flavour$pkg_arch" | awk '/Depends: linux-image-[0-9]/ { sub("linux-image-", "", $2); sub(":.*", "", $2); print $2; exit }')
+ko=$("$src/scripts/vm/build-gpio-sim" "$kver" "$src/build/vm/gpio-sim-$kver" "$arch" | tail -1)
+"$cc" -O2 -Wall -Wextra -Werror -o "$work/gpio_stimulus" "$src/tests/vm/gpio_stimulus.c"
 cfg=$work/vm.toml
 # Orbital pointing: a constant rate, so the simulated gyro samples (handed out one per real edge)
 # stay consistent with the trackers' truth across the stimulus's pause and its emulated jitter.
@@ -34,10 +42,10 @@ printf '\n[gyro]\nnominal_rate_hz = %s.0\nmax_gap_s = %s\n' $gyro_hz "$(awk -v r
 printf '\n[can]\ninterface = "vcan0"\n\n[gpio]\nchip = "/dev/gpiochip0"\nline = 0\ntimeout_s = 0.2\n' >> "$cfg"
 printf '\n[tracker_link]\ncan_interface = "vcan0"\ntime = "fc_time"\n' >> "$cfg"
 grep -q '^trigger = "gpio"' "$cfg" && grep -q '^trackers = "can"' "$cfg" || fail "could not set io.trigger / io.trackers"
-"$orientd" check-config "$cfg" > /dev/null
+"${host_orientd[@]}" check-config "$cfg" > /dev/null
 EXTRA_MODS=fs/configfs/configfs.ko "$src/scripts/vm/boot-initramfs" "$work" "$src/tests/vm/gpio_trigger_init.sh" \
   "$orientd:/usr/bin/orientd" "$cfg:/etc/orientd/vm.toml" "$src/docs/orientd.dbc:/etc/orientd/orientd.dbc" "$work/gpio_stimulus:/usr/bin/gpio_stimulus" "$ko:/mods/gpio-sim.ko" \
-  "/usr/bin/chrt:/usr/bin/chrt" > "$work/console.log" 2>&1 || true
+  > "$work/console.log" 2>&1 || true
 c=$(tr -d '\r' < "$work/console.log" | grep -ao 'VM.*' || true)
 echo "$c"
 grep -q "^VM-TEST-END" <<< "$c" || fail "the guest did not finish (console in $work/console.log)"
