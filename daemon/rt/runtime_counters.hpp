@@ -57,7 +57,7 @@ namespace orientd {
   X(commands_accepted)   /* valid, fresh command frames */                                    \
   X(command_sequence_errors) /* a set-Λ Z half without its X/Y half just before it */         \
   X(time_syncs)          /* valid, fresh time-sync frames */                                  \
-  X(time_sync_untimed)   /* time syncs placed at read time: no kernel receive time */       \
+  X(time_sync_untimed)   /* time syncs not applied: no usable kernel receive time */        \
   X(control_ring_drops)  /* supervisor → output command ring full */                        \
   X(can_error_frames)    /* CAN error frames (controller, protocol, bus errors) */            \
   X(can_bus_off)         /* error frames reporting bus-off */                                 \

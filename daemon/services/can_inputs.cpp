@@ -69,7 +69,12 @@ void CanInputs::on_frame(const io::CanFrame& f, ReceiveTime rx) {
     case io::InputVerdict::kTimeSync: {
       if (!sync_gate_.accept(d.sync.counter)) return bump(c_.can_rx_stale_counter);
       bump(c_.time_syncs);
-      if (!rx.kernel) bump(c_.time_sync_untimed);
+      // Without a usable kernel receive time the sync is not applied: placed at its read time it
+      // would shift the offset, and every tracker exposure mapped through it, by the read's
+      // delay (a starved supervisor on the emulated PREEMPT_RT board read one 1.2 s late, and the
+      // attitude went 335″ off at the orbital rate). The previous offset stays; the flight
+      // computer's clock does not drift measurably between syncs.
+      if (!rx.kernel) return bump(c_.time_sync_untimed);
       const std::uint64_t fc_us = unwrap_.unwrap(d.sync.fc_time_us_mod);
       last_sync_ = rx.t;
       // The offset first, then the flag (release): the output thread never uses a stale offset
