@@ -2,7 +2,8 @@
 # The Debian package on this machine (root): build it with CPack, install it with apt, check the
 # unit (systemd-analyze verify and the offline security exposure, target ≤ 2.0), the system user,
 # the config and the binary; then remove and purge it with apt and check nothing is left.
-# Usage: tests/deploy/deb_test.sh   (from anywhere; needs root and no orientd package installed)
+# Usage: tests/deploy/deb_test.sh [DEB]   (from anywhere; needs root and no orientd package installed;
+#   without DEB it builds one with scripts/build-deb)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 fail() { echo "FAIL: $*" >&2; exit 1; }
@@ -10,12 +11,14 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 if dpkg-query -W -f='${Status}' orientd 2>/dev/null | grep -q "install ok"; then
   fail "an orientd package is already installed; remove it first"
 fi
-deb=$(scripts/build-deb | tail -1)
+deb=${1:-}
+[ -n "$deb" ] || deb=$(scripts/build-deb | tail -1)
 [ -f "$deb" ] || fail "no package built"
+deb=$(realpath "$deb")  # apt takes a local package by a path with a slash
 echo "--- package $deb"
 dpkg-deb --info "$deb" | sed -n '/Package:/,/Description:/p'
 export DEBIAN_FRONTEND=noninteractive
-apt-get install -y -qq "./$deb" > /tmp/orientd-deb-install.log 2>&1 || { cat /tmp/orientd-deb-install.log; fail "apt install"; }
+apt-get install -y -qq "$deb" > /tmp/orientd-deb-install.log 2>&1 || { cat /tmp/orientd-deb-install.log; fail "apt install"; }
 for f in /usr/bin/orientd /usr/bin/orientd-sim /usr/bin/orientd-eval /etc/orientd/orientd.toml /etc/orientd/default.toml \
          /lib/systemd/system/orientd.service /usr/lib/sysusers.d/orientd.conf /usr/share/doc/orientd/orientd.dbc; do
   [ -e "$f" ] || fail "$f not installed"

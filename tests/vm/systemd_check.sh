@@ -2,7 +2,9 @@
 # Runs inside the guest as orientd-vmtest.service, after orientd.service: READY=1, frames on
 # vcan0, status, a hang (SIGSTOP) caught by the watchdog and restarted with the calibration
 # restored, and how long `systemctl stop` takes. Reports on the serial console, then powers off.
-log() { echo "VMS: $*" > /dev/ttyS0; }
+# The serial console: ttyS0 on the amd64 PC, ttyAMA0 (PL011) on the arm64 virt board.
+tty=/dev/ttyS0; [ -e /dev/ttyAMA0 ] && tty=/dev/ttyAMA0
+log() { echo "VMS: $*" > "$tty"; }
 for i in $(seq 180); do systemctl is-active -q orientd && break; sleep 1; done
 log "orientd $(systemctl is-active orientd) after ${i} s (Type=notify: active = READY=1 received)"
 log "STATUS=$(systemctl show orientd -p StatusText --value)"

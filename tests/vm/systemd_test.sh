@@ -1,52 +1,140 @@
 #!/usr/bin/env bash
-# The .deb under systemd as PID 1: a Debian 12 root (debootstrap, cached), the package installed
-# with dpkg in it, Debian's kernel under QEMU with that root over 9p. Checks: the service becomes
-# active through READY=1 and sends on vcan0; a hang (SIGSTOP) is caught by the watchdog and the
-# service restarts with its calibration restored; `systemctl stop` stops it cleanly, well inside
-# the unit's TimeoutStopSec (the 1 s stop rule itself is timed natively by live_cli_test.sh).
+# The .deb under systemd as PID 1: a Debian 12 root (debootstrap, cached) of the package's
+# architecture, the package installed with dpkg in it, Debian's kernel under QEMU with that root
+# over 9p. Checks: the service becomes active through READY=1 and sends on vcan0; a hang
+# (SIGSTOP) is caught by the watchdog and the service restarts with its calibration restored;
+# `systemctl stop` stops it cleanly, well inside the unit's TimeoutStopSec (the 1 s stop rule
+# itself is timed natively by live_cli_test.sh).
 #   tests/vm/systemd_test.sh DEB WORKDIR SOURCEDIR
+# An amd64 package boots qemu-system-x86_64 with Debian's amd64 kernel; an arm64 package
+# qemu-system-aarch64 -M virt (a Cortex-A72) with Debian's arm64 kernel. VM_KERNEL_FLAVOUR picks
+# the kernel image's flavour (default the architecture's own; rt-amd64, rt-arm64: PREEMPT_RT).
+# This machine cannot run arm64 programs in a chroot (no binfmt), so for arm64 what a chroot does
+# for amd64 (debootstrap's second stage, once, into the cache; installing the package) runs in
+# a first, short boot of the same guest (vm_setup: tests/vm/systemd_init.sh).
 set -euo pipefail
 deb=$(realpath "$1"); work=$2; src=$(realpath "$3")
 mkdir -p "$work"; work=$(realpath "$work")
 fail() { echo "FAIL: $*" >&2; exit 1; }
-cache=$src/build/vm/rootfs-bookworm
-if [ ! -x "$cache/sbin/init" ]; then
+arch=$(dpkg-deb -f "$deb" Architecture)
+flavour=${VM_KERNEL_FLAVOUR:-$arch}
+case "$arch" in
+  amd64) pkg_arch="" console=ttyS0 ;;
+  arm64) pkg_arch=":arm64" console=ttyAMA0 ;;
+  *) fail "a package for $arch: amd64 or arm64" ;;
+esac
+mirror=$(awk '/^URIs:/ {print $2; exit}' /etc/apt/sources.list.d/debian.sources 2>/dev/null || true)
+mirror=${mirror:-http://deb.debian.org/debian}
+include=systemd,systemd-sysv,udev,kmod,iproute2,can-utils,dbus,libstdc++6,libtomlplusplus3,libgpiod2,libsystemd0
+# The kernel (downloaded, not installed), for the boot and for its modules inside the root.
+kver=$(apt-cache depends "linux-image-$flavour$pkg_arch" | awk '/Depends: linux-image-[0-9]/ { sub("linux-image-", "", $2); sub(":.*", "", $2); print $2; exit }')
+[ -n "$kver" ] || fail "cannot resolve the kernel version of linux-image-$flavour$pkg_arch"
+kpkg=$work/kernel-$kver/pkg
+if [ ! -d "$kpkg" ]; then
+  mkdir -p "$work/kernel-$kver" && (cd "$work/kernel-$kver" && apt-get download -qq "linux-image-$kver$pkg_arch" 2>/dev/null)
+  dpkg-deb -x "$work/kernel-$kver"/linux-image-"$kver"_*.deb "$kpkg"
+fi
+# The initramfs: busybox (the guest architecture's) and the virtio/9p modules; /init is $1.
+busybox=/bin/busybox
+if [ "$arch" != amd64 ]; then
+  tools=$work/tools-$arch
+  if [ ! -x "$tools/bin/busybox" ]; then
+    mkdir -p "$tools/debs"
+    (cd "$tools/debs" && apt-get download -qq "busybox-static$pkg_arch" 2>/dev/null)
+    dpkg-deb -x "$tools"/debs/busybox-static_*.deb "$tools"
+  fi
+  busybox=$tools/bin/busybox
+fi
+make_initramfs() {  # tests/vm/systemd_init.sh as /init
+  local ird=$work/initramfs m f
+  rm -rf "$ird"; mkdir -p "$ird"/{bin,mods,proc,sys,dev,newroot}
+  cp "$busybox" "$ird/bin/busybox"
+  for m in virtio_ring virtio virtio_mmio virtio_pci_legacy_dev virtio_pci_modern_dev virtio_pci netfs fscache 9pnet 9pnet_virtio 9p; do
+    f=$(find "$kpkg/lib/modules/$kver" -name "$m.ko" | head -1)
+    [ -n "$f" ] && cp "$f" "$ird/mods/"
+  done
+  install -m 755 "$src/tests/vm/systemd_init.sh" "$ird/init"
+  (cd "$ird" && find . | cpio -o -H newc 2>/dev/null | gzip -1 > "$work/initramfs.cpio.gz")
+}
+boot() {  # ROOT CONSOLE_LOG TIMEOUT_S [KERNEL_ARG]: the guest, one CPU under TCG, the root over 9p
+  local q=(-nographic -no-reboot -accel tcg,thread=single -smp 1 -m 1024 -nic none
+           -kernel "$kpkg/boot/vmlinuz-$kver" -initrd "$work/initramfs.cpio.gz"
+           -virtfs "local,path=$1,mount_tag=host0,security_model=none,multidevs=remap"
+           -append "console=$console panic=-1 quiet systemd.show_status=0 ${4:-}")
+  if [ "$arch" = arm64 ]; then
+    timeout "$3" qemu-system-aarch64 -M virt -cpu cortex-a72 "${q[@]}" < /dev/null > "$2" 2>&1 || true
+  else
+    timeout "$3" qemu-system-x86_64 -cpu max "${q[@]}" < /dev/null > "$2" 2>&1 || true
+  fi
+}
+make_initramfs
+console_lines() { tr -d '\r' < "$1" | grep -ao 'VMS: .*' || true; }  # escapes before the text dropped
+run_in_root() {  # ROOT LOG: the root's /vm-setup.sh, by chroot or (foreign) in a setup boot
+  if [ "$arch" = amd64 ]; then
+    chroot "$1" /bin/sh /vm-setup.sh > "$2" 2>&1
+    return
+  fi
+  boot "$1" "$2" "${VM_SETUP_TIMEOUT_S:-5400}" vm_setup
+  console_lines "$2" | grep -q "^VMS: setup exit 0"
+}
+cache=$src/build/vm/rootfs-bookworm-$arch
+if [ ! -f "$cache/.vm-root-complete" ]; then
   rm -rf "$cache"
-  mirror=$(awk '/^URIs:/ {print $2; exit}' /etc/apt/sources.list.d/debian.sources 2>/dev/null || true)
-  debootstrap --variant=minbase --include=systemd,systemd-sysv,udev,kmod,iproute2,can-utils,dbus,libstdc++6,libtomlplusplus3 \
-    bookworm "$cache" "${mirror:-http://deb.debian.org/debian}" > "$work/debootstrap.log" 2>&1 || fail "debootstrap (log: $work/debootstrap.log)"
+  foreign=()
+  [ "$arch" = amd64 ] || foreign=(--foreign "--arch=$arch")
+  debootstrap "${foreign[@]}" --variant=minbase "--include=$include" bookworm "$cache" "$mirror" \
+    > "$work/debootstrap.log" 2>&1 || fail "debootstrap (log: $work/debootstrap.log)"
+  if [ "$arch" != amd64 ]; then
+    # dpkg without an fsync per file (force-unsafe-io: the root is a cache rebuilt from scratch
+    # if this is cut off): over 9p under TCG the syncs made the second stage crawl.
+    # debootstrap checks that the target can hold device nodes by opening one it makes there;
+    # QEMU's 9p server refuses to open special files, and /dev here is the guest's devtmpfs,
+    # bound over the root's: container=lxc skips that check and uses the /dev it finds.
+    mkdir -p "$cache/etc/dpkg/dpkg.cfg.d"
+    echo force-unsafe-io > "$cache/etc/dpkg/dpkg.cfg.d/vm-unsafe-io"
+    echo 'container=lxc /debootstrap/debootstrap --second-stage' > "$cache/vm-setup.sh"
+    t0=$SECONDS
+    run_in_root "$cache" "$work/second-stage.log" || fail "debootstrap's second stage in the guest (console: $work/second-stage.log)"
+    rm -f "$cache/vm-setup.sh"
+    echo "systemd_test: $arch root completed in the guest in $((SECONDS - t0)) s (cached in $cache)"
+  fi
+  touch "$cache/.vm-root-complete"
 fi
 root=$work/rootfs
 rm -rf "$root"
 cp -a "$cache" "$root"
-# Kernel (downloaded, not installed) and its CAN modules inside the root, for systemd's modprobe.
-kver=$(apt-cache depends linux-image-amd64 | awk '/Depends: linux-image-[0-9]/ { sub("linux-image-", "", $2); print $2; exit }')
-kpkg=$work/kernel-$kver/pkg
-if [ ! -d "$kpkg" ]; then
-  mkdir -p "$work/kernel-$kver" && (cd "$work/kernel-$kver" && apt-get download -qq "linux-image-$kver" 2>/dev/null)
-  dpkg-deb -x "$work/kernel-$kver"/linux-image-"$kver"_*.deb "$kpkg"
-fi
+rm -f "$root/.vm-root-complete"
+# The kernel's modules inside the root, for systemd's modprobe (depmod reads any architecture's).
 mkdir -p "$root/lib/modules/$kver"
 cp -a "$kpkg/lib/modules/$kver/." "$root/lib/modules/$kver/"
-chroot "$root" /sbin/depmod "$kver"
-# The package, installed by dpkg inside the root (postinst creates the user).
-cp "$deb" "$root/tmp/orientd.deb"
-chroot "$root" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends /tmp/orientd.deb \
-  > "$work/dpkg.log" 2>&1 || { cat "$work/dpkg.log"; fail "apt install of the package in the root"; }
-chroot "$root" getent passwd orientd > /dev/null || fail "no orientd user in the root after dpkg -i"
+depmod -b "$root" "$kver"
 # Test configuration: output on vcan0, one CPU, calibration saved every 2 s, a 240 s simulated run
 # (the simulator pre-computes the whole run at start-up: 600 s took over 90 s of guest CPU under
 # TCG on a loaded host; the daemon extends systemd's start timeout while it does, but the test's
 # waits are fixed).
 sed -e 's/^output = "none"/output = "can"/' -e 's/^duration_s = 7200.0/duration_s = 240.0/' -e 's/^cpu = 1/cpu = 0/' -e 's/^interval_s = 10.0/interval_s = 2.0/' \
-  "$src/config/orientd.toml" > "$root/etc/orientd/orientd.toml"
-printf '\n[can]\ninterface = "vcan0"\n' >> "$root/etc/orientd/orientd.toml"
+  "$src/config/orientd.toml" > "$root/tmp/orientd-test.toml"
+printf '\n[can]\ninterface = "vcan0"\n' >> "$root/tmp/orientd-test.toml"
 # The simulated rate sensors at 350 Hz, as in gpio_trigger_test: at 700 Hz the FIFO threads of
 # this one-CPU TCG guest overran every cycle and left systemd and the supervisor (SCHED_OTHER) so
 # little CPU that `systemctl stop` took 1977–2094 ms in two runs here. What this test checks is
 # the service protocol, not the rate; 700 Hz latency is measured natively (docs/benchmarks.md).
-printf '\n[gyro]\nnominal_rate_hz = 350.0\nmax_gap_s = %s\n' "$(awk 'BEGIN { print 1.5 / 350 }')" >> "$root/etc/orientd/orientd.toml"
-chroot "$root" /usr/bin/orientd check-config /etc/orientd/orientd.toml > /dev/null || fail "test config"
+printf '\n[gyro]\nnominal_rate_hz = 350.0\nmax_gap_s = %s\n' "$(awk 'BEGIN { print 1.5 / 350 }')" >> "$root/tmp/orientd-test.toml"
+# The package, installed by dpkg inside the root (postinst creates the user; the root holds its
+# dependencies, and the guest has no network), then the test configuration over the shipped one.
+cp "$deb" "$root/tmp/orientd.deb"
+cat > "$root/vm-setup.sh" <<'SETUP'
+export DEBIAN_FRONTEND=noninteractive
+dpkg -i /tmp/orientd.deb || { echo "VMS: dpkg -i failed"; exit 1; }
+getent passwd orientd > /dev/null || { echo "VMS: no orientd user after dpkg -i"; exit 1; }
+cp /tmp/orientd-test.toml /etc/orientd/orientd.toml
+/usr/bin/orientd check-config /etc/orientd/orientd.toml > /dev/null || { echo "VMS: the test config does not load"; exit 1; }
+echo "VMS: installed $(dpkg-query -W -f='${Package} ${Version} ${Architecture}' orientd)"
+SETUP
+t0=$SECONDS
+run_in_root "$root" "$work/setup.log" || { cat "$work/setup.log"; fail "installing the package in the root"; }
+rm -f "$root/vm-setup.sh"
+echo "systemd_test: $(grep -ao 'VMS: installed.*' "$work/setup.log" | tr -d '\r' | sed 's/^VMS: //') in $((SECONDS - t0)) s"
 cat > "$root/etc/systemd/system/vcan0.service" <<'UNIT'
 [Unit]
 Description=virtual CAN bus vcan0 for the test
@@ -78,22 +166,10 @@ printf '[Journal]\nStorage=volatile\n' > "$root/etc/systemd/journald.conf.d/vola
 echo orientd-vm > "$root/etc/hostname"
 systemctl --root="$root" enable orientd.service vcan0.service orientd-vmtest.service > /dev/null 2>&1
 systemctl --root="$root" mask serial-getty@ttyS0.service getty@tty1.service systemd-timesyncd.service > /dev/null 2>&1 || true
-# Initramfs: busybox and the virtio/9p modules, /init mounts the root and starts systemd.
-ird=$work/initramfs
-rm -rf "$ird"; mkdir -p "$ird"/{bin,mods,proc,sys,dev,newroot}
-cp /bin/busybox "$ird/bin/"
-for m in virtio_ring virtio virtio_pci_legacy_dev virtio_pci_modern_dev virtio_pci netfs fscache 9pnet 9pnet_virtio 9p; do
-  f=$(find "$kpkg/lib/modules/$kver" -name "$m.ko" | head -1)
-  [ -n "$f" ] && cp "$f" "$ird/mods/"
-done
-install -m 755 "$src/tests/vm/systemd_init.sh" "$ird/init"
-(cd "$ird" && find . | cpio -o -H newc 2>/dev/null | gzip -1 > "$work/initramfs.cpio.gz")
-timeout 900 qemu-system-x86_64 -nographic -no-reboot -accel tcg,thread=single -smp 1 -cpu max -m 1024 -nic none \
-  -kernel "$kpkg/boot/vmlinuz-$kver" -initrd "$work/initramfs.cpio.gz" \
-  -virtfs "local,path=$root,mount_tag=host0,security_model=none,multidevs=remap" \
-  -append "console=ttyS0 panic=-1 quiet systemd.show_status=0" < /dev/null > "$work/console.log" 2>&1 || true
+t0=$SECONDS
+boot "$root" "$work/console.log" "${VM_TIMEOUT_S:-$([ "$arch" = amd64 ] && echo 900 || echo 1800)}"
 # The console's first line carries terminal escapes before the text: keep only from "VMS: " on.
-c=$(tr -d '\r' < "$work/console.log" | grep -ao 'VMS: .*' || true)
+c=$(console_lines "$work/console.log")
 echo "$c"
 grep -q "^VMS: VMS-END" <<< "$c" || fail "the guest did not finish (console: $work/console.log)"
 grep -q "^VMS: orientd active after" <<< "$c" || fail "the service never became active (READY=1)"
