@@ -45,26 +45,42 @@ if [ "$arch" != amd64 ]; then
   fi
   busybox=$tools/bin/busybox
 fi
-make_initramfs() {  # tests/vm/systemd_init.sh as /init
-  local ird=$work/initramfs m f
+# Kernel modules by name, with what they depend on first (the load order), from the kernel's
+# modules.dep; a name that is built in (or absent) gives nothing.
+mod_closure() {
+  [ -f "$kpkg/lib/modules/$kver/modules.dep" ] || depmod -b "$kpkg" "$kver"
+  local m line deps d seen=" "
+  for m in "$@"; do
+    line=$(grep -E "(^|/)$m\.ko(\.xz)?:" "$kpkg/lib/modules/$kver/modules.dep" || true)
+    [ -n "$line" ] || continue
+    deps=$(tr ' ' '\n' <<< "${line#*:}" | tac | tr '\n' ' ')  # modules.dep lists them last-loaded first
+    for d in $deps "${line%%:*}"; do
+      case "$seen" in *" $d "*) ;; *) seen="$seen$d "; echo "$d" ;; esac
+    done
+  done
+}
+make_initramfs() {  # tests/vm/systemd_init.sh as /init, with virtio, 9p, and virtio_blk + ext4
+  local ird=$work/initramfs f
   rm -rf "$ird"; mkdir -p "$ird"/{bin,mods,proc,sys,dev,newroot}
   cp "$busybox" "$ird/bin/busybox"
-  for m in virtio_ring virtio virtio_mmio virtio_pci_legacy_dev virtio_pci_modern_dev virtio_pci netfs fscache 9pnet 9pnet_virtio 9p; do
-    f=$(find "$kpkg/lib/modules/$kver" -name "$m.ko" | head -1)
-    [ -n "$f" ] && cp "$f" "$ird/mods/"
+  for f in $(mod_closure virtio_mmio virtio_pci 9pnet_virtio 9p virtio_blk crc32c_generic ext4); do
+    cp "$kpkg/lib/modules/$kver/$f" "$ird/mods/"
+    basename "$f" >> "$ird/mods/order"
   done
   install -m 755 "$src/tests/vm/systemd_init.sh" "$ird/init"
   (cd "$ird" && find . | cpio -o -H newc 2>/dev/null | gzip -1 > "$work/initramfs.cpio.gz")
 }
-boot() {  # ROOT CONSOLE_LOG TIMEOUT_S [KERNEL_ARG]: the guest, one CPU under TCG, the root over 9p
+boot() {  # ROOT CONSOLE_LOG TIMEOUT_S [KERNEL_ARGS [QEMU_ARGS...]]: one CPU under TCG, ROOT over 9p
+  local root_dir=$1 log=$2 limit=$3 kargs=${4:-}
+  shift 4 2>/dev/null || shift $#
   local q=(-nographic -no-reboot -accel tcg,thread=single -smp 1 -m 1024 -nic none
            -kernel "$kpkg/boot/vmlinuz-$kver" -initrd "$work/initramfs.cpio.gz"
-           -virtfs "local,path=$1,mount_tag=host0,security_model=none,multidevs=remap"
-           -append "console=$console panic=-1 quiet systemd.show_status=0 ${4:-}")
+           -append "console=$console panic=-1 quiet systemd.show_status=0 $kargs" "$@")
+  [ -z "$root_dir" ] || q+=(-virtfs "local,path=$root_dir,mount_tag=host0,security_model=none,multidevs=remap")
   if [ "$arch" = arm64 ]; then
-    timeout "$3" qemu-system-aarch64 -M virt -cpu cortex-a72 "${q[@]}" < /dev/null > "$2" 2>&1 || true
+    timeout "$limit" qemu-system-aarch64 -M virt -cpu cortex-a72 "${q[@]}" < /dev/null > "$log" 2>&1 || true
   else
-    timeout "$3" qemu-system-x86_64 -cpu max "${q[@]}" < /dev/null > "$2" 2>&1 || true
+    timeout "$limit" qemu-system-x86_64 -cpu max "${q[@]}" < /dev/null > "$log" 2>&1 || true
   fi
 }
 make_initramfs
@@ -74,7 +90,7 @@ run_in_root() {  # ROOT LOG: the root's /vm-setup.sh, by chroot or (foreign) in 
     chroot "$1" /bin/sh /vm-setup.sh > "$2" 2>&1
     return
   fi
-  boot "$1" "$2" "${VM_SETUP_TIMEOUT_S:-5400}" vm_setup
+  boot "$1" "$2" "${VM_SETUP_TIMEOUT_S:-900}" vm_setup
   console_lines "$2" | grep -q "^VMS: setup exit 0"
 }
 cache=$src/build/vm/rootfs-bookworm-$arch
@@ -86,16 +102,27 @@ if [ ! -f "$cache/.vm-root-complete" ]; then
     > "$work/debootstrap.log" 2>&1 || fail "debootstrap (log: $work/debootstrap.log)"
   if [ "$arch" != amd64 ]; then
     # dpkg without an fsync per file (force-unsafe-io: the root is a cache rebuilt from scratch
-    # if this is cut off): over 9p under TCG the syncs made the second stage crawl.
-    # debootstrap checks that the target can hold device nodes by opening one it makes there;
-    # QEMU's 9p server refuses to open special files, and /dev here is the guest's devtmpfs,
-    # bound over the root's: container=lxc skips that check and uses the /dev it finds.
+    # if this is cut off). debootstrap checks that the target can hold device nodes by opening
+    # one it makes there; /dev here is the guest's devtmpfs, bound over the root's, and
+    # container=lxc skips that check and uses the /dev it finds.
     mkdir -p "$cache/etc/dpkg/dpkg.cfg.d"
     echo force-unsafe-io > "$cache/etc/dpkg/dpkg.cfg.d/vm-unsafe-io"
     echo 'container=lxc /debootstrap/debootstrap --second-stage' > "$cache/vm-setup.sh"
+    # On an ext4 disk, not over 9p: dpkg's many small file operations, each a 9p round trip
+    # through QEMU's one TCG thread, had not finished the second stage after 50 min. The guest then
+    # writes the finished root as a tar archive onto a second disk, which is unpacked here.
+    disk=$work/second-stage.ext4 tarball=$work/second-stage.tar
+    rm -f "$disk" "$tarball"
+    truncate -s 4G "$disk" "$tarball"
+    mkfs.ext4 -q -F -O ^metadata_csum -d "$cache" "$disk" || fail "mkfs.ext4 -d of the first stage"
     t0=$SECONDS
-    run_in_root "$cache" "$work/second-stage.log" || fail "debootstrap's second stage in the guest (console: $work/second-stage.log)"
-    rm -f "$cache/vm-setup.sh"
+    boot "" "$work/second-stage.log" "${VM_SECOND_STAGE_TIMEOUT_S:-5400}" "vm_setup vm_disk" \
+      -drive "file=$disk,format=raw,if=virtio" -drive "file=$tarball,format=raw,if=virtio"
+    console_lines "$work/second-stage.log" | grep -q "^VMS: root archived" ||
+      fail "debootstrap's second stage in the guest (console: $work/second-stage.log)"
+    rm -rf "$cache"; mkdir -p "$cache"
+    tar -xpf "$tarball" -C "$cache" --numeric-owner || fail "unpacking the guest's root"
+    rm -f "$disk" "$tarball" "$cache/vm-setup.sh"
     echo "systemd_test: $arch root completed in the guest in $((SECONDS - t0)) s (cached in $cache)"
   fi
   touch "$cache/.vm-root-complete"
