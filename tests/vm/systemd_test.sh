@@ -34,7 +34,7 @@ if [ ! -d "$kpkg" ]; then
   mkdir -p "$work/kernel-$kver" && (cd "$work/kernel-$kver" && apt-get download -qq "linux-image-$kver$pkg_arch" 2>/dev/null)
   dpkg-deb -x "$work/kernel-$kver"/linux-image-"$kver"_*.deb "$kpkg"
 fi
-# The initramfs: busybox (the guest architecture's) and the virtio/9p modules; /init is $1.
+# The initramfs's busybox: the guest architecture's.
 busybox=/bin/busybox
 if [ "$arch" != amd64 ]; then
   tools=$work/tools-$arch
@@ -108,9 +108,10 @@ if [ ! -f "$cache/.vm-root-complete" ]; then
     mkdir -p "$cache/etc/dpkg/dpkg.cfg.d"
     echo force-unsafe-io > "$cache/etc/dpkg/dpkg.cfg.d/vm-unsafe-io"
     echo 'container=lxc /debootstrap/debootstrap --second-stage' > "$cache/vm-setup.sh"
-    # On an ext4 disk, not over 9p: dpkg's many small file operations, each a 9p round trip
-    # through QEMU's one TCG thread, had not finished the second stage after 50 min. The guest then
-    # writes the finished root as a tar archive onto a second disk, which is unpacked here.
+    # On an ext4 disk, the finished root then written by the guest as a tar archive onto a second
+    # disk and unpacked here. Over 9p the second stage had not finished after 50 min; on the disk
+    # it was no faster in the one run so far (95 packages set up after 40 min, a shared machine):
+    # the cost is TCG running dpkg. Not yet seen to finish (docs/systemd.md).
     disk=$work/second-stage.ext4 tarball=$work/second-stage.tar
     rm -f "$disk" "$tarball"
     truncate -s 4G "$disk" "$tarball"
@@ -193,7 +194,6 @@ printf '[Journal]\nStorage=volatile\n' > "$root/etc/systemd/journald.conf.d/vola
 echo orientd-vm > "$root/etc/hostname"
 systemctl --root="$root" enable orientd.service vcan0.service orientd-vmtest.service > /dev/null 2>&1
 systemctl --root="$root" mask serial-getty@ttyS0.service getty@tty1.service systemd-timesyncd.service > /dev/null 2>&1 || true
-t0=$SECONDS
 boot "$root" "$work/console.log" "${VM_TIMEOUT_S:-$([ "$arch" = amd64 ] && echo 900 || echo 1800)}"
 # The console's first line carries terminal escapes before the text: keep only from "VMS: " on.
 c=$(console_lines "$work/console.log")
