@@ -49,11 +49,26 @@ endif()
 # is byte-identical across builds of the same code.
 add_compile_options(-ffp-contract=off)
 
+# Debug information for the shipped libraries and programs (the packaged presets: it goes to the
+# dbgsym package). Not for the tests and benchmarks, which are not shipped: -g made each of their
+# objects about 20 times larger and its compile a fifth slower, in four trees per CI run.
+option(ORIENTD_DEBUG_INFO "Compile the libraries and programs with -g (not the tests and benchmarks)" OFF)
+if(ORIENTD_DEBUG_INFO)
+  add_compile_options(-g)
+endif()
+
 add_subdirectory(pipeline)
 add_subdirectory(config)
 add_subdirectory(io)
 add_subdirectory(sim)
 add_subdirectory(daemon)
+
+if(ORIENTD_DEBUG_INFO)
+  # Directories added from here on (tests/, bench/, the fuzz targets) start without it.
+  get_directory_property(orientd_dir_options COMPILE_OPTIONS)
+  list(REMOVE_ITEM orientd_dir_options -g)
+  set_directory_properties(PROPERTIES COMPILE_OPTIONS "${orientd_dir_options}")
+endif()
 
 # The service: unit, system user, docs (paths relative to CMAKE_INSTALL_PREFIX, /usr for the .deb).
 # systemd's unit and sysusers directories are lib/… under the prefix on every architecture, not

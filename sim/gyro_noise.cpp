@@ -1,6 +1,7 @@
 #include "sim/gyro_noise.hpp"
 
 #include <cmath>
+#include <cstring>
 
 #include "pipeline/quat.hpp"
 
@@ -64,20 +65,27 @@ double GyroNoiseChannel::next() {
     // The newest input goes in front of the window; both copies keep the window contiguous.
     pos_ = pos_ == 0 ? n - 1 : pos_ - 1;
     history_[pos_] = history_[pos_ + n] = rng_.normal();
-    // y_n = Σ π_m e_{n-m}: four partial sums in a fixed order (the same result on every
-    // machine), which the compiler can pipeline; the start-up world of a 2 h run is 420 M terms.
+    // y_n = Σ π_m e_{n-m}: eight partial sums (m mod 8) in two-lane vectors, added in a fixed
+    // order, so the result is the same on every machine and compiler (GCC's vector extension;
+    // lanes are plain IEEE doubles, SSE2 on x86-64, NEON on arm64, scalar code elsewhere). Eight
+    // independent chains, not four: the sum is limited by the add's latency, and this filter
+    // (700 taps, three sensors, 700 Hz) was a third of an accuracy test's time.
+    using V2 = double __attribute__((vector_size(16)));
     const double* e = history_.data() + pos_;
     const double* pi = taps_.data();
-    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    V2 acc[4] = {};
     std::size_t m = 0;
-    for (; m + 4 <= n; m += 4) {
-      s0 += pi[m] * e[m];
-      s1 += pi[m + 1] * e[m + 1];
-      s2 += pi[m + 2] * e[m + 2];
-      s3 += pi[m + 3] * e[m + 3];
-    }
-    for (; m < n; ++m) s0 += pi[m] * e[m];
-    fd = (s0 + s1) + (s2 + s3);
+    for (; m + 8 <= n; m += 8)
+      for (std::size_t k = 0; k < 4; ++k) {
+        V2 a, b;
+        std::memcpy(&a, pi + m + 2 * k, sizeof a);  // unaligned loads
+        std::memcpy(&b, e + m + 2 * k, sizeof b);
+        acc[k] += a * b;
+      }
+    double tail = 0.0;
+    for (; m < n; ++m) tail += pi[m] * e[m];
+    const V2 s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    fd = (s[0] + s[1]) + tail;
   }
   gm_state_ = gm_phi_ * gm_state_ + std::sqrt(1.0 - gm_phi_ * gm_phi_) * p_.gm_sigma_rad_s * rng_.normal();
   return p_.fd_sigma_rad_s * fd + p_.white_sigma_rad_s * rng_.normal() + gm_state_;

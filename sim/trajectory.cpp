@@ -16,13 +16,18 @@ Vec3 RateProfile::omega_body_rad_s(double t) const {
 }
 
 namespace {
-constexpr int kSubsteps = 20;
+// One step of the attitude by the fourth-order Magnus expansion (two Gauss–Legendre points):
+// the rotation vector (h/2)(ω1 + ω2) + (√3/12) h² ω1 × ω2 for the body-frame kinematics
+// q̇ = ½ q ⊗ ω. After 100 s of 700 Hz steps through a slew with jitter, it and the 20 midpoint
+// sub-steps it replaces were both within 4e-5″ of 400 midpoint sub-steps (the round-off floor;
+// with the cross term's sign reversed, 5e-5″), at a tenth of the cost: the sub-steps were
+// most of an accuracy test's time.
 Quat step(const RateProfile& p, Quat q, double t0, double dt) {
-  const double h = dt / kSubsteps;
-  for (int i = 0; i < kSubsteps; ++i) {
-    // Midpoint rate over each sub-step (second order; sub-steps of ~70 µs).
-    q = q * exp_rotvec(p.omega_body_rad_s(t0 + (i + 0.5) * h) * h);
-  }
+  constexpr double kGauss = 0.28867513459481288225;  // √3/6
+  constexpr double kCross = 0.14433756729740644113;  // √3/12
+  const Vec3 w1 = p.omega_body_rad_s(t0 + (0.5 - kGauss) * dt);
+  const Vec3 w2 = p.omega_body_rad_s(t0 + (0.5 + kGauss) * dt);
+  q = q * exp_rotvec(0.5 * dt * (w1 + w2) + kCross * dt * dt * w1.cross(w2));
   q.normalize();
   return q;
 }

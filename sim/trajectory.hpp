@@ -2,8 +2,8 @@
 //
 // A profile is a constant base rate (e.g. orbital pointing), plus segments during which a rate
 // about a fixed body axis ramps linearly (accelerate / coast / decelerate), plus a small
-// sinusoidal control jitter. The attitude is integrated with 20 sub-steps per 700 Hz sample (the
-// rate is smooth within a step), so the truth is far more accurate than any sensor.
+// sinusoidal control jitter. The attitude is integrated per 700 Hz sample by a fourth-order Magnus
+// step (the rate is smooth within a step), so the truth is far more accurate than any sensor.
 #pragma once
 
 #include <atomic>

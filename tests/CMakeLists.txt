@@ -21,7 +21,7 @@ orientd_tests(orientd_pipeline pipeline/rate_filters_test pipeline/predictor_tes
               pipeline/kalman_filter_test pipeline/spsc_ring_test)
 # These draw their data with the simulator's random generator or scenarios.
 orientd_tests(orientd_sim pipeline/quat_test pipeline/calibration_test pipeline/pair_fusion_test pipeline/estimator_input_test
-              sim/gyro_noise_test sim/evaluate_test sim/paper_tables_test)
+              sim/gyro_noise_test sim/evaluate_test sim/trajectory_test)
 orientd_tests(orientd_io io/output_codec_test io/dbc_decode_test io/dbc_second_reader_test io/can_bus_state_test
               io/tracker_protocol_test io/ads8688_test io/gpio_event_clock_test io/command_codec_test io/tracker_can_test
               io/housekeeping_codec_test io/csv_test)
@@ -33,11 +33,16 @@ orientd_tests(orientd_daemon_services daemon/state_file_test daemon/status_socke
 orientd_tests(orientd_daemon_runtime daemon/output_cycle_test daemon/acquisition_cycle_test daemon/tracker_cycle_test)
 # histogram_test also reads cyclictest's histogram through the latency command's parser.
 orientd_tests(orientd_cli daemon/histogram_test daemon/cli_suggest_test)
-orientd_tests(orientd_sim replay/accuracy_orbital_test replay/accuracy_slew_test replay/accuracy_gap_test
-              replay/accuracy_bad_input_test replay/accuracy_kalman_test replay/lambda_startup_test replay/golden_test)
+orientd_tests(orientd_sim replay/golden_test)
 
-set_tests_properties(accuracy_orbital_test accuracy_slew_test accuracy_gap_test accuracy_bad_input_test accuracy_kalman_test lambda_startup_test
-                     paper_tables_test PROPERTIES LABELS accuracy TIMEOUT 1200)
+# The accuracy suite (label accuracy): minutes of simulated flight per scenario. The sanitizer
+# presets do not run it (scripts/test), so they do not build it either.
+if(NOT ORIENTD_SANITIZE)
+  orientd_tests(orientd_sim sim/paper_tables_test replay/accuracy_orbital_test replay/accuracy_slew_test replay/accuracy_gap_test
+                replay/accuracy_bad_input_test replay/accuracy_kalman_test replay/lambda_startup_test)
+  set_tests_properties(accuracy_orbital_test accuracy_slew_test accuracy_gap_test accuracy_bad_input_test accuracy_kalman_test
+                       lambda_startup_test paper_tables_test PROPERTIES LABELS accuracy TIMEOUT 1200)
+endif()
 
 # Real-time threads allocate nothing after start-up (62 s live run). The sanitizers interpose the
 # allocator themselves, so this test exists only in plain builds.
@@ -88,13 +93,14 @@ add_test(NAME board_overlay_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deploy/boar
 add_test(NAME daemon_layout_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon/layout_test.sh ${PROJECT_SOURCE_DIR})
 
 # CTest starts the most expensive tests first using its cost data (Testing/Temporary/
-# CTestCostData.txt), which a clean clone does not have; it would then start the 300 s orbital
-# suite wherever it comes in the list and leave one core idle at the end. These costs are the
-# seconds one Release run measured; CTest replaces them with its own data once it has some.
-set(long_tests accuracy_orbital_test 300 accuracy_gap_test 120 accuracy_bad_input_test 85 live_cli_test 55
-               estimator_input_test 45 paper_tables_test 39 lambda_startup_test 35 golden_test 30)
+# CTestCostData.txt), which a clean clone does not have; it would then start the longest tests
+# wherever they come in the list and leave cores idle at the end. These costs are the seconds
+# one Release run measured (2026-12-21, ctest -j5 on 2 cores); CTest replaces them with its own
+# data once it has some.
+set(long_tests live_cli_test 55 replay_streaming_cli 11 estimator_input_test 1 golden_test 1)
 if(NOT ORIENTD_SANITIZE)
-  list(APPEND long_tests rt_alloc_test 63)
+  list(APPEND long_tests rt_alloc_test 125 accuracy_kalman_test 112 accuracy_orbital_test 75 accuracy_gap_test 33
+                         accuracy_bad_input_test 26 paper_tables_test 10 lambda_startup_test 9 accuracy_slew_test 6)
 endif()
 while(long_tests)
   list(POP_FRONT long_tests test_name test_cost)
@@ -107,5 +113,29 @@ endwhile()
 if(NOT CMAKE_CROSSCOMPILING)
 add_test(NAME docs_commands_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs/commands_test.sh ${CMAKE_BINARY_DIR}
          ${CMAKE_CURRENT_BINARY_DIR}/docs_commands ${PROJECT_SOURCE_DIR})
-set_tests_properties(docs_commands_test PROPERTIES LABELS long TIMEOUT 900 COST 380)
+set_tests_properties(docs_commands_test PROPERTIES LABELS long TIMEOUT 900 COST 364)
 endif()
+
+# Tests that mostly wait on the clock (a live daemon for its set duration: the demo's 180 s, the
+# allocation test's two minutes) leave a core idle for minutes. Every other test takes one slot of
+# a "cores" resource, as many as this machine has (ctest-resources.json, which the test presets
+# name), so a waiting test runs beside as many computing ones as there are cores, not in a
+# core's place; `ctest -j` larger than the core count (scripts/test: cores + 3) lets it. Their
+# daemons' threads run SCHED_FIFO (as root) and what they assert does not depend on timing to the
+# millisecond. live_cli_test does (it fails on inputs past their cutoff), and under ASan a
+# loaded machine made it fail once: it keeps a core.
+set(orientd_waiting_tests docs_commands_test rt_alloc_test)
+get_property(orientd_all_tests DIRECTORY PROPERTY TESTS)
+foreach(t IN LISTS orientd_all_tests)
+  if(NOT t IN_LIST orientd_waiting_tests)
+    set_property(TEST ${t} PROPERTY RESOURCE_GROUPS cores:1)
+  endif()
+endforeach()
+cmake_host_system_information(RESULT orientd_cores QUERY NUMBER_OF_LOGICAL_CORES)
+set(orientd_core_list "")
+foreach(i RANGE 1 ${orientd_cores})
+  list(APPEND orientd_core_list "{\"id\": \"${i}\", \"slots\": 1}")
+endforeach()
+list(JOIN orientd_core_list ", " orientd_core_list)
+file(WRITE ${CMAKE_BINARY_DIR}/ctest-resources.json
+     "{\"version\": {\"major\": 1, \"minor\": 0}, \"local\": [{\"cores\": [${orientd_core_list}]}]}\n")
