@@ -2,7 +2,18 @@ find_package(GTest REQUIRED)
 
 # One executable per test file, named after it, linked with only the libraries it uses (LIBS),
 # so a test that reaches past its layer does not link.
+# ThreadSanitizer finds data races, and these tests' code runs no second thread (the estimator,
+# codecs, parsers, the golden replay): the tsan preset does not build them; ci and asan run them.
+# Every test of daemon/, the SPSC ring's and the command-line ones stay under TSan.
+set(orientd_single_thread_tests rate_filters_test predictor_test gyro_history_test kalman_filter_test quat_test
+    calibration_test pair_fusion_test estimator_input_test gyro_noise_test evaluate_test trajectory_test
+    output_codec_test dbc_decode_test dbc_second_reader_test can_bus_state_test tracker_protocol_test ads8688_test
+    gpio_event_clock_test command_codec_test tracker_can_test housekeeping_codec_test csv_test config_test golden_test
+    histogram_test cli_suggest_test)
 function(orientd_test name src)
+  if(ORIENTD_SANITIZE STREQUAL "thread" AND name IN_LIST orientd_single_thread_tests)
+    return()
+  endif()
   cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
   add_executable(${name} ${src})
   find_package(Threads REQUIRED)
@@ -104,7 +115,9 @@ if(NOT ORIENTD_SANITIZE)
 endif()
 while(long_tests)
   list(POP_FRONT long_tests test_name test_cost)
-  set_tests_properties(${test_name} PROPERTIES COST ${test_cost})
+  if(TEST ${test_name})  # not every tree has every test (the tsan preset's subset)
+    set_tests_properties(${test_name} PROPERTIES COST ${test_cost})
+  endif()
 endwhile()
 
 # Every command in README.md and docs/quickstart.md, as written, on this build tree (live runs
