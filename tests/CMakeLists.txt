@@ -1,7 +1,5 @@
 find_package(GTest REQUIRED)
 
-# One executable per test file, named after it, linked with only the libraries it uses (LIBS),
-# so a test that reaches past its layer does not link.
 # ThreadSanitizer finds data races, and these tests' code runs no second thread (the estimator,
 # codecs, parsers, the golden replay): the tsan preset does not build them; ci and asan run them.
 # Every test of daemon/, the SPSC ring's and the command-line ones stay under TSan.
@@ -10,6 +8,8 @@ set(orientd_single_thread_tests rate_filters_test predictor_test gyro_history_te
     output_codec_test dbc_decode_test dbc_second_reader_test can_bus_state_test tracker_protocol_test ads8688_test
     gpio_event_clock_test command_codec_test tracker_can_test housekeeping_codec_test csv_test config_test golden_test
     histogram_test cli_suggest_test)
+# One executable per test file, named after it, linked with only the libraries it uses (LIBS),
+# so a test that reaches past its layer does not link.
 function(orientd_test name src)
   if(ORIENTD_SANITIZE STREQUAL "thread" AND name IN_LIST orientd_single_thread_tests)
     return()
