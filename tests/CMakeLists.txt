@@ -47,8 +47,10 @@ orientd_tests(orientd_cli daemon/histogram_test daemon/cli_suggest_test)
 orientd_tests(orientd_sim replay/golden_test)
 
 # The accuracy suite (label accuracy): minutes of simulated flight per scenario. The sanitizer
-# presets do not run it (scripts/test), so they do not build it either.
-if(NOT ORIENTD_SANITIZE)
+# presets do not run it (scripts/test), so they do not build it either; nor does the arm64 preset
+# by default (under emulation it runs on demand only: -DORIENTD_ACCURACY_TESTS=ON).
+option(ORIENTD_ACCURACY_TESTS "Build the accuracy suite (label accuracy)" ON)
+if(NOT ORIENTD_SANITIZE AND ORIENTD_ACCURACY_TESTS)
   orientd_tests(orientd_sim sim/paper_tables_test replay/accuracy_orbital_test replay/accuracy_slew_test replay/accuracy_gap_test
                 replay/accuracy_bad_input_test replay/accuracy_kalman_test replay/lambda_startup_test)
   set_tests_properties(accuracy_orbital_test accuracy_slew_test accuracy_gap_test accuracy_bad_input_test accuracy_kalman_test
