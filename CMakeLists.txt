@@ -50,8 +50,8 @@ endif()
 add_compile_options(-ffp-contract=off)
 
 # Debug information for the shipped libraries and programs (the packaged presets: it goes to the
-# dbgsym package). Not for the tests and benchmarks, which are not shipped: -g made each of their
-# objects about 20 times larger and its compile a fifth slower, in four trees per CI run.
+# dbgsym package). Not for the tests and benchmarks, which are not shipped: with -g a test object
+# was 21 times larger and compiled a fifth slower (output_cycle_test, measured), in two trees per CI run.
 option(ORIENTD_DEBUG_INFO "Compile the libraries and programs with -g (not the tests and benchmarks)" OFF)
 if(ORIENTD_DEBUG_INFO)
   add_compile_options(-g)
