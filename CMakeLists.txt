@@ -57,11 +57,18 @@ if(ORIENTD_DEBUG_INFO)
   add_compile_options(-g)
 endif()
 
+# Unity build of the libraries and programs: each target's sources compiled as a few combined
+# files, so that Eigen, the standard library and toml++ are parsed once per batch rather than
+# once per file (header parsing is most of a file's compile). The tests stay one file per test.
+option(ORIENTD_UNITY "Compile the libraries and programs as unity files" ON)
+set(CMAKE_UNITY_BUILD ${ORIENTD_UNITY})
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
 add_subdirectory(pipeline)
 add_subdirectory(config)
 add_subdirectory(io)
 add_subdirectory(sim)
 add_subdirectory(daemon)
+set(CMAKE_UNITY_BUILD OFF)
 
 if(ORIENTD_DEBUG_INFO)
   # Directories added from here on (tests/, bench/, the fuzz targets) start without it.
