@@ -8,6 +8,19 @@ set(orientd_single_thread_tests rate_filters_test predictor_test gyro_history_te
     output_codec_test dbc_decode_test dbc_second_reader_test can_bus_state_test tracker_protocol_test ads8688_test
     gpio_event_clock_test command_codec_test tracker_can_test housekeeping_codec_test csv_test config_test golden_test
     histogram_test cli_suggest_test)
+find_package(Threads REQUIRED)
+# One precompiled header for every test: GoogleTest, Eigen and the standard library were most
+# of a test file's compile (parsing alone 7.7 of 13.6 s; with a precompiled header 9.3 s, measured
+# on three test files). Built once, by this object library, with the tests' own flags.
+option(ORIENTD_TEST_PCH "Compile the tests with one shared precompiled header" ON)
+if(ORIENTD_TEST_PCH)
+  add_library(orientd_test_pch OBJECT test_pch.cpp)
+  target_link_libraries(orientd_test_pch PRIVATE Threads::Threads GTest::gtest Eigen3::Eigen orientd_warnings)
+  target_compile_definitions(orientd_test_pch PRIVATE ORIENTD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_precompile_headers(orientd_test_pch PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry>
+                            <algorithm> <array> <cmath> <cstdint> <memory> <optional> <string> <vector>)
+endif()
+
 # One executable per test file, named after it, linked with only the libraries it uses (LIBS),
 # so a test that reaches past its layer does not link.
 function(orientd_test name src)
@@ -16,9 +29,11 @@ function(orientd_test name src)
   endif()
   cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
   add_executable(${name} ${src})
-  find_package(Threads REQUIRED)
   target_link_libraries(${name} PRIVATE Threads::Threads GTest::gtest_main ${T_LIBS} orientd_warnings)
   target_compile_definitions(${name} PRIVATE ORIENTD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(ORIENTD_TEST_PCH)
+    target_precompile_headers(${name} REUSE_FROM orientd_test_pch)
+  endif()
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 function(orientd_tests libs)

@@ -2,6 +2,7 @@
 // `tsan` preset checks for data races (and every preset checks for loss, duplication, order).
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cstdint>
 #include <thread>
 
@@ -89,11 +90,16 @@ TEST(Seqlock, ReadersNeverSeeATornValue) {
   Seqlock<Snapshot> slot;
   constexpr std::uint64_t kWrites = 500'000;
   std::atomic<bool> done{false};
+  std::atomic<bool> reader_started{false};
   std::thread writer([&] {
+    // On a loaded machine the writer can finish all its stores before the reader runs once
+    // (reads would be 0 and the test prove nothing): wait for the reader to be running.
+    while (!reader_started.load(std::memory_order_acquire)) std::this_thread::yield();
     for (std::uint64_t k = 1; k <= kWrites; ++k) slot.store({k, k, k, k, k});
     done.store(true, std::memory_order_release);
   });
   std::uint64_t torn = 0, backwards = 0, last = 0, reads = 0;
+  reader_started.store(true, std::memory_order_release);
   while (!done.load(std::memory_order_acquire)) {
     const Snapshot s = slot.load();
     ++reads;
