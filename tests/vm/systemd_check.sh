@@ -5,6 +5,7 @@
 # The serial console: ttyS0 on the amd64 PC, ttyAMA0 (PL011) on the arm64 virt board.
 tty=/dev/ttyS0; [ -e /dev/ttyAMA0 ] && tty=/dev/ttyAMA0
 log() { echo "VMS: $*" > "$tty"; }
+log "kernel $(uname -r) ($(uname -v))"
 for i in $(seq 180); do systemctl is-active -q orientd && break; sleep 1; done
 log "orientd $(systemctl is-active orientd) after ${i} s (Type=notify: active = READY=1 received)"
 log "STATUS=$(systemctl show orientd -p StatusText --value)"

@@ -10,41 +10,24 @@
 # qemu-system-aarch64 -M virt (a Cortex-A72) with Debian's arm64 kernel. VM_KERNEL_FLAVOUR picks
 # the kernel image's flavour (default the architecture's own; rt-amd64, rt-arm64: PREEMPT_RT).
 # This machine cannot run arm64 programs in a chroot (no binfmt), so for arm64 what a chroot does
-# for amd64 (debootstrap's second stage, once, into the cache; installing the package) runs in
-# a first, short boot of the same guest (vm_setup: tests/vm/systemd_init.sh).
+# for amd64 (debootstrap's second stage, once, into the cache; installing the package) runs under
+# proot with qemu-aarch64 (user-mode emulation).
 set -euo pipefail
 deb=$(realpath "$1"); work=$2; src=$(realpath "$3")
 mkdir -p "$work"; work=$(realpath "$work")
 fail() { echo "FAIL: $*" >&2; exit 1; }
-arch=$(dpkg-deb -f "$deb" Architecture)
-flavour=${VM_KERNEL_FLAVOUR:-$arch}
-case "$arch" in
-  amd64) pkg_arch="" console=ttyS0 ;;
-  arm64) pkg_arch=":arm64" console=ttyAMA0 ;;
-  *) fail "a package for $arch: amd64 or arm64" ;;
-esac
+. "$src/scripts/vm/lib.sh"
+vm_arch "$(dpkg-deb -f "$deb" Architecture)" || fail "a package for an architecture other than amd64 or arm64"
+arch=$vm_arch
 mirror=$(awk '/^URIs:/ {print $2; exit}' /etc/apt/sources.list.d/debian.sources 2>/dev/null || true)
 mirror=${mirror:-http://deb.debian.org/debian}
 include=systemd,systemd-sysv,udev,kmod,iproute2,can-utils,dbus,libstdc++6,libtomlplusplus3,libgpiod2,libsystemd0
-# The kernel (downloaded, not installed), for the boot and for its modules inside the root.
-kver=$(apt-cache depends "linux-image-$flavour$pkg_arch" | awk '/Depends: linux-image-[0-9]/ { sub("linux-image-", "", $2); sub(":.*", "", $2); print $2; exit }')
-[ -n "$kver" ] || fail "cannot resolve the kernel version of linux-image-$flavour$pkg_arch"
-kpkg=$work/kernel-$kver/pkg
-if [ ! -d "$kpkg" ]; then
-  mkdir -p "$work/kernel-$kver" && (cd "$work/kernel-$kver" && apt-get download -qq "linux-image-$kver$pkg_arch" 2>/dev/null)
-  dpkg-deb -x "$work/kernel-$kver"/linux-image-"$kver"_*.deb "$kpkg"
-fi
-# The initramfs's busybox: the guest architecture's.
-busybox=/bin/busybox
-if [ "$arch" != amd64 ]; then
-  tools=$work/tools-$arch
-  if [ ! -x "$tools/bin/busybox" ]; then
-    mkdir -p "$tools/debs"
-    (cd "$tools/debs" && apt-get download -qq "busybox-static$pkg_arch" 2>/dev/null)
-    dpkg-deb -x "$tools"/debs/busybox-static_*.deb "$tools"
-  fi
-  busybox=$tools/bin/busybox
-fi
+# The kernel (downloaded, not installed), for the boot and for its modules inside the root; the
+# initramfs's busybox, the guest architecture's.
+vm_kernel "$work" "${VM_KERNEL_FLAVOUR:-$arch}" || fail "the kernel"
+kver=$vm_kver kpkg=$vm_kpkg
+vm_tools "$work" || fail "the guest's tools"
+busybox=$vm_tools/bin/busybox
 # Kernel modules by name, with what they depend on first (the load order), from the kernel's
 # modules.dep; a name that is built in (or absent) gives nothing.
 mod_closure() {
@@ -59,11 +42,11 @@ mod_closure() {
     done
   done
 }
-make_initramfs() {  # tests/vm/systemd_init.sh as /init, with virtio, 9p, and virtio_blk + ext4
+make_initramfs() {  # tests/vm/systemd_init.sh as /init, with virtio and 9p
   local ird=$work/initramfs f
   rm -rf "$ird"; mkdir -p "$ird"/{bin,mods,proc,sys,dev,newroot}
   cp "$busybox" "$ird/bin/busybox"
-  for f in $(mod_closure virtio_mmio virtio_pci 9pnet_virtio 9p virtio_blk crc32c_generic ext4); do
+  for f in $(mod_closure virtio_mmio virtio_pci 9pnet_virtio 9p); do
     cp "$kpkg/lib/modules/$kver/$f" "$ird/mods/"
     basename "$f" >> "$ird/mods/order"
   done
@@ -73,25 +56,25 @@ make_initramfs() {  # tests/vm/systemd_init.sh as /init, with virtio, 9p, and vi
 boot() {  # ROOT CONSOLE_LOG TIMEOUT_S [KERNEL_ARGS [QEMU_ARGS...]]: one CPU under TCG, ROOT over 9p
   local root_dir=$1 log=$2 limit=$3 kargs=${4:-}
   shift 4 2>/dev/null || shift $#
-  local q=(-nographic -no-reboot -accel tcg,thread=single -smp 1 -m 1024 -nic none
-           -kernel "$kpkg/boot/vmlinuz-$kver" -initrd "$work/initramfs.cpio.gz"
-           -append "console=$console panic=-1 quiet systemd.show_status=0 $kargs" "$@")
+  local q=("$@")
   [ -z "$root_dir" ] || q+=(-virtfs "local,path=$root_dir,mount_tag=host0,security_model=none,multidevs=remap")
-  if [ "$arch" = arm64 ]; then
-    timeout "$limit" qemu-system-aarch64 -M virt -cpu cortex-a72 "${q[@]}" < /dev/null > "$log" 2>&1 || true
-  else
-    timeout "$limit" qemu-system-x86_64 -cpu max "${q[@]}" < /dev/null > "$log" 2>&1 || true
-  fi
+  vm_qemu "$limit" 1024 "$work/initramfs.cpio.gz" "systemd.show_status=0 $kargs" "${q[@]}" > "$log" 2>&1 || true
 }
 make_initramfs
 console_lines() { tr -d '\r' < "$1" | grep -ao 'VMS: .*' || true; }  # escapes before the text dropped
-run_in_root() {  # ROOT LOG: the root's /vm-setup.sh, by chroot or (foreign) in a setup boot
+# A foreign (arm64) root's programs run here under proot, which runs them with qemu-aarch64
+# (user-mode emulation: this machine has no binfmt) and maps the root's paths, in a mount
+# namespace of its own: what they mount in the root (debootstrap's /proc and /sys) goes with it.
+in_foreign_root() {  # ROOT COMMAND...
+  local r=$1; shift
+  unshare --mount --propagation private proot -0 -q qemu-aarch64 -r "$r" -w / "$@"
+}
+run_in_root() {  # ROOT LOG: the root's /vm-setup.sh, by chroot (amd64) or proot (arm64)
   if [ "$arch" = amd64 ]; then
     chroot "$1" /bin/sh /vm-setup.sh > "$2" 2>&1
-    return
+  else
+    in_foreign_root "$1" /bin/sh /vm-setup.sh > "$2" 2>&1
   fi
-  boot "$1" "$2" "${VM_SETUP_TIMEOUT_S:-900}" vm_setup
-  console_lines "$2" | grep -q "^VMS: setup exit 0"
 }
 cache=$src/build/vm/rootfs-bookworm-$arch
 if [ ! -f "$cache/.vm-root-complete" ]; then
@@ -101,30 +84,26 @@ if [ ! -f "$cache/.vm-root-complete" ]; then
   debootstrap "${foreign[@]}" --variant=minbase "--include=$include" bookworm "$cache" "$mirror" \
     > "$work/debootstrap.log" 2>&1 || fail "debootstrap (log: $work/debootstrap.log)"
   if [ "$arch" != amd64 ]; then
-    # dpkg without an fsync per file (force-unsafe-io: the root is a cache rebuilt from scratch
-    # if this is cut off). debootstrap checks that the target can hold device nodes by opening
-    # one it makes there; /dev here is the guest's devtmpfs, bound over the root's, and
-    # container=lxc skips that check and uses the /dev it finds.
-    mkdir -p "$cache/etc/dpkg/dpkg.cfg.d"
+    # The second stage under proot, dpkg without an fsync per file (force-unsafe-io: the root is
+    # a cache, rebuilt from scratch if this is cut off). Under system emulation (a TCG guest
+    # running it) it had not finished after 50 min; under proot it takes about 6 min.
+    # proot 5.1 aborts on the way systemd-sysusers and systemd-tmpfiles write a file (a linkat of
+    # an empty path, "compare_paths2: Assertion `length2 > 0'"), so stand-ins in /usr/sbin, first
+    # on debootstrap's PATH, take their place during it. Then this machine's own systemd-sysusers
+    # (the same systemd release, reading the root's sysusers.d) makes the root's system users;
+    # the guest's boot runs systemd-tmpfiles itself (systemd-tmpfiles-setup.service).
+    mkdir -p "$cache/etc/dpkg/dpkg.cfg.d" "$cache/usr/sbin"
     echo force-unsafe-io > "$cache/etc/dpkg/dpkg.cfg.d/vm-unsafe-io"
-    echo 'container=lxc /debootstrap/debootstrap --second-stage' > "$cache/vm-setup.sh"
-    # On an ext4 disk, the finished root then written by the guest as a tar archive onto a second
-    # disk and unpacked here. Over 9p the second stage had not finished after 50 min; on the disk
-    # it was no faster in the one run so far (95 packages set up after 40 min, a shared machine):
-    # the cost is TCG running dpkg. Not yet seen to finish (docs/systemd.md).
-    disk=$work/second-stage.ext4 tarball=$work/second-stage.tar
-    rm -f "$disk" "$tarball"
-    truncate -s 4G "$disk" "$tarball"
-    mkfs.ext4 -q -F -O ^metadata_csum -d "$cache" "$disk" || fail "mkfs.ext4 -d of the first stage"
+    for t in systemd-sysusers systemd-tmpfiles; do
+      printf '#!/bin/sh\n# systemd_test.sh: a stand-in during the second stage under proot\nexit 0\n' > "$cache/usr/sbin/$t"
+      chmod 755 "$cache/usr/sbin/$t"
+    done
     t0=$SECONDS
-    boot "" "$work/second-stage.log" "${VM_SECOND_STAGE_TIMEOUT_S:-5400}" "vm_setup vm_disk" \
-      -drive "file=$disk,format=raw,if=virtio" -drive "file=$tarball,format=raw,if=virtio"
-    console_lines "$work/second-stage.log" | grep -q "^VMS: root archived" ||
-      fail "debootstrap's second stage in the guest (console: $work/second-stage.log)"
-    rm -rf "$cache"; mkdir -p "$cache"
-    tar -xpf "$tarball" -C "$cache" --numeric-owner || fail "unpacking the guest's root"
-    rm -f "$disk" "$tarball" "$cache/vm-setup.sh"
-    echo "systemd_test: $arch root completed in the guest in $((SECONDS - t0)) s (cached in $cache)"
+    DEBOOTSTRAP_DIR=/debootstrap in_foreign_root "$cache" /debootstrap/debootstrap --second-stage \
+      > "$work/second-stage.log" 2>&1 || fail "debootstrap's second stage under proot (log: $work/second-stage.log, $cache/debootstrap/debootstrap.log)"
+    rm -f "$cache/usr/sbin/systemd-sysusers" "$cache/usr/sbin/systemd-tmpfiles"
+    systemd-sysusers --root="$cache" > "$work/sysusers.log" 2>&1 || fail "systemd-sysusers --root (log: $work/sysusers.log)"
+    echo "systemd_test: $arch root's second stage under proot in $((SECONDS - t0)) s (cached in $cache)"
   fi
   touch "$cache/.vm-root-complete"
 fi
@@ -199,6 +178,8 @@ boot "$root" "$work/console.log" "${VM_TIMEOUT_S:-$([ "$arch" = amd64 ] && echo 
 c=$(console_lines "$work/console.log")
 echo "$c"
 grep -q "^VMS: VMS-END" <<< "$c" || fail "the guest did not finish (console: $work/console.log)"
+# The kernel asked for (VM_KERNEL_FLAVOUR: the PREEMPT_RT one says PREEMPT_RT in its version).
+grep -q "^VMS: kernel $kver " <<< "$c" || fail "the guest ran another kernel than $kver"
 grep -q "^VMS: orientd active after" <<< "$c" || fail "the service never became active (READY=1)"
 grep -Eq "^VMS: can-decode: .* [1-9][0-9]* output sets valid, 0 invalid or incomplete" <<< "$c" || fail "no valid output sets on vcan0 (or damaged ones)"
 grep -Eq "^VMS: restarts 0 -> [1-9]" <<< "$c" || fail "the watchdog did not restart the hung service"
