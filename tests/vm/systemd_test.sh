@@ -86,10 +86,11 @@ if [ ! -f "$cache/.vm-root-complete" ]; then
   if [ "$arch" != amd64 ]; then
     # The second stage under proot, dpkg without an fsync per file (force-unsafe-io: the root is
     # a cache, rebuilt from scratch if this is cut off). Under system emulation (a TCG guest
-    # running it) it had not finished after 50 min; under proot it takes about 6 min.
-    # proot 5.1 aborts on the way systemd-sysusers and systemd-tmpfiles write a file (a linkat of
-    # an empty path, "compare_paths2: Assertion `length2 > 0'"), so stand-ins in /usr/sbin, first
-    # on debootstrap's PATH, take their place during it. Then this machine's own systemd-sysusers
+    # running it) it had not finished after 50 min; under proot it took 406 s here.
+    # proot 5.1 aborts when systemd's postinst runs systemd-sysusers ("compare_paths2: Assertion
+    # `length2 > 0'", as it writes /etc/passwd: systemd links its temporary files in by an empty
+    # path), so a stand-in in /usr/sbin, first on debootstrap's PATH, takes its place during it;
+    # systemd-tmpfiles, which writes files the same way, gets one too. Then this machine's own systemd-sysusers
     # (the same systemd release, reading the root's sysusers.d) makes the root's system users;
     # the guest's boot runs systemd-tmpfiles itself (systemd-tmpfiles-setup.service).
     mkdir -p "$cache/etc/dpkg/dpkg.cfg.d" "$cache/usr/sbin"
