@@ -16,6 +16,9 @@ std::size_t samples_for(Duration span, double rate_hz) {
 // the path's demonstrated error where that is larger than its configured threshold
 // (JointEstimator::track_gyro_error).
 constexpr double kGyroTrustSigma = 3.0;
+// How many clean epoch-to-epoch gyro paths condition (6) needs, and within how many epochs the
+// newest of them (JointEstimator::output_at).
+constexpr int kGyroEvidenceEpochs = 3;
 
 }  // namespace
 
@@ -273,7 +276,12 @@ void JointEstimator::process_epoch(const Epoch& e) {
     ++counters_.tracker_outlier_forced;
   }
   consecutive_outliers_ = 0;
-  if (q_prop_clean) track_gyro_error(e, *q_prop);
+  if (q_prop_clean) {
+    track_gyro_error(e, *q_prop);
+    epochs_since_gyro_evidence_ = 0;
+  } else if (epochs_since_gyro_evidence_ < (1 << 20)) {
+    ++epochs_since_gyro_evidence_;
+  }
   if (e.kind == EpochKind::kSingle1) ++counters_.epochs_single1;
   if (e.kind == EpochKind::kSingle2) ++counters_.epochs_single2;
   if (e.kind != EpochKind::kSingle2) newest_with_[0] = e.t;
@@ -457,7 +465,14 @@ EstimatorOutput JointEstimator::output_at(Timestamp t) {
   // one tracker's results only: single.
   const bool has1 = tracker_recent(0), has2 = tracker_recent(1);
   const OutputSource predicted_source = has1 && has2 ? OutputSource::kPredict : OutputSource::kSingle;
-  const bool gyro_trusted = gyro && gyro->clean;
+  // Condition (6) may decide for the gyro path only while its error is being measured: at least
+  // kGyroEvidenceEpochs clean epoch-to-epoch paths so far, the newest within the last
+  // kGyroEvidenceEpochs epochs. With samples lost every few tenths of a second (an overloaded
+  // trigger line: about 200 gaps in a 50 s run on the emulated PREEMPT_RT arm64 board) few paths
+  // between epochs are clean, gyro_path_sigma_rad says nothing, and a clean path 105″ off
+  // replaced a prediction good to 2″ for a second.
+  const bool gyro_measured = gyro_error_samples_ >= kGyroEvidenceEpochs && epochs_since_gyro_evidence_ < kGyroEvidenceEpochs;
+  const bool gyro_trusted = gyro && gyro->clean && gyro_measured;
   // Condition (6) decides for the gyro path only where that path is better than the
   // disagreement: ζ, or the path's demonstrated error at its age times kGyroTrustSigma, if
   // larger (track_gyro_error).

@@ -146,3 +146,43 @@ TEST(StartUp, UncalibratedRateSensorsDoNotOverrideAGoodPrediction) {
   EXPECT_EQ(cuts, 0u);
   expect_within(pooled, 5.0, "attitude 30-120 s with uncalibrated rate sensors");
 }
+
+// KNOWN FAILURE, disabled (run it with --gtest_also_run_disabled_tests): the same start, with
+// rate-sensor samples lost often (1 % of edges, about 7 gaps a second; the emulated PREEMPT_RT
+// arm64 board lost about 4 a second under load). Few paths between epochs are then clean. It
+// reproduces, deterministically, the fault that still makes the emulated board's GPIO run fail
+// at times: measured 2026-12-22, seeds 1 and 5 reject 74 epochs each as outliers against the
+// gap-bridged gyro path and force 6 and 8 in; seed 1 then gives 128 gyro outputs up to 450″ off
+// (30–120 s RMS 49.4 / 9.0 / 57.7″); seeds 2–4 hold 1.2–1.9 / 1.3–1.9 / 1.9–4.5″. No
+// condition-(6) cut in any seed, with or without the rule that (6) needs the path's error
+// measured (docs/estimator.md): this is the outlier test's wrong opinion across gaps. Enabled
+// when that is fixed, with the bounds of the test above.
+TEST(StartUp, DISABLED_FrequentRateSensorGapsDoNotOverrideAGoodPrediction) {
+  Vec3 sq = Vec3::Zero();
+  std::uint64_t cuts = 0;
+  for (const auto seed : kSeeds) {
+    auto spec = orbital(seed, 120);
+    spec.offset_error_arcsec_s = 60.0;
+    spec.lambda_ground_error_arcsec = 60.0 / std::sqrt(3.0);
+    spec.gyro_missing_probability = 0.01;
+    const auto r = sim::run_scenario(spec, 30.0);
+    const auto& att = sim::find_phase(r.eval, "all").attitude_arcsec;
+    std::printf("seed %llu  30–120 s, offsets 60″/s off, 1 %% of samples lost: att RMS %6.2f %6.2f %6.2f ″ max %6.2f %6.2f %6.2f ″  "
+                "condition-(6) cuts %llu, gaps %llu, gyro outputs %llu, cond4 cuts %llu, outliers %llu, forced %llu\n",
+                static_cast<unsigned long long>(seed), att.rms[0], att.rms[1], att.rms[2], att.max[0], att.max[1], att.max[2],
+                static_cast<unsigned long long>(r.counters.cond6_fail), static_cast<unsigned long long>(r.counters.gyro_gaps),
+                static_cast<unsigned long long>(r.counters.outputs_gyro), static_cast<unsigned long long>(r.counters.cond4_fail),
+                static_cast<unsigned long long>(r.counters.tracker_outlier + r.counters.tracker_outlier_cond4),
+                static_cast<unsigned long long>(r.counters.tracker_outlier_forced));
+    cuts += r.counters.cond6_fail;
+    for (int a = 0; a < 3; ++a) {
+      sq[a] += att.rms[a] * att.rms[a];
+      EXPECT_LE(att.max[a], 25.0) << "seed " << seed << " axis " << a;
+    }
+  }
+  const Vec3 pooled = (sq / static_cast<double>(kSeeds.size())).cwiseSqrt();
+  std::printf("30–120 s, offsets 60″/s off, 1 %% of samples lost, POOLED att RMS %6.2f %6.2f %6.2f ″; %llu condition-(6) cuts\n",
+              pooled[0], pooled[1], pooled[2], static_cast<unsigned long long>(cuts));
+  EXPECT_EQ(cuts, 0u);
+  expect_within(pooled, 5.0, "attitude 30-120 s with uncalibrated rate sensors and frequent gaps");
+}
