@@ -107,6 +107,42 @@ TEST(LambdaStartup, WithTheSlowTrackerError) {
   expect_within(s.att_300, std::hypot(2.0, std::sqrt(3.0) * lf), "attitude from 300 s");
 }
 
+namespace {
+
+// The start with the rate sensors uncalibrated (below), a fraction `missing` of their samples
+// lost; the bounds of the test below.
+void expect_start_holds_prediction(double missing, const char* what) {
+  Vec3 sq = Vec3::Zero();
+  std::uint64_t cuts = 0;
+  for (const auto seed : kSeeds) {
+    auto spec = orbital(seed, 120);
+    spec.offset_error_arcsec_s = 60.0;
+    spec.lambda_ground_error_arcsec = 60.0 / std::sqrt(3.0);
+    spec.gyro_missing_probability = missing;
+    const auto r = sim::run_scenario(spec, 30.0);
+    const auto& att = sim::find_phase(r.eval, "all").attitude_arcsec;
+    std::printf("seed %llu  30–120 s, %s: att RMS %6.2f %6.2f %6.2f ″ max %6.2f %6.2f %6.2f ″  condition-(6) cuts %llu, "
+                "cond4 cuts %llu, outliers %llu (forced %llu), gaps %llu, gyro outputs %llu\n",
+                static_cast<unsigned long long>(seed), what, att.rms[0], att.rms[1], att.rms[2], att.max[0], att.max[1], att.max[2],
+                static_cast<unsigned long long>(r.counters.cond6_fail), static_cast<unsigned long long>(r.counters.cond4_fail),
+                static_cast<unsigned long long>(r.counters.tracker_outlier + r.counters.tracker_outlier_cond4),
+                static_cast<unsigned long long>(r.counters.tracker_outlier_forced),
+                static_cast<unsigned long long>(r.counters.gyro_gaps), static_cast<unsigned long long>(r.counters.outputs_gyro));
+    cuts += r.counters.cond6_fail;
+    for (int a = 0; a < 3; ++a) {
+      sq[a] += att.rms[a] * att.rms[a];
+      EXPECT_LE(att.max[a], 25.0) << "seed " << seed << " axis " << a;
+    }
+  }
+  const Vec3 pooled = (sq / static_cast<double>(kSeeds.size())).cwiseSqrt();
+  std::printf("30–120 s, %s, POOLED att RMS %6.2f %6.2f %6.2f ″; %llu condition-(6) cuts\n", what, pooled[0], pooled[1],
+              pooled[2], static_cast<unsigned long long>(cuts));
+  EXPECT_EQ(cuts, 0u);
+  expect_within(pooled, 5.0, what);
+}
+
+}  // namespace
+
 // The rate sensors before their in-flight calibration: the ground offsets off by twice the
 // simulator's default (60 ″/s per axis, 1σ), Λ 60″ off. A good prediction must not be replaced
 // by the uncalibrated gyro path: condition (6) compares the two, and a 1–1.5 s old anchor with a
@@ -120,31 +156,7 @@ TEST(LambdaStartup, WithTheSlowTrackerError) {
 // than 25″ on any axis and the pooled RMS within 5″ per axis (Λ is still converging: about 30
 // pairs by 30 s measure it to 20″/√30 ≈ 3.7″ about tracker 1's boresight, Z).
 TEST(StartUp, UncalibratedRateSensorsDoNotOverrideAGoodPrediction) {
-  Vec3 sq = Vec3::Zero();
-  std::uint64_t cuts = 0;
-  for (const auto seed : kSeeds) {
-    auto spec = orbital(seed, 120);
-    spec.offset_error_arcsec_s = 60.0;
-    spec.lambda_ground_error_arcsec = 60.0 / std::sqrt(3.0);
-    const auto r = sim::run_scenario(spec, 30.0);
-    const auto& att = sim::find_phase(r.eval, "all").attitude_arcsec;
-    std::printf("seed %llu  30–120 s, offsets 60″/s off: att RMS %6.2f %6.2f %6.2f ″ max %6.2f %6.2f %6.2f ″  "
-                "condition-(6) cuts %llu, cond4 cuts %llu, outliers %llu, gyro outputs %llu\n",
-                static_cast<unsigned long long>(seed), att.rms[0], att.rms[1], att.rms[2], att.max[0], att.max[1], att.max[2],
-                static_cast<unsigned long long>(r.counters.cond6_fail), static_cast<unsigned long long>(r.counters.cond4_fail),
-                static_cast<unsigned long long>(r.counters.tracker_outlier),
-                static_cast<unsigned long long>(r.counters.outputs_gyro));
-    cuts += r.counters.cond6_fail;
-    for (int a = 0; a < 3; ++a) {
-      sq[a] += att.rms[a] * att.rms[a];
-      EXPECT_LE(att.max[a], 25.0) << "seed " << seed << " axis " << a;
-    }
-  }
-  const Vec3 pooled = (sq / static_cast<double>(kSeeds.size())).cwiseSqrt();
-  std::printf("30–120 s, offsets 60″/s off, POOLED att RMS %6.2f %6.2f %6.2f ″; %llu condition-(6) cuts\n", pooled[0], pooled[1],
-              pooled[2], static_cast<unsigned long long>(cuts));
-  EXPECT_EQ(cuts, 0u);
-  expect_within(pooled, 5.0, "attitude 30-120 s with uncalibrated rate sensors");
+  expect_start_holds_prediction(sim::ScenarioSpec{}.gyro_missing_probability, "offsets 60″/s off");
 }
 
 // KNOWN FAILURE, disabled (run it with --gtest_also_run_disabled_tests): the same start, with
@@ -158,31 +170,5 @@ TEST(StartUp, UncalibratedRateSensorsDoNotOverrideAGoodPrediction) {
 // measured (docs/estimator.md): this is the outlier test's wrong opinion across gaps. Enabled
 // when that is fixed, with the bounds of the test above.
 TEST(StartUp, DISABLED_FrequentRateSensorGapsDoNotOverrideAGoodPrediction) {
-  Vec3 sq = Vec3::Zero();
-  std::uint64_t cuts = 0;
-  for (const auto seed : kSeeds) {
-    auto spec = orbital(seed, 120);
-    spec.offset_error_arcsec_s = 60.0;
-    spec.lambda_ground_error_arcsec = 60.0 / std::sqrt(3.0);
-    spec.gyro_missing_probability = 0.01;
-    const auto r = sim::run_scenario(spec, 30.0);
-    const auto& att = sim::find_phase(r.eval, "all").attitude_arcsec;
-    std::printf("seed %llu  30–120 s, offsets 60″/s off, 1 %% of samples lost: att RMS %6.2f %6.2f %6.2f ″ max %6.2f %6.2f %6.2f ″  "
-                "condition-(6) cuts %llu, gaps %llu, gyro outputs %llu, cond4 cuts %llu, outliers %llu, forced %llu\n",
-                static_cast<unsigned long long>(seed), att.rms[0], att.rms[1], att.rms[2], att.max[0], att.max[1], att.max[2],
-                static_cast<unsigned long long>(r.counters.cond6_fail), static_cast<unsigned long long>(r.counters.gyro_gaps),
-                static_cast<unsigned long long>(r.counters.outputs_gyro), static_cast<unsigned long long>(r.counters.cond4_fail),
-                static_cast<unsigned long long>(r.counters.tracker_outlier + r.counters.tracker_outlier_cond4),
-                static_cast<unsigned long long>(r.counters.tracker_outlier_forced));
-    cuts += r.counters.cond6_fail;
-    for (int a = 0; a < 3; ++a) {
-      sq[a] += att.rms[a] * att.rms[a];
-      EXPECT_LE(att.max[a], 25.0) << "seed " << seed << " axis " << a;
-    }
-  }
-  const Vec3 pooled = (sq / static_cast<double>(kSeeds.size())).cwiseSqrt();
-  std::printf("30–120 s, offsets 60″/s off, 1 %% of samples lost, POOLED att RMS %6.2f %6.2f %6.2f ″; %llu condition-(6) cuts\n",
-              pooled[0], pooled[1], pooled[2], static_cast<unsigned long long>(cuts));
-  EXPECT_EQ(cuts, 0u);
-  expect_within(pooled, 5.0, "attitude 30-120 s with uncalibrated rate sensors and frequent gaps");
+  expect_start_holds_prediction(0.01, "offsets 60″/s off, 1 % of samples lost");
 }
