@@ -279,8 +279,8 @@ void JointEstimator::process_epoch(const Epoch& e) {
   if (q_prop_clean) {
     track_gyro_error(e, *q_prop);
     epochs_since_gyro_evidence_ = 0;
-  } else if (epochs_since_gyro_evidence_ < (1 << 20)) {
-    ++epochs_since_gyro_evidence_;
+  } else {
+    epochs_since_gyro_evidence_ = std::min(epochs_since_gyro_evidence_ + 1, kGyroEvidenceEpochs);  // saturates: only < kGyroEvidenceEpochs is asked
   }
   if (e.kind == EpochKind::kSingle1) ++counters_.epochs_single1;
   if (e.kind == EpochKind::kSingle2) ++counters_.epochs_single2;
