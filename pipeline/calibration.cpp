@@ -95,10 +95,12 @@ void Calibration::add_epoch(const CalibrationEpoch& e, EstimatorCounters& counte
     return Vec3(log_rotvec(a.q_inertial_from_ref.conjugate() * b.q_inertial_from_ref) / (b.t - a.t).to_seconds());
   };
 
-  // An interval whose samples miss more than 1 % of it is not used: the mean signal would not
-  // cover the interval the trackers' rate does.
+  // An interval with more than 10 % of it in gaps is not used: the mean signal interpolates lost
+  // samples linearly across each gap (GyroHistory), which a change of rate inside a long gap
+  // would bias. Scattered single lost samples (1 % of them: 2 % of the time in gaps) leave it
+  // exact for a steady or uniformly accelerating rate.
   auto covered = [](const CalibrationEpoch& a, const CalibrationEpoch& b) {
-    return (b.gap_time - a.gap_time).to_seconds() <= 0.01 * (b.t - a.t).to_seconds();
+    return (b.gap_time - a.gap_time).to_seconds() <= 0.1 * (b.t - a.t).to_seconds();
   };
   // Scale factor over the last interval.
   if (prev && prev->count < e.count && covered(*prev, e)) {

@@ -13,7 +13,7 @@ Timestamp GyroHistory::oldest() const { return at(0).t; }
 Timestamp GyroHistory::newest() const { return at(size_ - 1).t; }
 
 void GyroHistory::push(Timestamp t, const Vec3& omega, const std::array<double, 3>& u, bool gap_before,
-                       const Vec3& bridge_rate) {
+                       const Vec3& bridge_rate, std::uint32_t lost_samples) {
   if (size_ > 0) {
     const Entry& prev = at(size_ - 1);
     const Duration dt = t - prev.t;
@@ -21,12 +21,15 @@ void GyroHistory::push(Timestamp t, const Vec3& omega, const std::array<double, 
       q_cum_ = integrate_body_rate(q_cum_, bridge_rate, dt.to_seconds());
       sig_.gap_time += dt;
       ++gaps_;
+      for (int i = 0; i < 3; ++i) sig_.u_sum[i] += static_cast<double>(lost_samples) * 0.5 * (last_u_[i] + u[i]);
+      sig_.count += lost_samples;
     } else {
       q_cum_ = integrate_body_rate(q_cum_, 0.5 * (prev.omega + omega), dt.to_seconds());
     }
   }
   for (int i = 0; i < 3; ++i) sig_.u_sum[i] += u[i];
   ++sig_.count;
+  last_u_ = u;
   ring_[head_] = Entry{t, omega, q_cum_, sig_, gaps_};
   head_ = (head_ + 1) % ring_.size();
   if (size_ < ring_.size()) ++size_;

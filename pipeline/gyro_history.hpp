@@ -14,6 +14,13 @@
 // than `max_extrapolation` past the newest sample is not clean: it exists (so the output always
 // has an attitude), but nothing may trust it. Past the newest sample, paths are extrapolated at
 // the caller's rate too.
+//
+// The mean raw signal over an interval (calibration) must cover the interval evenly, or a few
+// missing samples would exclude it: the caller says how many samples a gap lost, and the
+// signal counts each at the mean of the gap's two edge samples (linear interpolation; exact
+// for a rate that changes linearly across the gap). Lost 1 % of samples at random, every
+// interval of a second or more used to miss more than 1 % of its time and the offsets stayed at
+// their ground values all run.
 #pragma once
 
 #include <array>
@@ -28,17 +35,18 @@
 namespace orientd {
 
 struct CumulativeSignal {
-  std::array<double, 3> u_sum{};  // Σ U over all samples so far
-  std::uint64_t count = 0;
+  std::array<double, 3> u_sum{};  // Σ U over all samples so far, lost samples interpolated
+  std::uint64_t count = 0;        // samples in u_sum, interpolated ones included
   Duration gap_time{};            // total length of the gaps so far
 };
 
 class GyroHistory {
  public:
   explicit GyroHistory(std::size_t capacity);
-  // bridge_rate is used only with gap_before (the interval since the previous sample).
+  // bridge_rate and lost_samples are used only with gap_before (the interval since the previous
+  // sample): the rotation across it and the samples the signal interpolates there.
   void push(Timestamp t, const Vec3& omega_ref_rad_s, const std::array<double, 3>& u, bool gap_before = false,
-            const Vec3& bridge_rate_rad_s = Vec3::Zero());
+            const Vec3& bridge_rate_rad_s = Vec3::Zero(), std::uint32_t lost_samples = 0);
 
   bool empty() const { return size_ == 0; }
   Timestamp oldest() const;
@@ -76,6 +84,7 @@ class GyroHistory {
   std::size_t size_ = 0;
   Quat q_cum_ = quat_identity();
   CumulativeSignal sig_{};
+  std::array<double, 3> last_u_{};
   std::uint64_t gaps_ = 0;
 };
 

@@ -50,10 +50,16 @@ void JointEstimator::on_gyro(const GyroSample& s) {
     // slew's acceleration, ≈ 135 ″/s, would be far worse).
     if (s.t - *last_gyro_t_ >= cfg_.gyro.filter.ma_window / 4) last_gap_end_ = s.t;
   }
+  std::uint32_t lost = 0;
+  if (gap) {
+    // The samples the gap lost at the nominal rate (the mean signal interpolates them).
+    const double periods = (s.t - *last_gyro_t_).to_seconds() * cfg_.gyro.nominal_rate_hz;
+    lost = static_cast<std::uint32_t>(std::clamp(std::round(periods) - 1.0, 0.0, 1e9));
+  }
   last_gyro_t_ = s.t;
   const Vec3 omega = triad_.omega_ref_rad_s(s.u, calibration_.params());
   rates_.push(RateSample{s.t, omega});
-  history_.push(s.t, omega, s.u, gap, bridge);
+  history_.push(s.t, omega, s.u, gap, bridge, lost);
   ++counters_.gyro_accepted;
 }
 
@@ -241,15 +247,15 @@ void JointEstimator::process_epoch(const Epoch& e) {
   // bad epoch the pair gate could not see (an error about an axis the other tracker sees only
   // through its boresight); the gyro decides: if it sides with the fit, the epoch is the odd one.
   //
-  // Across a short gap (≤ 50 ms of missing samples) the bridged path still tells a degree-sized
-  // outlier from the motion; across a longer one there is no second opinion, and an epoch that
-  // fails condition (4) is held to be the odd one until three in a row say the motion changed.
+  // Across short gaps (≤ 50 ms of missing samples in all) the bridged path still tells a
+  // degree-sized outlier from the motion; across longer ones there is no second opinion, and an
+  // epoch that fails condition (4) is held to be the odd one until three in a row say the motion
+  // changed.
   std::optional<Quat> q_prop;
-  bool no_opinion = false, q_prop_clean = false;
+  bool no_opinion = false;
   if (last_epoch_ && e.t - last_epoch_->t <= cfg_.predictor.max_epoch_gap) {
     if (const auto d = gyro_delta(last_epoch_->t, e.t)) {
       q_prop = last_epoch_->q_ref * *d;
-      q_prop_clean = true;
     } else if (const auto b = history_.bridged_delta(last_epoch_->t, e.t, cfg_.gyro.max_extrapolation,
                                                      Duration::from_ms(50), filtered_rate_ref_)) {
       q_prop = last_epoch_->q_ref * *b;
@@ -276,7 +282,12 @@ void JointEstimator::process_epoch(const Epoch& e) {
     ++counters_.tracker_outlier_forced;
   }
   consecutive_outliers_ = 0;
-  if (q_prop_clean) {
+  if (q_prop) {
+    // A bridged path measures the path's error as well as a clean one: its ≤ 50 ms at the
+    // filtered rate add a few ″ at most, and with samples lost every few tenths of a second
+    // (1 % of them) few paths a second long are clean. Measured only on clean paths, the error of
+    // uncalibrated offsets (150″ in a second) went unseen, and every good epoch fell outside the
+    // configured 120″ limit until three in a row forced one in.
     track_gyro_error(e, *q_prop);
     epochs_since_gyro_evidence_ = 0;
   } else {
@@ -466,11 +477,11 @@ EstimatorOutput JointEstimator::output_at(Timestamp t) {
   const bool has1 = tracker_recent(0), has2 = tracker_recent(1);
   const OutputSource predicted_source = has1 && has2 ? OutputSource::kPredict : OutputSource::kSingle;
   // Condition (6) may decide for the gyro path only while its error is being measured: at least
-  // kGyroEvidenceEpochs clean epoch-to-epoch paths so far, the newest within the last
-  // kGyroEvidenceEpochs epochs. With samples lost every few tenths of a second (an overloaded
-  // trigger line: about 200 gaps in a 50 s run on the emulated PREEMPT_RT arm64 board) few paths
-  // between epochs are clean, gyro_path_sigma_rad says nothing, and a clean path 105″ off
-  // replaced a prediction good to 2″ for a second.
+  // kGyroEvidenceEpochs epoch-to-epoch paths (clean or bridged) so far, the newest within the
+  // last kGyroEvidenceEpochs epochs. Across longer gaps (an overloaded trigger line: about 200
+  // gaps in a 50 s run on the emulated PREEMPT_RT arm64 board) no path measures it,
+  // gyro_path_sigma_rad says nothing, and a clean path 105″ off replaced a prediction good to 2″
+  // for a second.
   const bool gyro_measured = gyro_error_samples_ >= kGyroEvidenceEpochs && epochs_since_gyro_evidence_ < kGyroEvidenceEpochs;
   const bool gyro_trusted = gyro && gyro->clean && gyro_measured;
   // Condition (6) decides for the gyro path only where that path is better than the

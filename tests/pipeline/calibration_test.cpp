@@ -17,6 +17,7 @@ struct Synth {
   std::array<double, 3> usum{};
   std::uint64_t count = 0;
   double angle = 0, t = 0;
+  Duration gap_time{}, gap_per_step{};  // time in gaps (lost samples, which the history interpolates)
   Vec3 axis = Vec3(1, 1, 1).normalized();
   sim::Rng rng{9};
   Synth() {
@@ -33,7 +34,8 @@ struct Synth {
     }
     angle += w;
     t += 1.0;
-    return CalibrationEpoch{Timestamp::from_ns(std::llround(t * 1e9)), exp_rotvec(axis * angle), usum, count};
+    gap_time += gap_per_step;
+    return CalibrationEpoch{Timestamp::from_ns(std::llround(t * 1e9)), exp_rotvec(axis * angle), usum, count, gap_time};
   }
 };
 }  // namespace
@@ -51,6 +53,25 @@ TEST(Calibration, OffsetConvergesAtLowSteadyRate) {
   EXPECT_GT(n.offset_estimates, 20u);
   EXPECT_TRUE(c.offset_calibrated());
   EXPECT_FALSE(c.scale_calibrated());
+}
+
+// Samples lost at random (1 % of them: 2 % of the time in gaps, which the history fills by
+// interpolation) leave every interval usable; one mostly in a gap is not.
+TEST(Calibration, IntervalsWithScatteredLostSamplesAreUsedLongGapsAreNot) {
+  for (const auto& [gap_ms, usable] : {std::pair{20, true}, std::pair{150, false}}) {
+    Synth s;
+    s.gap_per_step = Duration::from_ms(gap_ms);
+    CalibrationConfig cfg;
+    Calibration c(cfg, s.triad);
+    EstimatorCounters n;
+    for (int i = 0; i < 200; ++i) c.add_epoch(s.step(1.0 * kRadPerArcsec * 60), n);
+    EXPECT_EQ(c.offset_calibrated(), usable) << gap_ms << " ms of gaps a second";
+    if (usable) {
+      for (int i = 0; i < 3; ++i) EXPECT_LT(std::fabs((c.params().offset[i] - s.b_true[i]) / s.k_true[i] * kArcsecPerRad), 2.0) << i;
+    } else {
+      EXPECT_EQ(n.offset_estimates, 0u);
+    }
+  }
 }
 
 TEST(Calibration, ScaleConvergesDuringFastRotationWithKnownOffset) {

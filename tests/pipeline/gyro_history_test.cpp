@@ -61,6 +61,24 @@ TEST(GyroHistory, NoCleanPathAcrossAGap) {
   EXPECT_EQ(s->gap_time, sample_time(710) - sample_time(699));
 }
 
+TEST(GyroHistory, TheMeanSignalInterpolatesLostSamples) {
+  // A signal ramping by 1 per sample, samples 300..303 lost: the mean over the second is the
+  // ramp's, as if none were lost (calibration then need not drop the interval).
+  GyroHistory h(4000);
+  for (int k = 0; k < 700; ++k) {
+    if (k >= 300 && k < 304) continue;
+    const double u = static_cast<double>(k);
+    h.push(sample_time(k), Vec3::Zero(), {u, 2.0 * u, 5.0}, k == 304, Vec3::Zero(), 4);
+  }
+  const auto s = h.signal_at(sample_time(699));
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->count, 700u);
+  EXPECT_DOUBLE_EQ(s->u_sum[0] / 700.0, 349.5);
+  EXPECT_DOUBLE_EQ(s->u_sum[1] / 700.0, 699.0);
+  EXPECT_DOUBLE_EQ(s->u_sum[2] / 700.0, 5.0);
+  EXPECT_EQ(s->gap_time, sample_time(304) - sample_time(299));
+}
+
 TEST(GyroHistory, OldEntriesFallOutOfTheRing) {
   GyroHistory h(100);
   for (int k = 0; k < 1000; ++k) h.push(Timestamp::from_ns(k * 1'000'000LL), Vec3::Zero(), {0, 0, 0});

@@ -159,16 +159,13 @@ TEST(StartUp, UncalibratedRateSensorsDoNotOverrideAGoodPrediction) {
   expect_start_holds_prediction(sim::ScenarioSpec{}.gyro_missing_probability, "offsets 60″/s off");
 }
 
-// KNOWN FAILURE, disabled (run it with --gtest_also_run_disabled_tests): the same start, with
-// rate-sensor samples lost often (1 % of edges, about 7 gaps a second; the emulated PREEMPT_RT
-// arm64 board lost about 4 a second under load). Few paths between epochs are then clean. It
-// reproduces, deterministically, the fault that still makes the emulated board's GPIO run fail
-// at times: measured 2026-12-22, seeds 1 and 5 reject 74 epochs each as outliers against the
-// gap-bridged gyro path and force 6 and 8 in; seed 1 then gives 128 gyro outputs up to 450″ off
-// (30–120 s RMS 49.4 / 9.0 / 57.7″); seeds 2–4 hold 1.2–1.9 / 1.3–1.9 / 1.9–4.5″. No
-// condition-(6) cut in any seed, with or without the rule that (6) needs the path's error
-// measured (docs/estimator.md): this is the outlier test's wrong opinion across gaps. Enabled
-// when that is fixed, with the bounds of the test above.
-TEST(StartUp, DISABLED_FrequentRateSensorGapsDoNotOverrideAGoodPrediction) {
+// The same start with rate-sensor samples lost often (1 % of them, about 7 gaps a second; the
+// emulated PREEMPT_RT arm64 board lost about 4 a second under load), the same bounds. Few paths
+// a second long between epochs are then clean. Measured 2026-12-22 before the fix, seeds 1 and
+// 5 rejected 74 epochs each as outliers and seed 1 gave 128 gyro outputs up to 450″ off: every
+// calibration interval missed more than 1 % of its time, so the offsets stayed 150″/s off all
+// run, and the path's error, measured only on clean paths, never widened the outlier limit. Now
+// the mean signal interpolates lost samples and bridged paths measure the path's error.
+TEST(StartUp, FrequentRateSensorGapsDoNotOverrideAGoodPrediction) {
   expect_start_holds_prediction(0.01, "offsets 60″/s off, 1 % of samples lost");
 }
