@@ -119,6 +119,8 @@ const std::vector<KeySpec>& key_specs() {
        FIELD(estimator.kalman.horizon)},
       {"kalman.rate_noise_1s_arcsec_s", Kind::kDouble, "arcsec/s", 0.01, 36000.0, kAs,
        "kalman: 1 sigma of the 1 s mean of one rate sensor's noise, its Gauss-Markov part left out", FIELD(estimator.kalman.rate_noise_1s_rad_s)},
+      {"kalman.rate_noise_sample_arcsec_s", Kind::kDouble, "arcsec/s", 0.0, 360000.0, kAs,
+       "kalman: 1 sigma of one rate-sensor sample's noise (what a lost sample leaves uncancelled)", FIELD(estimator.kalman.rate_noise_sample_rad_s)},
       {"kalman.gm_sigma_arcsec_s", Kind::kDouble, "arcsec/s", 0.0, 36000.0, kAs,
        "kalman: 1 sigma of the correlated (Gauss-Markov) part of each rate sensor's noise", FIELD(estimator.kalman.gm_sigma_rad_s)},
       {"kalman.gm_tau_s", Kind::kDouble, "s", 0.01, 1000.0, 1, "kalman: its correlation time", FIELD(estimator.kalman.gm_tau_s)},

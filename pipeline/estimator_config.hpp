@@ -114,6 +114,9 @@ struct KalmanConfig {
   // Gauss–Markov state (8.1 ″/s, τ 1 s), the rest as white at the 1 s scale (its mean over 1 s:
   // √(11.6² − 6.95²) ≈ 9.3 ″/s, where 6.95 is the Gauss–Markov part's 1 s mean).
   double rate_noise_1s_rad_s = 9.3 * kRadPerArcsec;
+  // One sample's noise (the same model: 3475 ″/s, almost all of it cancelling between samples):
+  // what a lost sample leaves uncancelled in a block's mean.
+  double rate_noise_sample_rad_s = 3475.0 * kRadPerArcsec;
   double gm_sigma_rad_s = 8.1 * kRadPerArcsec;
   double gm_tau_s = 1.0;
   double bias_walk_rad_s_sqrt_s = 0.1 * kRadPerArcsec;  // offsets' random walk per √s

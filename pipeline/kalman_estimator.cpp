@@ -47,12 +47,19 @@ void KalmanEstimator::on_gyro(const GyroSample& s) {
   const GyroCheck check = gyro_acceptable(s, last_gyro_t_, triad_, cfg_.gyro, counters_);
   if (check == GyroCheck::kRefused) return;
   // Missed edges: the blocks over the gap hold fewer samples or none; the motion model carries
-  // the state across, and no sample is invented.
-  if (check == GyroCheck::kAfterGap) last_gap_end_ = s.t;
+  // the state across, and no sample is invented. The block the gap ends in counts the samples
+  // lost (block_variance).
+  int lost = 0;
+  if (check == GyroCheck::kAfterGap) {
+    last_gap_end_ = s.t;
+    const double periods = (s.t - *last_gyro_t_).to_seconds() * cfg_.gyro.nominal_rate_hz;
+    lost = static_cast<int>(std::clamp(std::round(periods) - 1.0, 0.0, 1e6));
+  }
   const std::int64_t block_ns = kcfg_.block.ns();
   const std::int64_t index = floor_div(s.t.ns() - 1, block_ns);
   if (cur_n_ > 0 && index != cur_index_) close_block();
   cur_index_ = index;
+  cur_lost_ = std::min(cur_lost_ + lost, 1'000'000);
   for (int i = 0; i < 3; ++i) cur_sum_[i] += (s.u[i] - ground_.offset[i]) / ground_.scale_per_rad_s[i];
   cur_t_sum_s_ += (s.t - Timestamp::from_ns(index * block_ns)).to_seconds();
   ++cur_n_;
@@ -65,10 +72,12 @@ void KalmanEstimator::close_block() {
   Block b;
   b.t_end = Timestamp::from_ns((cur_index_ + 1) * block_ns);
   b.n = cur_n_;
+  b.lost = cur_lost_;
   b.mean_rad_s = cur_sum_ / cur_n_;
   b.lag_s = kcfg_.block.to_seconds() - cur_t_sum_s_ / cur_n_;
   cur_sum_.setZero();
   cur_n_ = 0;
+  cur_lost_ = 0;
   cur_t_sum_s_ = 0;
   push_block(b);
 }
@@ -150,9 +159,17 @@ KalmanProcessNoise KalmanEstimator::noise(const Detector& d) const {
 // The mean of n samples is white at the 1 s scale: σ1s²·(1 s)/(n / f). Shorter means are
 // noisier than that (the noise is anti-persistent), but consecutive ones cancel, and what the
 // outputs need is the angle over about a second.
-Vec3 KalmanEstimator::block_variance(int n) const {
+//
+// A lost sample breaks that cancellation: its share of the noise (one sample's variance,
+// kalman.rate_noise_sample_arcsec_s², about (1 °/s)²) is missing from the sum for good, so each
+// adds that variance over n² to the block's mean. Without the term, 1 % of samples lost (orbital,
+// seed 1, 300 s) took the attitude from 1.45 / 1.68 / 5.67″ to 11.8 / 12.7 / 13.7″: the filter
+// followed blocks 80 ″/s off as if good to 42 ″/s.
+Vec3 KalmanEstimator::block_variance(int n, int lost) const {
   const double span_s = static_cast<double>(n) / cfg_.gyro.nominal_rate_hz;
-  return Vec3::Constant(kcfg_.rate_noise_1s_rad_s * kcfg_.rate_noise_1s_rad_s / span_s);
+  const double nd = static_cast<double>(n);
+  const double sample2 = kcfg_.rate_noise_sample_rad_s * kcfg_.rate_noise_sample_rad_s;
+  return Vec3::Constant(kcfg_.rate_noise_1s_rad_s * kcfg_.rate_noise_1s_rad_s / span_s + static_cast<double>(lost) * sample2 / (nd * nd));
 }
 
 Mat3 KalmanEstimator::tracker_covariance(int tracker, const Vec3& omega_ref) const {
@@ -223,7 +240,7 @@ KalmanEstimator::DetectorEvent KalmanEstimator::apply_block(Step& st, const Bloc
   }
   st.f.predict((b.t_end - st.t).to_seconds(), noise(st.det));
   st.t = std::max(st.t, b.t_end);
-  const auto in = st.f.update_gyro(b.mean_rad_s, b.lag_s, block_variance(b.n));
+  const auto in = st.f.update_gyro(b.mean_rad_s, b.lag_s, block_variance(b.n, b.lost));
   Detector& d = st.det;
   const auto cap = static_cast<int>(d.nu.size());
   const int window = std::min(detector_blocks_, cap);
@@ -418,6 +435,7 @@ void KalmanEstimator::run_pass() {
       Block partial;
       partial.t_end = *last_gyro_t_;
       partial.n = cur_n_;
+      partial.lost = cur_lost_;
       partial.mean_rad_s = cur_sum_ / cur_n_;
       const Timestamp block_start = Timestamp::from_ns(cur_index_ * kcfg_.block.ns());
       partial.lag_s = (*last_gyro_t_ - block_start).to_seconds() - cur_t_sum_s_ / cur_n_;

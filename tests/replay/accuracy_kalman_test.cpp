@@ -187,6 +187,33 @@ TEST_F(KalmanBadInput, RateSensorGapsOneAndTenSeconds) {
   }
 }
 
+TEST_F(KalmanBadInput, LostRateSensorSamples) {
+  // 1 % and 5 % of the samples lost at random (about 7 and 35 gaps a second). A lost sample leaves
+  // its share of the anti-persistent noise uncancelled in its block's mean; before the blocks said
+  // so (KalmanEstimator::block_variance), seed 1 (300 s) gave 11.8 / 12.7 / 13.7″ at 1 % and about
+  // 60″ at 5 %. Held: within 1.1× of nominal (measured: 1.46 / 2.02 / 2.77″ and 0.62 / 0.61 /
+  // 0.68 ″/s at 1 %, the same at 5 %, against 1.53 / 2.06 / 2.78″ and 0.95 / 0.76 / 0.80 ″/s),
+  // and the stated uncertainty consistent: attitude NEES within [1.5, 6] (measured 2.5–5.5);
+  // the rate's is within [1, 6] (measured 1.29–2.61: the lost-sample term overstates a little).
+  for (const double lost : {0.01, 0.05}) {
+    const auto what = "kalman " + std::to_string(static_cast<int>(lost * 100)) + " % of samples lost";
+    const auto p = pooled(what, [&](std::uint64_t s) {
+      auto spec = orbital600(s);
+      spec.gyro_missing_probability = lost;
+      return spec;
+    }, "all", 120, [&](const sim::ScenarioRun& r) {
+      const auto c = sim::consistency(r.data.truth, r.outputs, r.data.phases, "all", Timestamp{} + Duration::from_seconds(120));
+      std::printf("%-40s NEES attitude %5.2f rate %5.2f (n %zu)\n", what.c_str(), c.attitude_nees, c.rate_nees, c.count);
+      EXPECT_GT(r.counters.gyro_gaps, static_cast<std::uint64_t>(lost * 700 * 600 * 0.8)) << what;
+      EXPECT_GE(c.attitude_nees, 1.5) << what;
+      EXPECT_LE(c.attitude_nees, 6.0) << what;
+      EXPECT_GE(c.rate_nees, 1.0) << what;
+      EXPECT_LE(c.rate_nees, 6.0) << what;
+    });
+    expect_within_of_nominal(p, 1.1, what);
+  }
+}
+
 TEST_F(KalmanBadInput, SixtyArcsecGroundLambdaError) {
   // The acceptance: within 2× nominal from 120 s, nominal from 600 s (here within 1.2×, as for
   // the other "nominal" checks). 60″ in all: 34.6″ per axis. Runs of 900 s, so that the second
