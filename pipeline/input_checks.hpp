@@ -18,6 +18,12 @@ namespace orientd {
 
 enum class GyroCheck { kRefused, kAccepted, kAfterGap };
 
+// The samples a gap of `dt` since the previous sample lost at the nominal rate (at least one:
+// a gap is longer than max_gap, over 1.5 periods).
+inline std::uint32_t lost_samples(Duration dt, double nominal_rate_hz) {
+  return static_cast<std::uint32_t>(std::clamp(std::round(dt.to_seconds() * nominal_rate_hz - 1.0), 1.0, 4e9));
+}
+
 // `last` is the newest accepted sample's time. A gap (longer than max_gap) is counted with the
 // samples missing in it at the nominal rate.
 inline GyroCheck gyro_acceptable(const GyroSample& s, const std::optional<Timestamp>& last, const RateSensorTriad& triad,
@@ -26,8 +32,7 @@ inline GyroCheck gyro_acceptable(const GyroSample& s, const std::optional<Timest
   if (!triad.in_range(s.u)) return ++c.gyro_rejected_value, GyroCheck::kRefused;
   if (!last || s.t - *last <= cfg.max_gap) return GyroCheck::kAccepted;
   ++c.gyro_gaps;
-  const double missing = (s.t - *last).to_seconds() * cfg.nominal_rate_hz - 1.0;
-  c.gyro_missing_samples += static_cast<std::uint64_t>(std::max(1.0, std::round(missing)));
+  c.gyro_missing_samples += lost_samples(s.t - *last, cfg.nominal_rate_hz);
   return GyroCheck::kAfterGap;
 }
 

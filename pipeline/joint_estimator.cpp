@@ -50,12 +50,8 @@ void JointEstimator::on_gyro(const GyroSample& s) {
     // slew's acceleration, ≈ 135 ″/s, would be far worse).
     if (s.t - *last_gyro_t_ >= cfg_.gyro.filter.ma_window / 4) last_gap_end_ = s.t;
   }
-  std::uint32_t lost = 0;
-  if (gap) {
-    // The samples the gap lost at the nominal rate (the mean signal interpolates them).
-    const double periods = (s.t - *last_gyro_t_).to_seconds() * cfg_.gyro.nominal_rate_hz;
-    lost = static_cast<std::uint32_t>(std::clamp(std::round(periods) - 1.0, 0.0, 1e9));
-  }
+  // The samples the gap lost (the mean signal interpolates them).
+  const std::uint32_t lost = gap ? lost_samples(s.t - *last_gyro_t_, cfg_.gyro.nominal_rate_hz) : 0;
   last_gyro_t_ = s.t;
   const Vec3 omega = triad_.omega_ref_rad_s(s.u, calibration_.params());
   rates_.push(RateSample{s.t, omega});

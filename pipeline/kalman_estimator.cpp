@@ -49,17 +49,16 @@ void KalmanEstimator::on_gyro(const GyroSample& s) {
   // Missed edges: the blocks over the gap hold fewer samples or none; the motion model carries
   // the state across, and no sample is invented. The block the gap ends in counts the samples
   // lost (block_variance).
-  int lost = 0;
+  std::uint32_t lost = 0;
   if (check == GyroCheck::kAfterGap) {
     last_gap_end_ = s.t;
-    const double periods = (s.t - *last_gyro_t_).to_seconds() * cfg_.gyro.nominal_rate_hz;
-    lost = static_cast<int>(std::clamp(std::round(periods) - 1.0, 0.0, 1e6));
+    lost = lost_samples(s.t - *last_gyro_t_, cfg_.gyro.nominal_rate_hz);
   }
   const std::int64_t block_ns = kcfg_.block.ns();
   const std::int64_t index = floor_div(s.t.ns() - 1, block_ns);
   if (cur_n_ > 0 && index != cur_index_) close_block();
   cur_index_ = index;
-  cur_lost_ = std::min(cur_lost_ + lost, 1'000'000);
+  cur_lost_ = std::min<std::uint64_t>(cur_lost_ + lost, 1'000'000'000);
   for (int i = 0; i < 3; ++i) cur_sum_[i] += (s.u[i] - ground_.offset[i]) / ground_.scale_per_rad_s[i];
   cur_t_sum_s_ += (s.t - Timestamp::from_ns(index * block_ns)).to_seconds();
   ++cur_n_;
@@ -165,7 +164,7 @@ KalmanProcessNoise KalmanEstimator::noise(const Detector& d) const {
 // adds that variance over n² to the block's mean. Without the term, 1 % of samples lost (orbital,
 // seed 1, 300 s) took the attitude from 1.45 / 1.68 / 5.67″ to 11.8 / 12.7 / 13.7″: the filter
 // followed blocks 80 ″/s off as if good to 42 ″/s.
-Vec3 KalmanEstimator::block_variance(int n, int lost) const {
+Vec3 KalmanEstimator::block_variance(int n, std::uint64_t lost) const {
   const double span_s = static_cast<double>(n) / cfg_.gyro.nominal_rate_hz;
   const double nd = static_cast<double>(n);
   const double sample2 = kcfg_.rate_noise_sample_rad_s * kcfg_.rate_noise_sample_rad_s;

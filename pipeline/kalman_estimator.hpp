@@ -40,7 +40,7 @@ class KalmanEstimator final : public Estimator {
     Timestamp t_end;   // the filter's time for this mean
     Vec3 mean_rad_s;   // per sensor, ground k and b applied
     int n = 0;
-    int lost = 0;      // samples lost in the gaps that ended inside this block
+    std::uint64_t lost = 0;  // samples lost in the gaps that ended inside this block
     double lag_s = 0;  // t_end − the samples' mean time
   };
   // The rate-sensor innovations over the detector window, as a χ² with 3 degrees of freedom.
@@ -81,7 +81,7 @@ class KalmanEstimator final : public Estimator {
   void enter_manoeuvre(Step& st, double rate_var, double accel_var) const;
   void run_pass();
   KalmanProcessNoise noise(const Detector& d) const;
-  Vec3 block_variance(int n, int lost) const;
+  Vec3 block_variance(int n, std::uint64_t lost) const;
   Mat3 tracker_covariance(int tracker, const Vec3& omega_ref) const;
   // C = q_ref_from_st of tracker 1 or 2 (1, or Λ⁻¹).
   Quat ref_from_st(int tracker) const { return tracker == 1 ? quat_identity() : lambda_.lambda().conjugate(); }
@@ -109,7 +109,7 @@ class KalmanEstimator final : public Estimator {
   Vec3 cur_sum_ = Vec3::Zero();
   int cur_n_ = 0;
   double cur_t_sum_s_ = 0;  // Σ (t − block start) of its samples
-  int cur_lost_ = 0;        // samples lost in the gaps that ended inside it
+  std::uint64_t cur_lost_ = 0;  // samples lost in the gaps that ended inside it
 
   // Closed blocks and tracker results not yet at the horizon (fixed capacity, allocated once).
   std::vector<Block> blocks_;
