@@ -16,24 +16,25 @@
 
 namespace orientd {
 
-enum class GyroCheck { kRefused, kAccepted, kAfterGap };
+enum class GyroCheckKind { kRefused, kAccepted, kAfterGap };
 
-// The samples a gap of `dt` since the previous sample lost at the nominal rate (at least one:
-// a gap is longer than max_gap, over 1.5 periods).
-inline std::uint32_t lost_samples(Duration dt, double nominal_rate_hz) {
-  return static_cast<std::uint32_t>(std::clamp(std::round(dt.to_seconds() * nominal_rate_hz - 1.0), 1.0, 4e9));
-}
+struct GyroCheck {
+  GyroCheckKind kind;
+  std::uint32_t lost_samples = 0;  // kAfterGap: the samples the gap lost at the nominal rate (≥ 1)
+};
 
-// `last` is the newest accepted sample's time. A gap (longer than max_gap) is counted with the
-// samples missing in it at the nominal rate.
+// `last` is the newest accepted sample's time. A gap (longer than max_gap, over 1.5 periods) is
+// counted with the samples missing in it at the nominal rate, which the caller gets too.
 inline GyroCheck gyro_acceptable(const GyroSample& s, const std::optional<Timestamp>& last, const RateSensorTriad& triad,
                                  const GyroConfig& cfg, EstimatorCounters& c) {
-  if (last && s.t <= *last) return ++c.gyro_rejected_time, GyroCheck::kRefused;
-  if (!triad.in_range(s.u)) return ++c.gyro_rejected_value, GyroCheck::kRefused;
-  if (!last || s.t - *last <= cfg.max_gap) return GyroCheck::kAccepted;
+  if (last && s.t <= *last) return ++c.gyro_rejected_time, GyroCheck{GyroCheckKind::kRefused};
+  if (!triad.in_range(s.u)) return ++c.gyro_rejected_value, GyroCheck{GyroCheckKind::kRefused};
+  if (!last || s.t - *last <= cfg.max_gap) return GyroCheck{GyroCheckKind::kAccepted};
   ++c.gyro_gaps;
-  c.gyro_missing_samples += lost_samples(s.t - *last, cfg.nominal_rate_hz);
-  return GyroCheck::kAfterGap;
+  const double lost = std::clamp(std::round((s.t - *last).to_seconds() * cfg.nominal_rate_hz - 1.0), 1.0, 4e9);
+  const GyroCheck check{GyroCheckKind::kAfterGap, static_cast<std::uint32_t>(lost)};
+  c.gyro_missing_samples += check.lost_samples;
+  return check;
 }
 
 // True if `s` may be used; `last_valid` holds each tracker's newest accepted result.

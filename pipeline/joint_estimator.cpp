@@ -16,7 +16,7 @@ std::size_t samples_for(Duration span, double rate_hz) {
 // the path's demonstrated error where that is larger than its configured threshold
 // (JointEstimator::track_gyro_error).
 constexpr double kGyroTrustSigma = 3.0;
-// How many clean epoch-to-epoch gyro paths condition (6) needs, and within how many epochs the
+// How many epoch-to-epoch gyro paths (clean or bridged) condition (6) needs, and within how many epochs the
 // newest of them (JointEstimator::output_at).
 constexpr int kGyroEvidenceEpochs = 3;
 
@@ -36,8 +36,8 @@ JointEstimator::JointEstimator(const EstimatorConfig& cfg)
 
 void JointEstimator::on_gyro(const GyroSample& s) {
   const GyroCheck check = gyro_acceptable(s, last_gyro_t_, triad_, cfg_.gyro, counters_);
-  if (check == GyroCheck::kRefused) return;
-  const bool gap = check == GyroCheck::kAfterGap;
+  if (check.kind == GyroCheckKind::kRefused) return;
+  const bool gap = check.kind == GyroCheckKind::kAfterGap;
   Vec3 bridge = Vec3::Zero();
   if (gap) {
     // Missed edges or a stalled ADC: bridge the history at the filtered rate where the samples
@@ -50,12 +50,10 @@ void JointEstimator::on_gyro(const GyroSample& s) {
     // slew's acceleration, ≈ 135 ″/s, would be far worse).
     if (s.t - *last_gyro_t_ >= cfg_.gyro.filter.ma_window / 4) last_gap_end_ = s.t;
   }
-  // The samples the gap lost (the mean signal interpolates them).
-  const std::uint32_t lost = gap ? lost_samples(s.t - *last_gyro_t_, cfg_.gyro.nominal_rate_hz) : 0;
   last_gyro_t_ = s.t;
   const Vec3 omega = triad_.omega_ref_rad_s(s.u, calibration_.params());
   rates_.push(RateSample{s.t, omega});
-  history_.push(s.t, omega, s.u, gap, bridge, lost);
+  history_.push(s.t, omega, s.u, gap, bridge, check.lost_samples);  // the mean signal interpolates them
   ++counters_.gyro_accepted;
 }
 

@@ -83,8 +83,8 @@ class JointEstimator final : public Estimator {
   Vec3 unmodelled_rad2_per_s_ = Vec3::Zero();  // track_prediction_error
   Vec3 gyro_error_rad2_per_s2_ = Vec3::Zero();  // track_gyro_error: the path's rate error², per axis
   int gyro_error_samples_ = 0;
-  // Accepted epochs since the last one reached along a clean gyro path (the last measurement of
-  // the path's error), saturating; "too many" until the first.
+  // Accepted epochs since the last one reached along a clean or bridged gyro path (the last
+  // measurement of the path's error), saturating; "too many" until the first.
   int epochs_since_gyro_evidence_ = 1 << 20;
   // Exposure of the newest epoch with each tracker in it (fused, or that tracker's alone).
   std::array<std::optional<Timestamp>, 2> newest_with_{};

@@ -45,20 +45,16 @@ KalmanEstimator::KalmanEstimator(const EstimatorConfig& cfg)
 
 void KalmanEstimator::on_gyro(const GyroSample& s) {
   const GyroCheck check = gyro_acceptable(s, last_gyro_t_, triad_, cfg_.gyro, counters_);
-  if (check == GyroCheck::kRefused) return;
+  if (check.kind == GyroCheckKind::kRefused) return;
   // Missed edges: the blocks over the gap hold fewer samples or none; the motion model carries
   // the state across, and no sample is invented. The block the gap ends in counts the samples
   // lost (block_variance).
-  std::uint32_t lost = 0;
-  if (check == GyroCheck::kAfterGap) {
-    last_gap_end_ = s.t;
-    lost = lost_samples(s.t - *last_gyro_t_, cfg_.gyro.nominal_rate_hz);
-  }
+  if (check.kind == GyroCheckKind::kAfterGap) last_gap_end_ = s.t;
   const std::int64_t block_ns = kcfg_.block.ns();
   const std::int64_t index = floor_div(s.t.ns() - 1, block_ns);
   if (cur_n_ > 0 && index != cur_index_) close_block();
   cur_index_ = index;
-  cur_lost_ = std::min<std::uint64_t>(cur_lost_ + lost, 1'000'000'000);
+  cur_lost_ += check.lost_samples;
   for (int i = 0; i < 3; ++i) cur_sum_[i] += (s.u[i] - ground_.offset[i]) / ground_.scale_per_rad_s[i];
   cur_t_sum_s_ += (s.t - Timestamp::from_ns(index * block_ns)).to_seconds();
   ++cur_n_;
