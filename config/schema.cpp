@@ -73,6 +73,10 @@ const std::vector<KeySpec>& key_specs() {
       {"gyro.filter.lsq_sigma_arcsec_s", Kind::kDouble, "arcsec/s", 0.01, 1e5, kAs,
        "1 sigma of the LSQ filter at rest for window T (the switch threshold is k_sigma times this)",
        FIELD(estimator.gyro.filter.lsq_sigma_rad_s)},
+      {"gyro.filter.sample_sigma_arcsec_s", Kind::kDouble, "arcsec/s", 0.0, 360000.0, kAs,
+       "1 sigma of one rate-sensor sample's noise: what a lost sample leaves uncancelled in the filters (widens the switch "
+       "threshold and the stated rate 1 sigma)",
+       FIELD(estimator.gyro.filter.sample_sigma_rad_s)},
       {"gyro.filter.switch_k_sigma", Kind::kDouble, "-", 0.5, 20.0, 1, "adaptive switch: use filter (c) when |lsq - mean| > k sigma",
        FIELD(estimator.gyro.filter.switch_k_sigma)},
       {"gyro.filter.switch_exit_fraction", Kind::kDouble, "-", 0.1, 1.0, 1,

@@ -52,7 +52,7 @@ void JointEstimator::on_gyro(const GyroSample& s) {
   }
   last_gyro_t_ = s.t;
   const Vec3 omega = triad_.omega_ref_rad_s(s.u, calibration_.params());
-  rates_.push(RateSample{s.t, omega});
+  rates_.push(RateSample{s.t, omega, check.lost_samples});
   history_.push(s.t, omega, s.u, gap, bridge, check.lost_samples);  // the mean signal interpolates them
   ++counters_.gyro_accepted;
 }
@@ -335,7 +335,8 @@ void JointEstimator::process_epoch(const Epoch& e) {
 //    age (linearly for the first second, as a random walk after);
 //  - rate: the filter in use at the configured noise, σ(lsq) of Table 1 times the ratio Table 1
 //    gives for that filter at T = 1 s (mean 11.61 / 28.62, line on averages 18.15 / 28.62); the
-//    lsq σ itself while the rate is held across a gap.
+//    lsq σ itself while the rate is held across a gap; and what the samples lost in the window
+//    leave uncancelled (RateEstimate::lost_var_*).
 // Per body axis: the reference-frame variances through the mounting (diagonal part).
 void JointEstimator::state_sigma(EstimatorOutput& out, const RateEstimate& rate, bool rate_uncertain) const {
   if (out.source == OutputSource::kNone) return;  // no estimate: nothing stated
@@ -346,6 +347,8 @@ void JointEstimator::state_sigma(EstimatorOutput& out, const RateEstimate& rate,
   else
     for (int a = 0; a < 3; ++a)
       if (rate.changing_axes & (1u << a)) rate_sigma_ref[a] = lsq * kMaLsqOverLsq;
+  // Samples lost in the window leave their share of the noise uncancelled (RateFilterBank).
+  for (int a = 0; a < 3; ++a) rate_sigma_ref[a] = std::sqrt(rate_sigma_ref[a] * rate_sigma_ref[a] + rate.lost_var_chosen(a));
   Vec3 att_var_ref = Vec3::Zero();
   if (out.source == OutputSource::kGyro) {
     if (last_epoch_) {

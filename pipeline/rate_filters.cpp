@@ -44,6 +44,44 @@ const RateSample& RateFilterBank::at(std::size_t i) const {
   return ring_[(head_ + cap - size_ + i) % cap];
 }
 
+// The samples lost between those present in (t − T, t] (from each sample's lost_before, spread
+// evenly over its interval): their count, and what their uncancelled noise adds to the mean and
+// to the line at t, each lost sample weighted as the filter would have weighted it there.
+// Returns the same for the difference line − mean (the switch's statistic).
+double RateFilterBank::add_lost_variance(RateEstimate& est, std::size_t begin, std::size_t end, Timestamp t) const {
+  const std::size_t n = end - begin;
+  double xm = 0.0;
+  for (std::size_t i = 0; i < n; ++i) xm += tag_s_[i];
+  xm /= static_cast<double>(n);
+  double sxx = 0.0;
+  for (std::size_t i = 0; i < n; ++i) sxx += (tag_s_[i] - xm) * (tag_s_[i] - xm);
+  const double start_s = -cfg_.window.to_seconds();
+  double w_mean2 = 0.0, w_lsq2 = 0.0, w_diff2 = 0.0;
+  std::size_t lost = 0;
+  for (std::size_t i = std::max<std::size_t>(begin, 1); i < end; ++i) {
+    const std::uint32_t l = at(i).lost_before;
+    if (l == 0) continue;
+    const double prev_s = (at(i - 1).t - t).to_seconds();
+    const double step_s = ((at(i).t - t).to_seconds() - prev_s) / (static_cast<double>(l) + 1.0);
+    // Only those inside the window: m > (start − prev)/step.
+    const double first = std::max(1.0, std::floor((start_s - prev_s) / step_s) + 1.0);
+    for (double m = first; m <= static_cast<double>(l); m += 1.0) {
+      const double x = prev_s + m * step_s;
+      const double diff = sxx > 0.0 ? (x - xm) * -xm / sxx : 0.0;
+      const double w_mean = 1.0 / static_cast<double>(n);
+      w_mean2 += w_mean * w_mean;
+      w_lsq2 += (w_mean + diff) * (w_mean + diff);
+      w_diff2 += diff * diff;
+      ++lost;
+    }
+  }
+  const double s2 = cfg_.sample_sigma_rad_s * cfg_.sample_sigma_rad_s;
+  est.lost = lost;
+  est.lost_var_mean = s2 * w_mean2;
+  est.lost_var_lsq = s2 * w_lsq2;
+  return s2 * w_diff2;
+}
+
 RateEstimate RateFilterBank::evaluate(Timestamp t, unsigned changing_before, bool mean_only) const {
   RateEstimate est;
   // Last sample with t_k <= t, then the first one inside (t - T, t].
@@ -65,6 +103,7 @@ RateEstimate RateFilterBank::evaluate(Timestamp t, unsigned changing_before, boo
     ma_[i - begin] = at(i).omega_rad_s;
   }
   est.lsq_rad_s = line_value_at_zero(tag_s_.data(), ma_.data(), n);
+  const double var_diff = add_lost_variance(est, begin, end, t);
 
   // (c) moving average at every sample of the window, over (t_k - W, t_k], tagged at the middle
   // of the samples it averaged; running sum over the ring.
@@ -93,7 +132,8 @@ RateEstimate RateFilterBank::evaluate(Timestamp t, unsigned changing_before, boo
   }
   est.ma_lsq_rad_s = n_ma >= 2 ? line_value_at_zero(tag_s_.data(), ma_.data(), n_ma) : est.mean_rad_s;
 
-  const double delta = cfg_.switch_k_sigma * cfg_.lsq_sigma_rad_s;
+  // Lost samples make the line and the mean differ by more than the sensor noise alone does.
+  const double delta = cfg_.switch_k_sigma * std::sqrt(cfg_.lsq_sigma_rad_s * cfg_.lsq_sigma_rad_s + var_diff);
   auto threshold = [&](bool was) { return was ? delta * cfg_.switch_exit_fraction : delta; };
   // Samples over less than half the window (a gap): a line through them is noise; the mean only.
   const bool covered = (at(end - 1).t - at(begin).t) * 2 >= cfg_.window;

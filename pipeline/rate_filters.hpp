@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "pipeline/quat.hpp"
@@ -25,6 +26,7 @@ namespace orientd {
 struct RateSample {
   Timestamp t;
   Vec3 omega_rad_s;
+  std::uint32_t lost_before = 0;  // samples lost between the previous one and this (missed edges)
 };
 
 struct RateFilterConfig {
@@ -38,6 +40,11 @@ struct RateFilterConfig {
   // output took the lagging mean: ≈ 30 ″/s RMS instead of filter (c)'s 18.
   double switch_exit_fraction = 0.75;
   enum class Switch { kVector, kPerAxis } switch_mode = Switch::kVector;
+  // One sample's noise (Table 1's model: 3475 ″/s, almost all of it cancelling between
+  // neighbouring samples). A lost sample leaves its share uncancelled in each filter, as the
+  // filter's weight at the sample's place times this: the switch's Δ and the estimate's stated
+  // 1σ take it (RateEstimate::lost_var_*).
+  double sample_sigma_rad_s = 3475.0 * kRadPerArcsec;
 };
 
 struct RateEstimate {
@@ -48,6 +55,13 @@ struct RateEstimate {
   unsigned changing_axes = 0;  // bit i set: axis i used filter (c)
   std::size_t samples = 0;     // samples in the window (0: no estimate)
   bool partial = false;        // they cover less than half the window (a gap): the mean only
+  // Lost samples inside the window (between samples present) and the variance per axis, in
+  // (rad/s)², their uncancelled noise adds to the mean and to the line at t.
+  std::size_t lost = 0;
+  double lost_var_mean = 0.0;
+  double lost_var_lsq = 0.0;
+  // The variance of the rate this estimate chose, per axis: lost_var_lsq where it took a line.
+  double lost_var_chosen(int axis) const { return changing_axes >> axis & 1u ? lost_var_lsq : lost_var_mean; }
 };
 
 // Fixed-capacity history of rate samples; the filters read it. Capacity is set once at
@@ -71,6 +85,8 @@ class RateFilterBank {
 
  private:
   const RateSample& at(std::size_t i) const;  // i = 0 oldest
+  // Needs tag_s_[0, end − begin) filled with the present samples' times from t.
+  double add_lost_variance(RateEstimate& est, std::size_t begin, std::size_t end, Timestamp t) const;
   RateFilterConfig cfg_;
   std::vector<RateSample> ring_;
   std::size_t head_ = 0;  // next write

@@ -53,7 +53,8 @@ orientd_tests(orientd_io io/output_codec_test io/dbc_decode_test io/dbc_second_r
               io/housekeeping_codec_test io/csv_test)
 orientd_tests(orientd_config config/config_test config/config_diff_test)
 orientd_tests(orientd_daemon_rt daemon/clock_test)
-orientd_tests(orientd_daemon_sources daemon/tracker_intake_test daemon/adc_timing_test daemon/serial_trackers_test)
+orientd_tests(orientd_daemon_sources daemon/tracker_intake_test daemon/adc_timing_test daemon/serial_trackers_test
+              daemon/sim_gyro_source_test)
 orientd_tests(orientd_daemon_services daemon/state_file_test daemon/status_socket_test daemon/phase_table_test daemon/can_reopen_test
               daemon/wire_bytes_test)
 orientd_tests(orientd_daemon_runtime daemon/output_cycle_test daemon/acquisition_cycle_test daemon/tracker_cycle_test)

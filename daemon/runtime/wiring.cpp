@@ -69,7 +69,7 @@ void connect_sources(const OrientdConfig& cfg, const EstimatorConfig& est_cfg, c
   if (gpio) w.trigger = std::make_unique<GpioTrigger>(w.gpio_line, shared.stop_fd.get(), cfg.gpio.timeout, monotonic_now());
   else w.trigger = std::make_unique<TimerTrigger>(tl.t0, est_cfg.gyro.nominal_rate_hz, shared.stop);
   if (w.adc) w.gyro = std::make_unique<AdcGyroSource>(*w.adc, static_cast<std::uint32_t>(cfg.adc.speed_hz));
-  else w.gyro = std::make_unique<SimGyroSource>(*w.world, gpio);
+  else w.gyro = std::make_unique<SimGyroSource>(*w.world, gpio, est_cfg.gyro.nominal_rate_hz);
   if (cfg.io.trackers == TrackerSourceKind::kSerial) {
     io::SerialPort* ports[2] = {&w.tracker_ports[0], &w.tracker_ports[1]};
     w.trackers = std::make_unique<SerialTrackerSource>(ports, *w.tracker_intake, shared.counters);

@@ -14,6 +14,9 @@ std::unique_ptr<SimWorld> make_sim_world(const OrientdConfig& cfg, Duration run,
   spec.max_rate_deg_s = cfg.sim.max_rate_deg_s;
   spec.slew_start_s = cfg.sim.slew_start_s;
   spec.outlier_probability = cfg.sim.outlier_probability;
+  // Behind a real trigger the edges the daemon misses are the lost samples (SimGyroSource);
+  // the simulator's own missing edges would only add read failures that no converter makes.
+  if (cfg.io.trigger == TriggerKind::kGpio) spec.gyro_missing_probability = 0.0;
   spec.duration_s = run.to_seconds() + 2.0;  // covers the last cycle's inputs and a late stop
   spec.base_config = cfg.estimator;
   spec.feed = feed_rule(cfg);
@@ -51,15 +54,25 @@ TriggerSource::Result TimerTrigger::wait(Timestamp& edge_time) {
 }
 
 bool SimGyroSource::read(Timestamp edge_time, GyroSample& out) {
-  if (follow_edges_) {
-    if (next_ >= gyro_.size()) return false;
-    out = gyro_[next_++];
-    out.t = edge_time;
-    return true;
+  if (!follow_edges_) return take_at(edge_time, out);
+  std::int64_t step = 1;  // edges since the previous one, on the trigger's clock
+  if (last_edge_) {
+    const double periods = (edge_time - *last_edge_).to_seconds() * rate_hz_;
+    if (periods > 1.5) step = std::llround(periods);
   }
-  // Skip simulated samples before this edge (none unless an edge was lost), then take it.
-  while (next_ < gyro_.size() && gyro_[next_].t < edge_time) ++next_;
-  if (next_ >= gyro_.size() || gyro_[next_].t != edge_time) return false;
+  last_edge_ = edge_time;
+  edge_index_ += step;
+  const Timestamp sim_t = world_.t0 + Duration::from_ns(std::llround(static_cast<double>(edge_index_) * 1e9 / rate_hz_));
+  if (!take_at(sim_t, out)) return false;
+  out.t = edge_time;
+  return true;
+}
+
+// The simulated sample stamped sim_t, skipping those before it (lost edges); none if the
+// simulator lost that one itself.
+bool SimGyroSource::take_at(Timestamp sim_t, GyroSample& out) {
+  while (next_ < gyro_.size() && gyro_[next_].t < sim_t) ++next_;
+  if (next_ >= gyro_.size() || gyro_[next_].t != sim_t) return false;
   out = gyro_[next_++];
   return true;
 }

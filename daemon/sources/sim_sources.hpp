@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "config/orientd_config.hpp"
@@ -43,17 +44,28 @@ class TimerTrigger final : public TriggerSource {
 };
 
 // With the timer trigger each edge is exactly a simulated sample's instant. With a real trigger
-// (io.trigger = "gpio") the edges keep their own clock: `follow_edges` hands out the simulated
-// samples one per edge, in order, each stamped with its edge's time.
+// (io.trigger = "gpio") the edges keep their own clock: `follow_edges` hands out one simulated
+// sample per edge, stamped with its edge's time, and counts the edges on the trigger's clock:
+// where edges were missed (a gap of more than 1.5 nominal periods between edge times) the
+// samples of those edges are lost, as a real converter's would be, so the stream stays on the
+// trackers' and the truth's timeline. (Handed out strictly in order instead, a missed edge
+// delayed the rest: after 2000 of them the rate sensors ran 6 s behind, and the estimator never
+// saw a lost sample.)
 class SimGyroSource final : public GyroSource {
  public:
-  SimGyroSource(const SimWorld& w, bool follow_edges) : gyro_(w.data.gyro), follow_edges_(follow_edges) {}
+  SimGyroSource(const SimWorld& w, bool follow_edges, double nominal_rate_hz)
+      : world_(w), gyro_(w.data.gyro), follow_edges_(follow_edges), rate_hz_(nominal_rate_hz) {}
   bool read(Timestamp edge_time, GyroSample& out) override;
 
  private:
+  bool take_at(Timestamp sim_t, GyroSample& out);
+  const SimWorld& world_;
   const std::vector<GyroSample>& gyro_;
   bool follow_edges_;
+  double rate_hz_;
   std::size_t next_ = 0;
+  std::int64_t edge_index_ = -1;        // follow_edges: the simulated sample this edge converts
+  std::optional<Timestamp> last_edge_;  // follow_edges: the previous edge's time
 };
 
 class SimTrackerSource final : public TrackerSource {

@@ -71,3 +71,29 @@ TEST_F(Gaps, TenSecondGap) {
   const auto after = pooled("gap 10 s, from 30 s after", [](std::uint64_t s) { return with_gap(s, 10.0); }, "aftergap", 120);
   for (int a = 0; a < 3; ++a) EXPECT_LE(after.attitude_arcsec[a], 2.0 * nominal_->attitude_arcsec[a]) << a;
 }
+
+TEST_F(Gaps, LostSamplesCostTheRateAndItsOneSigmaSaysSo) {
+  // 1 % and 5 % of the samples lost at random (about 7 and 35 gaps a second). A lost sample
+  // leaves its share of the anti-persistent noise uncancelled: the rate sensors' noise model
+  // alone puts a 1 s mean 17.0 and 32.1 ″/s off (11.2 with none lost; one channel, 600 s). The
+  // attitude does not move (the trackers carry it, the gaps are bridged); the rate is held near
+  // that floor, and its stated 1σ grows with the samples lost in the window (RateEstimate::
+  // lost_var_*), so the rate NEES stays consistent. Before the filters accounted for them the
+  // lines' extra noise tripped the switch on 12 % of the outputs (rate 22–24 and 59–63 ″/s,
+  // NEES 8.4 and 39; seeds 1–3, 300 s).
+  for (const double lost : {0.01, 0.05}) {
+    const auto what = std::to_string(static_cast<int>(lost * 100)) + " % of samples lost";
+    NeesPool nees;
+    const auto p = pooled(what, [&](std::uint64_t s) {
+      auto spec = with_gap(s, 0);
+      spec.gyro_missing_probability = lost;
+      return spec;
+    }, "all", 120, [&](const sim::ScenarioRun& r) {
+      EXPECT_GT(r.counters.gyro_gaps, static_cast<std::uint64_t>(lost * 700 * 600 * 0.8)) << what;
+      nees.collect("all", 120)(r);
+    });
+    nees.expect_consistent(what);
+    for (int a = 0; a < 3; ++a) EXPECT_LE(p.attitude_arcsec[a], 1.1 * nominal_->attitude_arcsec[a]) << what << " axis " << a;
+    expect_within(p.rate_arcsec_s, lost < 0.02 ? 21.0 : 42.0, what + ": rate (noise-model floor 17.0 / 32.1 ″/s)");
+  }
+}

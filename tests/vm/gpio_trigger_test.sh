@@ -123,10 +123,20 @@ compared=$(sed -E 's/.*truth: ([0-9]+) sets compared.*/\1/' <<< "$tl")
 # of gyro output, and calibration is still converging in this short window), whatever the load. The predicted sets are
 # held to 10": the simulated ground mounting (Lambda) is 20" off per axis and about 25 pairs have
 # been seen by 30 s, which measure it to 20"/sqrt(25) = 4" (1 sigma) about tracker 1's boresight.
-# A wrong time mapping or frame layout gives hundreds. The rate is held to 150"/s: the rate filter
-# is tuned for 700 Hz, and at 350 Hz it gave 58"/s over a whole native 60 s run (orientd run, timer
-# trigger, orbital), 83-88"/s here in three runs, and 100"/s with a test build running beside it; a swapped or negated axis gives the orbital rate's size, 300-500"/s.
-awk -v x="$ax" -v y="$ay" -v z="$az" -v r="$rate" -v n="$np" -v a="$px" -v b="$py" -v c="$pz" \
-  'BEGIN { exit !(n >= 60 && a <= 10 && b <= 10 && c <= 10 && x <= 3 * a + 5 && y <= 3 * b + 5 && z <= 3 * c + 5 && r <= 150) }' ||
+# A wrong time mapping or frame layout gives hundreds. The rate is held near the floor the rate
+# sensors' noise model sets for the samples this run lost (each missed edge loses its sample, as a
+# converter's would; SimGyroSource): one sample's noise (3475"/s), almost all of it cancelled by its
+# neighbours, stays uncancelled when the sample is lost, so a 1 s mean of the 350 samples, 17.7"/s
+# per axis with none lost, is off by sqrt(17.7^2 + f 3475^2 / (350 (1 - f)^2)) with a fraction f
+# lost (25.5 / 46.8 / 66.9"/s at 1 / 5 / 10 %, the model's own Monte Carlo). The bound is 1.5x that
+# as a norm over the three axes (x sqrt 3), plus 10"/s: measured 1.25x in a quiet amd64 run (0.6 %
+# lost; the filter's switch is tuned for 700 Hz), 0.91x and 0.96x under stress-ng --cpu 2 (amd64
+# 7.9 %, PREEMPT_RT arm64 9.8 % lost). A swapped or negated axis gives the orbital rate's size,
+# 300-500"/s; before lost samples were counted in the filters, 10 % lost gave 166-185"/s.
+missed=$(counter missed_edges)
+rate_bound=$(awk -v m="$missed" -v e="$edges" 'BEGIN { f = m / (m + e); print 1.5 * sqrt(3) * sqrt(17.7^2 + f * 3475^2 / (350 * (1 - f)^2)) + 10 }')
+echo "rate bound ${rate_bound}\"/s for $missed missed edges of $((missed + edges))"
+awk -v x="$ax" -v y="$ay" -v z="$az" -v r="$rate" -v rb="$rate_bound" -v n="$np" -v a="$px" -v b="$py" -v c="$pz" \
+  'BEGIN { exit !(n >= 60 && a <= 10 && b <= 10 && c <= 10 && x <= 3 * a + 5 && y <= 3 * b + 5 && z <= 3 * c + 5 && r <= rb) }' ||
   fail "output too far from the truth: $tl"
 echo "gpio_trigger_test: $edges of $made edges at $gyro_hz Hz taken, trigger loss reported and cleared, $valid valid output sets and $hk_valid housekeeping sets on vcan0, $samples tracker results over CAN, attitude RMS $ax/$ay/$az arcsec against truth"
