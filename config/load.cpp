@@ -236,6 +236,9 @@ void check_consistency(const std::string& name, ConfigResult& r) {
   const auto& e = r.config.estimator;
   auto err = [&](const std::string& key, const std::string& msg) { r.errors.push_back({name, key, msg}); };
   if (e.predictor.m0 > e.predictor.m_max) err("predictor.m0", "must not exceed predictor.m_max");
+  if (e.predictor.shortest_window != 0 &&
+      (e.predictor.shortest_window <= e.predictor.order || e.predictor.shortest_window >= e.predictor.m_max))
+    err("predictor.shortest_window", "must be 0 (off) or more than predictor.order and less than predictor.m_max");
   if (e.predictor.m0 <= e.predictor.order) err("predictor.m0", "must exceed predictor.order (a fit needs order + 1 epochs)");
   for (int i = 0; i < 3; ++i) {
     const auto& s = e.gyro.sensors[i];

@@ -189,6 +189,12 @@ const std::vector<KeySpec>& key_specs() {
       {"predictor.order", Kind::kInt, "-", 1, 2, 1, "polynomial order of the attitude fit", FIELD(estimator.predictor.order)},
       {"predictor.m0", Kind::kInt, "epochs", 2, 64, 1, "minimum window M0 (no prediction below)", FIELD(estimator.predictor.m0)},
       {"predictor.m_max", Kind::kInt, "epochs", 2, 64, 1, "maximum window Mmax", FIELD(estimator.predictor.m_max)},
+      {"predictor.shortest_window", Kind::kInt, "epochs", 0, 64, 1,
+       "fits over the newest this many epochs and over the geometric mean of this and Mmax compete with the whole window, per "
+       "axis, by how well they predicted the new epochs (0: the paper's single window)",
+       FIELD(estimator.predictor.shortest_window)},
+      {"predictor.window_score_epochs", Kind::kInt, "epochs", 2, 1000, 1,
+       "the competing fits are scored over about this many epochs (exponential memory)", FIELD(estimator.predictor.window_score_epochs)},
       {"predictor.accept_arcsec", Kind::kVec3, "arcsec", 0.01, 36000.0, kAs, "condition (4) threshold xi per axis, fused attitude",
        FIELD(estimator.predictor.accept_rad)},
       {"predictor.accept_single_arcsec", Kind::kVec3, "arcsec", 0.01, 36000.0, kAs,

@@ -84,6 +84,12 @@ struct PredictorConfig {
   int order = 1;                                            // polynomial order 1 or 2
   int m0 = 4;                                               // minimum window (no prediction below)
   int m_max = 20;
+  // Beyond the paper: besides the whole window, fits over the newest `shortest_window` epochs and
+  // over their geometric mean with m_max compete; each axis predicts with the one whose
+  // predictions of the new epochs have missed least over about `window_score_epochs` epochs
+  // (Predictor). 0: the paper's single window.
+  int shortest_window = 3;
+  int window_score_epochs = 20;
   Vec3 accept_rad = Vec3::Constant(6.0 * kRadPerArcsec);    // ξ, condition (4), fused attitude
   Vec3 accept_single_rad = Vec3(6.0, 6.0, 60.0) * kRadPerArcsec;  // ξ with one tracker, its axes
   // ξ is at least this many σ of the residual (the epoch's noise and the fit's error at its time).

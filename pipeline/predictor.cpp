@@ -8,8 +8,17 @@ namespace orientd {
 Predictor::Predictor(const PredictorConfig& cfg) : cfg_(cfg) {
   cfg_.m_max = std::clamp(cfg_.m_max, 1, static_cast<int>(ring_.size()) / 2);
   cfg_.m0 = std::clamp(cfg_.m0, 1, cfg_.m_max);
+  cfg_.window_score_epochs = std::max(cfg_.window_score_epochs, 2);
+  win_margin_ = 1.0 - std::sqrt(2.0 / (2.0 * cfg_.window_score_epochs - 1.0));
   m0_ = cfg_.m0;
   m_max_ = cfg_.m_max;
+  cand_[0].length = 0;  // the whole window
+  const int shortest = cfg_.shortest_window;
+  if (shortest > cfg_.order && shortest < cfg_.m_max) {
+    const int mid = static_cast<int>(std::lround(std::sqrt(static_cast<double>(shortest * cfg_.m_max))));
+    if (mid > shortest && mid < cfg_.m_max) cand_[n_cand_++].length = mid;
+    cand_[n_cand_++].length = shortest;
+  }
 }
 
 const Predictor::Entry& Predictor::at(int i) const {
@@ -39,21 +48,80 @@ void Predictor::refit() {
     y[i] = log_rotvec(q_c_.conjugate() * at(i).q);
     w[i] = at(i).sigma.cwiseAbs2().cwiseInverse();
   }
-  fit_ = fit_poly3_weighted(x.data(), y.data(), w.data(), static_cast<std::size_t>(size_), cfg_.order);
+  for (int c = 0; c < n_cand_; ++c) fit_candidate(cand_[c], x.data(), y.data(), w.data());
   fitted_ = true;
-  const int dof = size_ - (cfg_.order + 1);
-  chi2_reduced_ = Vec3::Ones();
-  excess_variance_ = Vec3::Zero();
+  select();
+}
+
+// The fit over the newest `length` epochs (all for 0), with its scatter about them.
+void Predictor::fit_candidate(Candidate& c, const double* x, const Vec3* y, const Vec3* w) const {
+  const int n = c.length == 0 ? size_ : std::min(size_, c.length * epochs_per_tick_);
+  c.valid = c.length == 0 || (n < size_ && n > cfg_.order);
+  c.chi2_reduced = Vec3::Ones();
+  c.excess_variance = Vec3::Zero();
+  if (!c.valid) return;
+  const int off = size_ - n;
+  c.fit = fit_poly3_weighted(x + off, y + off, w + off, static_cast<std::size_t>(n), cfg_.order);
+  const int dof = n - (cfg_.order + 1);
   if (dof >= 2) {
     Vec3 chi2 = Vec3::Zero(), sum_w = Vec3::Zero();
-    for (int i = 0; i < size_; ++i) {
-      chi2 += (y[i] - fit_.poly.eval(x[i])).cwiseAbs2().cwiseProduct(w[i]);
+    for (int i = off; i < size_; ++i) {
+      chi2 += (y[i] - c.fit.poly.eval(x[i])).cwiseAbs2().cwiseProduct(w[i]);
       sum_w += w[i];
     }
-    chi2_reduced_ = chi2 / dof;
-    const Vec3 mean_variance = Vec3::Constant(static_cast<double>(size_)).cwiseQuotient(sum_w);
-    excess_variance_ = (chi2_reduced_ - Vec3::Ones()).cwiseMax(0.0).cwiseProduct(mean_variance);
+    c.chi2_reduced = chi2 / dof;
+    const Vec3 mean_variance = Vec3::Constant(static_cast<double>(n)).cwiseQuotient(sum_w);
+    c.excess_variance = (c.chi2_reduced - Vec3::Ones()).cwiseMax(0.0).cwiseProduct(mean_variance);
   }
+}
+
+// Each fit's miss of the new epoch (before it joins), clipped at ξ, into its exponential mean.
+void Predictor::score(Timestamp t, const Quat& q, const Vec3& threshold) {
+  if (!fitted_ || n_cand_ == 1) return;
+  const Vec3 alpha = log_rotvec(q_c_.conjugate() * q);
+  const double x = (t - t_ref_).to_seconds();
+  const double k = 1.0 / cfg_.window_score_epochs;
+  for (int c = 0; c < n_cand_; ++c) {
+    Candidate& cd = cand_[c];
+    if (!cd.valid) continue;
+    const Vec3 miss2 = (alpha - cd.fit.poly.eval(x)).cwiseAbs().cwiseMin(threshold).cwiseAbs2();
+    cd.score = cd.scored == 0 ? miss2 : Vec3((1.0 - k) * cd.score + k * miss2);
+    ++cd.scored;
+  }
+}
+
+// Per axis the valid fit with the lowest score (the whole window until the others have been
+// scored on a few epochs), and the composite polynomial of those. A shorter fit must beat the
+// longer by the score's own scatter: an exponential mean over N epochs averages about 2N − 1
+// squared misses, so its relative 1σ is √(2 / (2N − 1)) (0.23 for N = 20). Without that margin
+// smooth motion hands the prediction to a short fit on a lucky streak and pays its noise (orbital
+// flight, 5 seeds: 1.24 / 1.79 / 2.03″ instead of the whole window's 1.18 / 1.69 / 1.95″).
+void Predictor::select() {
+  constexpr int kMinScored = 5;
+  poly_ = Poly3{};
+  for (int a = 0; a < 3; ++a) {
+    int best = 0;
+    for (int c = 1; c < n_cand_; ++c) {
+      const Candidate& cd = cand_[c];
+      const bool scored = cd.valid && cd.scored >= kMinScored && cand_[0].scored >= kMinScored;
+      if (scored && cd.score[a] < win_margin_ * cand_[best].score[a]) best = c;
+    }
+    chosen_[a] = best;
+    const Candidate& b = cand_[best];
+    poly_.order = std::max(poly_.order, b.fit.poly.order);
+    for (int r = 0; r < 3; ++r) poly_.c[r][a] = b.fit.poly.c[r][a];
+    chi2_reduced_[a] = b.chi2_reduced[a];
+    excess_variance_[a] = b.excess_variance[a];
+  }
+}
+
+std::array<int, 3> Predictor::effective_window() const {
+  std::array<int, 3> m{};
+  for (int a = 0; a < 3; ++a) {
+    const int len = cand_[chosen_[a]].length;
+    m[a] = len == 0 ? size_ : std::min(size_, len * epochs_per_tick_);
+  }
+  return m;
 }
 
 Vec3 Predictor::stated_variance_at(Timestamp t) const {
@@ -62,7 +130,10 @@ Vec3 Predictor::stated_variance_at(Timestamp t) const {
 
 Vec3 Predictor::fit_variance_at(Timestamp t) const {
   if (!fitted_) return Vec3::Zero();
-  return fit_.variance_at((t - t_ref_).to_seconds());
+  const double x = (t - t_ref_).to_seconds();
+  Vec3 v;
+  for (int a = 0; a < 3; ++a) v[a] = cand_[chosen_[a]].fit.variance_at(x)[a];
+  return v;
 }
 
 bool Predictor::same_motion(const Fit& f, Timestamp t, const Quat& q, const Vec3& threshold) {
@@ -77,8 +148,10 @@ Predictor::AddResult Predictor::add(Timestamp t, const Quat& q, const Vec3& thre
     size_ = 0;
     paused_ = false;
     before_cut_.reset();
+    for (auto& c : cand_) c.scored = 0;
     result = AddResult::kRestarted;
   }
+  score(t, q, threshold);
   if (before_cut_) {
     // The first epoch after a cut: if it still follows the fit from before the cut, the motion
     // did not change (the cut was noise, an outlier or the gyro); the window comes back whole.
@@ -95,11 +168,11 @@ Predictor::AddResult Predictor::add(Timestamp t, const Quat& q, const Vec3& thre
     }
   }
   if (fitted_ && size_ >= m0_) {
-    if (same_motion(Fit{q_c_, t_ref_, fit_.poly, size_}, t, q, threshold)) {
+    if (same_motion(current(), t, q, threshold)) {
       result = AddResult::kAccepted;
       paused_ = false;
     } else {
-      if (!paused_) before_cut_ = Fit{q_c_, t_ref_, fit_.poly, size_};
+      if (!paused_) before_cut_ = current();
       keep_newest(m0_ - 1);
       paused_ = true;
       result = AddResult::kCut;
@@ -114,13 +187,14 @@ Predictor::AddResult Predictor::add(Timestamp t, const Quat& q, const Vec3& thre
 
 void Predictor::set_epochs_per_tick(int n) {
   n = std::clamp(n, 1, 2);
+  epochs_per_tick_ = n;
   m0_ = cfg_.m0 * n;
   m_max_ = cfg_.m_max * n;
   size_ = std::min(size_, m_max_);
 }
 
 void Predictor::cut() {
-  if (!paused_ && fitted_) before_cut_ = Fit{q_c_, t_ref_, fit_.poly, size_};
+  if (!paused_ && fitted_) before_cut_ = current();
   keep_newest(m0_);
   paused_ = true;
   refit();
@@ -128,11 +202,11 @@ void Predictor::cut() {
 
 std::optional<Quat> Predictor::fit_at(Timestamp t) const {
   if (!fitted_ || paused_ || size_ < m0_) return std::nullopt;
-  return (q_c_ * exp_rotvec(fit_.poly.eval((t - t_ref_).to_seconds()))).normalized();
+  return (q_c_ * exp_rotvec(poly_.eval((t - t_ref_).to_seconds()))).normalized();
 }
 
 bool Predictor::follows(Timestamp t, const Quat& q, const Vec3& threshold) const {
-  return fitted_ && same_motion(Fit{q_c_, t_ref_, fit_.poly, size_}, t, q, threshold);
+  return fitted_ && same_motion(current(), t, q, threshold);
 }
 
 std::optional<Quat> Predictor::predict(Timestamp t) const {

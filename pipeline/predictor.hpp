@@ -14,6 +14,18 @@
 // fit, the motion did not change, and the window comes back whole (kRestored) instead of
 // rebuilding from M0 over several seconds. At a real change of motion that epoch departs from the
 // old fit and the cut stands. The output during the second after a cut is the paper's (gyro).
+//
+// Beyond the paper: competing windows. A window long enough to average the trackers' noise
+// cannot follow motion that bends within it (an attitude-control residual of 10″ at up to 0.1 Hz:
+// a 20-epoch line predicts it 1–2 s ahead to 9–11″, three epochs to 4–6″), and a short one
+// wastes the trackers' accuracy when the motion is smooth. So besides the whole window, fits over
+// the newest `shortest_window` epochs and over the geometric mean of that and M_max are kept.
+// Each new epoch scores every fit by its miss of that epoch (clipped at the epoch's ξ, so an odd
+// epoch cannot decide), as an exponential mean over about `window_score_epochs` epochs per
+// axis, and each axis predicts (and tests condition (4)) with the fit that has missed least.
+// The misses include the epochs' own noise, which is the same for every fit, so a shorter fit
+// wins only where the motion makes the longer one miss by more than the noise it averages away,
+// and by more than the score's own scatter (select()).
 #pragma once
 
 #include <array>
@@ -66,6 +78,8 @@ class Predictor {
   Vec3 stated_variance_at(Timestamp t) const;
   // The current fit's reduced χ² per axis, at least 1.
   Vec3 scatter_factor() const { return chi2_reduced_.cwiseMax(1.0); }
+  // Per axis, the epochs the fit in use spans (M, or fewer where a shorter window won).
+  std::array<int, 3> effective_window() const;
 
   int window() const { return size_; }
   bool paused() const { return paused_; }
@@ -83,23 +97,43 @@ class Predictor {
     Poly3 poly;
     int size;
   };
+  // A fit over the newest `length` epochs of the window (0: all of them), and its score.
+  struct Candidate {
+    int length = 0;
+    bool valid = false;
+    WeightedPoly3 fit;
+    Vec3 chi2_reduced = Vec3::Ones();   // per axis (1 when it has no residual dof)
+    Vec3 excess_variance = Vec3::Zero();  // (χ²_red − 1)⁺ × the epochs' mean variance, per axis
+    Vec3 score = Vec3::Zero();          // exponential mean of its squared misses of new epochs
+    int scored = 0;                     // epochs it has been scored on
+  };
+  static constexpr int kMaxCandidates = 3;
   static bool same_motion(const Fit& f, Timestamp t, const Quat& q, const Vec3& threshold);
+  Fit current() const { return Fit{q_c_, t_ref_, poly_, size_}; }
   const Entry& at(int i) const;  // 0 = oldest
   void refit();
+  void fit_candidate(Candidate& c, const double* x, const Vec3* y, const Vec3* w) const;
+  void score(Timestamp t, const Quat& q, const Vec3& threshold);
+  void select();
   void keep_newest(int n);
 
   PredictorConfig cfg_;
   int m0_, m_max_;  // cfg_'s, times the epochs per tick
+  int epochs_per_tick_ = 1;
+  double win_margin_ = 1.0;  // a shorter fit's score must be below this times the longer's (select())
   std::array<Entry, 64> ring_{};
   int head_ = 0, size_ = 0;
   bool paused_ = false;
-  // Current fit.
+  // Current fit: per axis the chosen candidate's (select()).
   bool fitted_ = false;
-  Vec3 chi2_reduced_ = Vec3::Ones();  // of the current fit, per axis (1 when it has no residual dof)
-  Vec3 excess_variance_ = Vec3::Zero();  // (χ²_red − 1)⁺ × the epochs' mean variance, per axis
+  std::array<Candidate, kMaxCandidates> cand_{};
+  int n_cand_ = 1;
+  std::array<int, 3> chosen_{};       // per axis, the candidate in use
+  Poly3 poly_;
+  Vec3 chi2_reduced_ = Vec3::Ones();
+  Vec3 excess_variance_ = Vec3::Zero();
   Quat q_c_ = quat_identity();
   Timestamp t_ref_;
-  WeightedPoly3 fit_;
   std::optional<Fit> before_cut_;  // set by a cut, consumed by the next add()
 };
 

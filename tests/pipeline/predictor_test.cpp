@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+
 using namespace orientd;
 
 namespace {
@@ -85,4 +89,89 @@ TEST(Predictor, CutByARealChangeOfMotionStands) {
   EXPECT_NE(p.add(sec(25), moved, cfg.accept_rad), Predictor::AddResult::kRestored);
   EXPECT_LE(p.window(), cfg.m0);
   EXPECT_FALSE(p.predict(sec(26)).has_value());
+}
+
+// Competing windows: motion that bends within the window (a 10″, 0.05 Hz oscillation about X,
+// like an attitude-control residual) hands that axis to a shorter fit, which predicts it better;
+// the smooth axes keep the whole window. With shortest_window = 0 the paper's single window.
+namespace {
+Quat wobbling(double t, const Vec3& w) {
+  const double wobble_rad = 10.0 * kRadPerArcsec * std::sin(2.0 * kPi * 0.05 * t);
+  return attitude(t, w) * exp_rotvec(Vec3(wobble_rad, 0, 0));
+}
+double x_miss_arcsec(const Predictor& p, double t, const Vec3& w) {
+  const auto q = p.predict(sec(t));
+  EXPECT_TRUE(q.has_value());
+  if (!q) return 1e9;
+  return std::abs(log_rotvec(wobbling(t, w).conjugate() * *q)[0]) * kArcsecPerRad;
+}
+}  // namespace
+
+TEST(Predictor, ShortFitTakesTheAxisWhoseMotionBendsWithinTheWindow) {
+  const Vec3 w = Vec3(0, -0.0667, 0) * kRadPerDeg;
+  PredictorConfig single_cfg;
+  single_cfg.shortest_window = 0;
+  PredictorConfig competing_cfg;  // the default: 3, geometric mean 8, whole window 20
+  ASSERT_EQ(competing_cfg.shortest_window, 3);
+  Predictor single(single_cfg), competing(competing_cfg);
+  double single_sq = 0, competing_sq = 0;
+  int n = 0;
+  for (int k = 0; k < 200; ++k) {
+    const Vec3 xi = Vec3::Constant(60.0 * kRadPerArcsec);  // wide: no cuts, only the fits compete
+    if (k >= 40) {
+      single_sq += std::pow(x_miss_arcsec(single, k + 1.5, w), 2);
+      competing_sq += std::pow(x_miss_arcsec(competing, k + 1.5, w), 2);
+      ++n;
+    }
+    single.add(sec(k), wobbling(k, w), xi);
+    competing.add(sec(k), wobbling(k, w), xi);
+  }
+  const double single_rms = std::sqrt(single_sq / n), competing_rms = std::sqrt(competing_sq / n);
+  std::printf("10″ at 0.05 Hz about X, 1.5 s ahead: single window %.2f″, competing %.2f″\n", single_rms, competing_rms);
+  // Noise-free, a 20-epoch line lags the 20 s oscillation by several arcseconds; 3 epochs follow it.
+  EXPECT_GT(single_rms, 4.0);
+  EXPECT_LT(competing_rms, 0.5 * single_rms);
+  EXPECT_LT(competing.effective_window()[0], competing_cfg.m_max);  // X: a shorter fit
+  EXPECT_EQ(single.effective_window()[0], single_cfg.m_max);
+}
+
+TEST(Predictor, NoisySmoothMotionKeepsTheWholeWindow) {
+  // 2″ white noise on a constant rate: every shorter fit only adds noise. The competing windows
+  // must cost next to nothing there, and the whole window must predict nearly always.
+  const Vec3 w = Vec3(0.01, -0.0667, 0.02) * kRadPerDeg;
+  PredictorConfig single_cfg;
+  single_cfg.shortest_window = 0;
+  const PredictorConfig cfg;
+  Predictor single(single_cfg), competing(cfg);
+  std::uint64_t state = 12345;
+  auto gauss = [&] {  // Box–Muller on a 64-bit LCG: deterministic on every standard library
+    auto u = [&] {
+      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+      return (static_cast<double>(state >> 11) + 0.5) / 9007199254740992.0;
+    };
+    return std::sqrt(-2.0 * std::log(u())) * std::cos(2.0 * kPi * u());
+  };
+  double single_sq = 0, competing_sq = 0;
+  int shorter = 0, n = 0;
+  for (int k = 0; k < 3000; ++k) {
+    if (k >= 40) {
+      const double t = k + 1.5;
+      const auto qs = single.predict(sec(t)), qc = competing.predict(sec(t));
+      if (qs && qc) {  // both predict (not paused after a 3σ cut)
+        single_sq += std::pow(angle_between(*qs, attitude(t, w)), 2);
+        competing_sq += std::pow(angle_between(*qc, attitude(t, w)), 2);
+        for (int a = 0; a < 3; ++a) shorter += competing.effective_window()[a] < cfg.m_max;
+        ++n;
+      }
+    }
+    const Quat measured = attitude(k, w) * exp_rotvec(Vec3(gauss(), gauss(), gauss()) * 2.0 * kRadPerArcsec);
+    single.add(sec(k), measured, Vec3::Constant(6.0 * kRadPerArcsec), Vec3::Constant(2.0 * kRadPerArcsec));
+    competing.add(sec(k), measured, Vec3::Constant(6.0 * kRadPerArcsec), Vec3::Constant(2.0 * kRadPerArcsec));
+  }
+  const double single_rms = std::sqrt(single_sq / n) * kArcsecPerRad;
+  const double competing_rms = std::sqrt(competing_sq / n) * kArcsecPerRad;
+  std::printf("noisy smooth motion: single %.3f″, competing %.3f″, shorter fit on %.1f %% of axis-epochs\n", single_rms,
+              competing_rms, 100.0 * shorter / (3.0 * n));
+  EXPECT_LT(competing_rms, 1.05 * single_rms);
+  EXPECT_LT(shorter, 3 * n / 10);
 }

@@ -59,10 +59,13 @@ TEST(Orbital, AttitudeControlResidual) {
     spec.motion = "orbital_jitter";
     return spec;
   }, "all", 120);
-  // The acceptance asks 5″. Measured ≈ 9–12″: the 1–2 s prediction horizon cannot follow 10″ of
-  // motion at up to 0.1 Hz with a polynomial, and the gyro's angle noise over that horizon is
+  // The acceptance asks 5″. Measured 4.4 / 5.6 / 6.9″ (900 s; the paper's single 20-epoch
+  // window: 8.6 / 9.5 / 10.9″). The prediction is 1–2 s ahead of the newest epoch, and a
+  // polynomial over any window cannot follow 10″ of motion at up to 0.1 Hz that far: the
+  // competing windows (predictor.shortest_window) take the 3- or 8-epoch fit where it misses
+  // least, which leaves the noise of so few epochs; the gyro's angle noise over that horizon is
   // 12–17″ (docs/estimator.md). Held here at what the joint estimator does, so it cannot get
-  // worse unseen; the Kalman estimator (estimator.kind = "kalman") is the way to 5″.
-  expect_within(p.attitude_arcsec, 14.0, "attitude (acceptance: 5″, not met; see comment)");
+  // worse unseen; the Kalman estimator (estimator.kind = "kalman") does 3.8 / 4.8 / 6.0″.
+  expect_within(p.attitude_arcsec, 8.0, "attitude (acceptance: 5″, not met on Y and Z; see comment)");
   expect_within(p.rate_arcsec_s, 12.0, "rate");
 }
