@@ -163,7 +163,7 @@ void JointEstimator::resolve_tracker2_alone(const TrackerSample& s2) {
   process_epoch(Epoch{s2.t_exposure, f.q_inertial_from_st1, f.sigma_st1_rad, EpochKind::kSingle2});
 }
 
-void JointEstimator::add_lambda_sample(const Quat& q1, const Quat& q2, const Vec3& sigma, double extra_rad) {
+bool JointEstimator::add_lambda_sample(const Quat& q1, const Quat& q2, const Vec3& sigma, double extra_rad) {
   // One Λ̃'s 1σ per st1 axis: tracker 1's own, tracker 2's seen in st1 axes, and any isotropic
   // extra noise (a propagation).
   const Mat3 st1_from_st2 = lambda_.lambda().toRotationMatrix().transpose();
@@ -171,10 +171,11 @@ void JointEstimator::add_lambda_sample(const Quat& q1, const Quat& q2, const Vec
   const Vec3 sample_sigma = var.cwiseSqrt();
   switch (lambda_.add_pair(q1, q2, cfg_.fusion.pair_gate_sigma * sample_sigma.norm(), sample_sigma)) {
     case LambdaEstimator::Result::kGated: ++counters_.lambda_samples_rejected; break;
-    case LambdaEstimator::Result::kUpdated: ++counters_.lambda_updates; break;
+    case LambdaEstimator::Result::kUpdated: ++counters_.lambda_updates; return true;
     case LambdaEstimator::Result::kUpdateRejected: ++counters_.lambda_rejected; break;
     case LambdaEstimator::Result::kUsed: break;
   }
+  return false;
 }
 
 void JointEstimator::fuse(const TrackerSample& s1, const Quat& q2) {
@@ -207,7 +208,15 @@ void JointEstimator::fuse(const TrackerSample& s1, const Quat& q2) {
   }
   consecutive_pair_rejections_ = 0;
   ++counters_.pairs_simultaneous;
-  add_lambda_sample(s1.q_inertial_from_st, q2, sigma, 0.0);
+  // The pair's epoch stands on the Λ its own pair has just moved, like every epoch after it: a
+  // Λ one pair older puts a step (20″/N about the trackers' weak axes after N pairs) between
+  // this epoch and the next, which the predictor's short fits read as motion. StartUp (30–120 s,
+  // Λ 60″ off, 5 seeds): 1.34 / 1.57 / 3.78″ before, 1.29 / 1.58 / 3.68″ after.
+  if (add_lambda_sample(s1.q_inertial_from_st, q2, sigma, 0.0)) {
+    const FusedAttitude g = fuse_pair(s1.q_inertial_from_st, q2, lambda_.lambda(), sigma, sigma, lambda_.sigma_st1_rad());
+    process_epoch(Epoch{s1.t_exposure, g.q_inertial_from_st1, g.sigma_st1_rad, EpochKind::kFused});
+    return;
+  }
   process_epoch(Epoch{s1.t_exposure, f.q_inertial_from_st1, f.sigma_st1_rad, EpochKind::kFused});
 }
 

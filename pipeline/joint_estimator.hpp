@@ -52,7 +52,8 @@ class JointEstimator final : public Estimator {
   void resolve_tracker1(const TrackerSample& s1);
   void resolve_tracker2_alone(const TrackerSample& s2);
   void fuse(const TrackerSample& s1, const Quat& q2);
-  void add_lambda_sample(const Quat& q1, const Quat& q2, const Vec3& tracker_sigma_rad, double extra_rad);
+  // True when it re-estimated Λ.
+  bool add_lambda_sample(const Quat& q1, const Quat& q2, const Vec3& tracker_sigma_rad, double extra_rad);
   void process_epoch(const Epoch& e);
   double rate_scale() const;  // tracker accuracy growth factor at the current (filtered) rate
   // Rotation between two instants from the rate sensors, only on a clean path (no gap).

@@ -80,12 +80,14 @@ void Predictor::score(Timestamp t, const Quat& q, const Vec3& threshold) {
   if (!fitted_ || n_cand_ == 1) return;
   const Vec3 alpha = log_rotvec(q_c_.conjugate() * q);
   const double x = (t - t_ref_).to_seconds();
-  const double k = 1.0 / cfg_.window_score_epochs;
   for (int c = 0; c < n_cand_; ++c) {
     Candidate& cd = cand_[c];
     if (!cd.valid) continue;
     const Vec3 miss2 = (alpha - cd.fit.poly.eval(x)).cwiseAbs().cwiseMin(threshold).cwiseAbs2();
-    cd.score = cd.scored == 0 ? miss2 : Vec3((1.0 - k) * cd.score + k * miss2);
+    // The plain mean until there are window_score_epochs misses, then the exponential one: the
+    // first misses weigh no more than later ones.
+    const double k = 1.0 / std::min(cd.scored + 1, cfg_.window_score_epochs);
+    cd.score = (1.0 - k) * cd.score + k * miss2;
     ++cd.scored;
   }
 }
@@ -97,13 +99,13 @@ void Predictor::score(Timestamp t, const Quat& q, const Vec3& threshold) {
 // smooth motion hands the prediction to a short fit on a lucky streak and pays its noise (orbital
 // flight, 5 seeds: 1.24 / 1.79 / 2.03″ instead of the whole window's 1.18 / 1.69 / 1.95″).
 void Predictor::select() {
-  constexpr int kMinScored = 5;
+  const int min_scored = cfg_.window_score_epochs;
   poly_ = Poly3{};
   for (int a = 0; a < 3; ++a) {
     int best = 0;
     for (int c = 1; c < n_cand_; ++c) {
       const Candidate& cd = cand_[c];
-      const bool scored = cd.valid && cd.scored >= kMinScored && cand_[0].scored >= kMinScored;
+      const bool scored = cd.valid && cd.scored >= min_scored && cand_[0].scored >= min_scored;
       if (scored && cd.score[a] < win_margin_ * cand_[best].score[a]) best = c;
     }
     chosen_[a] = best;
