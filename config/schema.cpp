@@ -194,7 +194,9 @@ const std::vector<KeySpec>& key_specs() {
        "axis, by how well they predicted the new epochs (0: the paper's single window)",
        FIELD(estimator.predictor.shortest_window)},
       {"predictor.window_score_epochs", Kind::kInt, "epochs", 2, 1000, 1,
-       "the competing fits are scored over about this many epochs (exponential memory)", FIELD(estimator.predictor.window_score_epochs)},
+       "the competing fits are scored over about this many epochs (their mean miss; exponential after the first N); a shorter "
+       "fit competes once scored on N and must beat a longer by sqrt(2/(2N-1))",
+       FIELD(estimator.predictor.window_score_epochs)},
       {"predictor.accept_arcsec", Kind::kVec3, "arcsec", 0.01, 36000.0, kAs, "condition (4) threshold xi per axis, fused attitude",
        FIELD(estimator.predictor.accept_rad)},
       {"predictor.accept_single_arcsec", Kind::kVec3, "arcsec", 0.01, 36000.0, kAs,
