@@ -37,6 +37,7 @@ void RateFilterBank::push(const RateSample& s) {
   ring_[head_] = s;
   head_ = (head_ + 1) % ring_.size();
   if (size_ < ring_.size()) ++size_;
+  if (s.lost_before > 0) newest_lossy_t_ = s.t;
 }
 
 const RateSample& RateFilterBank::at(std::size_t i) const {
@@ -49,6 +50,9 @@ const RateSample& RateFilterBank::at(std::size_t i) const {
 // to the line at t, each lost sample weighted as the filter would have weighted it there.
 // Returns the same for the difference line − mean (the switch's statistic).
 double RateFilterBank::add_lost_variance(RateEstimate& est, std::size_t begin, std::size_t end, Timestamp t) const {
+  // Nearly always nothing was lost in the window: then no pass over it (a tenth of the joint
+  // kind's instructions went here).
+  if (!newest_lossy_t_ || *newest_lossy_t_ <= t - cfg_.window) return 0.0;
   const std::size_t n = end - begin;
   double xm = 0.0;
   for (std::size_t i = 0; i < n; ++i) xm += tag_s_[i];

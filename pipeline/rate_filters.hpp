@@ -16,6 +16,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "pipeline/quat.hpp"
@@ -91,6 +92,7 @@ class RateFilterBank {
   std::vector<RateSample> ring_;
   std::size_t head_ = 0;  // next write
   std::size_t size_ = 0;
+  std::optional<Timestamp> newest_lossy_t_;  // the newest sample with lost_before > 0
   // Scratch for filter (c), sized at construction.
   mutable std::vector<double> tag_s_;
   mutable std::vector<Vec3> ma_;
