@@ -75,7 +75,7 @@ void Predictor::fit_candidate(Candidate& c, const double* x, const Vec3* y, cons
   }
 }
 
-// Each fit's miss of the new epoch (before it joins), clipped at ξ, into its exponential mean.
+// Each fit's miss of the new epoch (before it joins), clipped at ξ, into its mean.
 void Predictor::score(Timestamp t, const Quat& q, const Vec3& threshold) {
   if (!fitted_ || n_cand_ == 1) return;
   const Vec3 alpha = log_rotvec(q_c_.conjugate() * q);
@@ -92,8 +92,8 @@ void Predictor::score(Timestamp t, const Quat& q, const Vec3& threshold) {
   }
 }
 
-// Per axis the valid fit with the lowest score (the whole window until the others have been
-// scored on a few epochs), and the composite polynomial of those. A shorter fit must beat the
+// Per axis the valid fit with the lowest score (the whole window until it and the others have
+// been scored on window_score_epochs epochs), and the composite polynomial of those. A shorter fit must beat the
 // longer by the score's own scatter: an exponential mean over N epochs averages about 2N − 1
 // squared misses, so its relative 1σ is √(2 / (2N − 1)) (0.23 for N = 20). Without that margin
 // smooth motion hands the prediction to a short fit on a lucky streak and pays its noise (orbital

@@ -21,8 +21,8 @@
 // wastes the trackers' accuracy when the motion is smooth. So besides the whole window, fits over
 // the newest `shortest_window` epochs and over the geometric mean of that and M_max are kept.
 // Each new epoch scores every fit by its miss of that epoch (clipped at the epoch's ξ, so an odd
-// epoch cannot decide), as an exponential mean over about `window_score_epochs` epochs per
-// axis, and each axis predicts (and tests condition (4)) with the fit that has missed least.
+// epoch cannot decide), as a mean over about `window_score_epochs` epochs per axis (plain for
+// the first that many, exponential after), and each axis predicts (and tests condition (4)) with the fit that has missed least.
 // The misses include the epochs' own noise, which is the same for every fit, so a shorter fit
 // wins only where the motion makes the longer one miss by more than the noise it averages away,
 // and by more than the score's own scatter (select()).
