@@ -118,6 +118,9 @@ int main(int argc, char** argv) {
   app.add_option("--rate-noise", rate_noise, "arcsec/s, 1 s mean");
   app.add_option("--accel-noise", accel_noise, "arcsec/s^2/sqrt(Hz)");
   app.add_option("--gm", gm, "arcsec/s");
+  int shortest_window = PredictorConfig{}.shortest_window;
+  app.add_option("--shortest-window", shortest_window,
+                 "joint kind: predictor.shortest_window (0: the paper's single prediction window)");
   double tracker_lf = -1.0;
   app.add_option("--tracker-lf", tracker_lf,
                  "simulator: 1 sigma of the trackers' slowly varying error, arcsec (default: the simulator's); 0 shows how much "
@@ -158,6 +161,7 @@ int main(int argc, char** argv) {
         auto s = sc.make(seed);
         if (tracker_lf >= 0.0) s.tracker_lf_sigma_arcsec = tracker_lf;
         s.base_config.kind = k;
+        s.base_config.predictor.shortest_window = shortest_window;
         auto& c = s.base_config.kalman;
         c.detect_nis = detect_nis;
         c.detector_window = Duration::from_seconds(detect_window);

@@ -211,13 +211,10 @@ void JointEstimator::fuse(const TrackerSample& s1, const Quat& q2) {
   // The pair's epoch stands on the Λ its own pair has just moved, like every epoch after it: a
   // Λ one pair older puts a step (20″/N about the trackers' weak axes after N pairs) between
   // this epoch and the next, which the predictor's short fits read as motion. StartUp (30–120 s,
-  // Λ 60″ off, 5 seeds): 1.34 / 1.57 / 3.78″ before, 1.29 / 1.58 / 3.68″ after.
-  if (add_lambda_sample(s1.q_inertial_from_st, q2, sigma, 0.0)) {
-    const FusedAttitude g = fuse_pair(s1.q_inertial_from_st, q2, lambda_.lambda(), sigma, sigma, lambda_.sigma_st1_rad());
-    process_epoch(Epoch{s1.t_exposure, g.q_inertial_from_st1, g.sigma_st1_rad, EpochKind::kFused});
-    return;
-  }
-  process_epoch(Epoch{s1.t_exposure, f.q_inertial_from_st1, f.sigma_st1_rad, EpochKind::kFused});
+  // Λ 60″ off, 5 seeds, measured 2026-12-23): 1.34 / 1.57 / 3.78″ before, 1.29 / 1.58 / 3.68″ after.
+  const bool moved = add_lambda_sample(s1.q_inertial_from_st, q2, sigma, 0.0);
+  const FusedAttitude used = moved ? fuse_pair(s1.q_inertial_from_st, q2, lambda_.lambda(), sigma, sigma, lambda_.sigma_st1_rad()) : f;
+  process_epoch(Epoch{s1.t_exposure, used.q_inertial_from_st1, used.sigma_st1_rad, EpochKind::kFused});
 }
 
 // ---------------------------------------------------------------------------------------------

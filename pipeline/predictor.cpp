@@ -54,8 +54,10 @@ void Predictor::refit() {
 }
 
 // The fit over the newest `length` epochs (all for 0), with its scatter about them.
+int Predictor::span(const Candidate& c) const { return c.length == 0 ? size_ : std::min(size_, c.length * epochs_per_tick_); }
+
 void Predictor::fit_candidate(Candidate& c, const double* x, const Vec3* y, const Vec3* w) const {
-  const int n = c.length == 0 ? size_ : std::min(size_, c.length * epochs_per_tick_);
+  const int n = span(c);
   c.valid = c.length == 0 || (n < size_ && n > cfg_.order);
   c.chi2_reduced = Vec3::Ones();
   c.excess_variance = Vec3::Zero();
@@ -93,20 +95,20 @@ void Predictor::score(Timestamp t, const Quat& q, const Vec3& threshold) {
 }
 
 // Per axis the valid fit with the lowest score (the whole window until it and the others have
-// been scored on window_score_epochs epochs), and the composite polynomial of those. A shorter fit must beat the
-// longer by the score's own scatter: an exponential mean over N epochs averages about 2N − 1
+// been scored on window_score_epochs epochs), and the composite polynomial of those. A shorter
+// fit must beat the longer by the score's own scatter: an exponential mean over N epochs averages about 2N − 1
 // squared misses, so its relative 1σ is √(2 / (2N − 1)) (0.23 for N = 20). Without that margin
 // smooth motion hands the prediction to a short fit on a lucky streak and pays its noise (orbital
 // flight, 5 seeds: 1.24 / 1.79 / 2.03″ instead of the whole window's 1.18 / 1.69 / 1.95″).
 void Predictor::select() {
   const int min_scored = cfg_.window_score_epochs;
+  const bool whole_scored = cand_[0].scored >= min_scored;
   poly_ = Poly3{};
   for (int a = 0; a < 3; ++a) {
     int best = 0;
-    for (int c = 1; c < n_cand_; ++c) {
+    for (int c = 1; c < n_cand_ && whole_scored; ++c) {
       const Candidate& cd = cand_[c];
-      const bool scored = cd.valid && cd.scored >= min_scored && cand_[0].scored >= min_scored;
-      if (scored && cd.score[a] < win_margin_ * cand_[best].score[a]) best = c;
+      if (cd.valid && cd.scored >= min_scored && cd.score[a] < win_margin_ * cand_[best].score[a]) best = c;
     }
     chosen_[a] = best;
     const Candidate& b = cand_[best];
@@ -118,12 +120,7 @@ void Predictor::select() {
 }
 
 std::array<int, 3> Predictor::effective_window() const {
-  std::array<int, 3> m{};
-  for (int a = 0; a < 3; ++a) {
-    const int len = cand_[chosen_[a]].length;
-    m[a] = len == 0 ? size_ : std::min(size_, len * epochs_per_tick_);
-  }
-  return m;
+  return {span(cand_[chosen_[0]]), span(cand_[chosen_[1]]), span(cand_[chosen_[2]])};
 }
 
 Vec3 Predictor::stated_variance_at(Timestamp t) const {

@@ -22,7 +22,8 @@
 // the newest `shortest_window` epochs and over the geometric mean of that and M_max are kept.
 // Each new epoch scores every fit by its miss of that epoch (clipped at the epoch's ξ, so an odd
 // epoch cannot decide), as a mean over about `window_score_epochs` epochs per axis (plain for
-// the first that many, exponential after), and each axis predicts (and tests condition (4)) with the fit that has missed least.
+// the first that many, exponential after), and each axis predicts (and tests condition (4))
+// with the fit that has missed least.
 // The misses include the epochs' own noise, which is the same for every fit, so a shorter fit
 // wins only where the motion makes the longer one miss by more than the noise it averages away,
 // and by more than the score's own scatter (select()).
@@ -104,7 +105,7 @@ class Predictor {
     WeightedPoly3 fit;
     Vec3 chi2_reduced = Vec3::Ones();   // per axis (1 when it has no residual dof)
     Vec3 excess_variance = Vec3::Zero();  // (χ²_red − 1)⁺ × the epochs' mean variance, per axis
-    Vec3 score = Vec3::Zero();          // exponential mean of its squared misses of new epochs
+    Vec3 score = Vec3::Zero();          // mean of its squared misses of new epochs (score())
     int scored = 0;                     // epochs it has been scored on
   };
   static constexpr int kMaxCandidates = 3;
@@ -112,6 +113,7 @@ class Predictor {
   Fit current() const { return Fit{q_c_, t_ref_, poly_, size_}; }
   const Entry& at(int i) const;  // 0 = oldest
   void refit();
+  int span(const Candidate& c) const;  // the epochs its fit uses now
   void fit_candidate(Candidate& c, const double* x, const Vec3* y, const Vec3* w) const;
   void score(Timestamp t, const Quat& q, const Vec3& threshold);
   void select();

@@ -50,8 +50,8 @@ const RateSample& RateFilterBank::at(std::size_t i) const {
 // to the line at t, each lost sample weighted as the filter would have weighted it there.
 // Returns the same for the difference line − mean (the switch's statistic).
 double RateFilterBank::add_lost_variance(RateEstimate& est, std::size_t begin, std::size_t end, Timestamp t) const {
-  // Nearly always nothing was lost in the window: then no pass over it (a tenth of the joint
-  // kind's instructions went here).
+  // Nearly always nothing was lost in the window: then no pass over it (three passes over the
+  // window had been 5 % of the joint kind's instructions under callgrind).
   if (!newest_lossy_t_ || *newest_lossy_t_ <= t - cfg_.window) return 0.0;
   const std::size_t n = end - begin;
   double xm = 0.0;
