@@ -125,6 +125,13 @@ int main(int argc, char** argv) {
   app.add_option("--tracker-lf", tracker_lf,
                  "simulator: 1 sigma of the trackers' slowly varying error, arcsec (default: the simulator's); 0 shows how much "
                  "of the attitude error it makes");
+  double gyro_noise_scale = 1.0, tracker_noise_scale = 1.0;
+  app.add_option("--gyro-noise-scale", gyro_noise_scale,
+                 "simulator: the rate sensors' noise times this (0 shows how much of the error it makes; the estimators' noise model is unchanged)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--tracker-noise-scale", tracker_noise_scale,
+                 "simulator: the trackers' white noise times this, and the 1 sigma the estimators are told (> 0)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--kind", kind, "joint, kalman or both")->check(CLI::IsMember({"joint", "kalman", "both"}));
   app.add_option("--only", only, "run only these scenarios (names, comma-separated)");
   app.add_option("--seeds", seeds, "seeds 1..N")->check(CLI::Range(1, 20));
@@ -160,6 +167,10 @@ int main(int argc, char** argv) {
       const auto p = sim::run_pooled(seed_list, [&](std::uint64_t seed) {
         auto s = sc.make(seed);
         if (tracker_lf >= 0.0) s.tracker_lf_sigma_arcsec = tracker_lf;
+        s.noise.white_sigma_rad_s *= gyro_noise_scale;
+        s.noise.fd_sigma_rad_s *= gyro_noise_scale;
+        s.noise.gm_sigma_rad_s *= gyro_noise_scale;
+        s.tracker_sigma_arcsec *= tracker_noise_scale;
         s.base_config.kind = k;
         s.base_config.predictor.shortest_window = shortest_window;
         auto& c = s.base_config.kalman;

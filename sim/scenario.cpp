@@ -25,11 +25,10 @@ RateProfile make_profile(const ScenarioSpec& s, Rng& rng) {
     // The attitude-control residual: per axis, six sinusoids of the attitude at log-uniform
     // frequencies in 0.005–0.1 Hz, together control_residual_arcsec RMS. As rates: A·2πf, a
     // quarter period ahead.
-    constexpr int kTerms = 6;
-    const double a = s.control_residual_arcsec * kRadPerArcsec * std::sqrt(2.0 / kTerms);
+    const double a = s.control_residual_arcsec * kRadPerArcsec * std::sqrt(2.0 / kControlResidualTerms);
     for (int axis = 0; axis < 3; ++axis)
-      for (int k = 0; k < kTerms; ++k) {
-        const double f = 0.005 * std::pow(20.0, rng.uniform());
+      for (int k = 0; k < kControlResidualTerms; ++k) {
+        const double f = kControlResidualLowHz * std::pow(kControlResidualHighHz / kControlResidualLowHz, rng.uniform());
         p.jitter.push_back({Vec3::Unit(axis) * (a * 2.0 * kPi * f), f, rng.uniform(0.0, 2.0 * kPi) + 0.5 * kPi});
       }
   }

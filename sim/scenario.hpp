@@ -32,6 +32,12 @@ struct GyroGap {
   double length_s;           // no rate-sensor samples over [start, start + length)
 };
 
+// orbital_jitter's attitude-control residual: per axis, sinusoids at log-uniform frequencies in
+// this band (bench/prediction_floor computes what a predictor can do on it).
+inline constexpr double kControlResidualLowHz = 0.005;
+inline constexpr double kControlResidualHighHz = 0.1;
+inline constexpr int kControlResidualTerms = 6;
+
 // Defaults draw the errors wider than the estimator assumes (its ground values, its white
 // tracker noise, its exact timing), so that a test on them shows what a user would get.
 struct ScenarioSpec {
