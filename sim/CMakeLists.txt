@@ -1,5 +1,6 @@
 # Truth and sensor simulator (library + orientd-sim).
-add_library(orientd_sim STATIC gyro_noise.cpp trajectory.cpp scenario.cpp evaluate.cpp consistency.cpp run.cpp pooled.cpp fusion_study.cpp paper_tables.cpp)
+add_library(orientd_sim STATIC gyro_noise.cpp trajectory.cpp scenario.cpp evaluate.cpp consistency.cpp run.cpp pooled.cpp fusion_study.cpp paper_tables.cpp
+            prediction_floor.cpp)
 target_include_directories(orientd_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(orientd_sim PUBLIC orientd_pipeline orientd_io orientd_config PRIVATE orientd_warnings)
 

@@ -47,7 +47,7 @@ orientd_tests(orientd_pipeline pipeline/rate_filters_test pipeline/predictor_tes
               pipeline/kalman_filter_test pipeline/spsc_ring_test)
 # These draw their data with the simulator's random generator or scenarios.
 orientd_tests(orientd_sim pipeline/quat_test pipeline/calibration_test pipeline/pair_fusion_test pipeline/estimator_input_test
-              sim/gyro_noise_test sim/evaluate_test sim/trajectory_test)
+              sim/gyro_noise_test sim/evaluate_test sim/trajectory_test sim/prediction_floor_test)
 orientd_tests(orientd_io io/output_codec_test io/dbc_decode_test io/dbc_second_reader_test io/can_bus_state_test
               io/tracker_protocol_test io/ads8688_test io/gpio_event_clock_test io/command_codec_test io/tracker_can_test
               io/housekeeping_codec_test io/csv_test)
