@@ -8,6 +8,7 @@
 // (same RMS), and --design-hi lets the predictor assume another edge than the truth has, to show
 // what knowing the edge is worth.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <vector>
 
@@ -19,13 +20,16 @@ int main(int argc, char** argv) {
   CLI::App app{"the attitude and rate floor of any linear predictor on orbital_jitter"};
   sim::ScenarioSpec s;
   double rolloff = 0.0, design_hi = 0.0, gyro = 0.0;
-  int epochs = 60;
+  int epochs = 60, seeds = 0;
   app.add_option("--rolloff", rolloff, "truth: power per log-frequency falls as (f/f_hi)^-N above the band (0: none, as simulated)");
   app.add_option("--design-hi", design_hi, "the predictor assumes this upper edge, Hz (default: the truth's)");
   app.add_option("--gyro", gyro, "also use 1 s rate-sensor means with this white 1 sigma, arcsec/s (Table 1: 11.6)");
   app.add_option("--epochs", epochs, "tracker epochs the predictor uses")->check(CLI::Range(4, 400));
   app.add_option("--tracker-lf", s.tracker_lf_sigma_arcsec, "1 sigma of each tracker's slow error, arcsec");
   app.add_option("--residual", s.control_residual_arcsec, "RMS of the control residual per axis, arcsec");
+  app.add_option("--seeds", seeds,
+                 "also print the residual's rate RMS per axis that orbital_jitter seeds 1..N drew in 30 min (≈2 s per seed)")
+      ->check(CLI::Range(0, 20));
   CLI11_PARSE(app, argc, argv);
   // Outputs every period, h from the delivery delay plus the feed rule's cutoff to one tracker
   // period more (one epoch a second).
@@ -47,5 +51,10 @@ int main(int argc, char** argv) {
     const sim::Floor f = sim::prediction_floor(design, truth, axes[i], horizons, epochs, gyro);
     std::printf("%c     %9.2f  %9.2f   %16.2f   %14.2f\n", names[i], axes[i].white_arcsec, axes[i].lf_arcsec, f.attitude_arcsec,
                 f.rate_arcsec_s);
+  }
+  if (seeds > 0) {
+    const Vec3 r = sim::realised_residual_rate_rms(seeds, 1800.0, s.control_residual_arcsec);
+    std::printf("residual rate RMS drawn by seeds 1–%d (30 min, pooled): %.2f / %.2f / %.2f ″/s; the ensemble's %.2f ″/s\n", seeds,
+                r.x(), r.y(), r.z(), std::sqrt(truth.cov(0.0, 2)));
   }
 }

@@ -53,9 +53,10 @@ void Predictor::refit() {
   select();
 }
 
-// The fit over the newest `length` epochs (all for 0), with its scatter about them.
+// The epochs a candidate's fit uses now: its newest `length` (all for 0).
 int Predictor::span(const Candidate& c) const { return c.length == 0 ? size_ : std::min(size_, c.length * epochs_per_tick_); }
 
+// The fit over the candidate's span, with its scatter about those epochs.
 void Predictor::fit_candidate(Candidate& c, const double* x, const Vec3* y, const Vec3* w) const {
   const int n = span(c);
   c.valid = c.length == 0 || (n < size_ && n > cfg_.order);
@@ -96,10 +97,11 @@ void Predictor::score(Timestamp t, const Quat& q, const Vec3& threshold) {
 
 // Per axis the valid fit with the lowest score (the whole window until it and the others have
 // been scored on window_score_epochs epochs), and the composite polynomial of those. A shorter
-// fit must beat the longer by the score's own scatter: an exponential mean over N epochs averages about 2N − 1
-// squared misses, so its relative 1σ is √(2 / (2N − 1)) (0.23 for N = 20). Without that margin
-// smooth motion hands the prediction to a short fit on a lucky streak and pays its noise (orbital
-// flight, 5 seeds: 1.24 / 1.79 / 2.03″ instead of the whole window's 1.18 / 1.69 / 1.95″).
+// fit must beat the longer by the score's own scatter: an exponential mean over N epochs
+// averages about 2N − 1 squared misses, so its relative 1σ is √(2 / (2N − 1)) (0.23 for N = 20).
+// Without that margin smooth motion hands the prediction to a short fit on a lucky streak and
+// pays its noise (orbital flight, 5 seeds: 1.24 / 1.79 / 2.03″ instead of the whole window's
+// 1.18 / 1.69 / 1.95″).
 void Predictor::select() {
   const int min_scored = cfg_.window_score_epochs;
   const bool whole_scored = cand_[0].scored >= min_scored;

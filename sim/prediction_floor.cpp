@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "pipeline/quat.hpp"
+#include "sim/tracker_model.hpp"
 
 namespace orientd::sim {
 
@@ -94,8 +95,7 @@ double ResidualSpectrum::cov(double tau_s, int order) const {
 
 std::array<FloorAxis, 3> fused_floor_axes(const ScenarioSpec& s) {
   const Mat3 r1 = s.tracker_sigma_arcsec.cwiseProduct(s.tracker_sigma_arcsec).asDiagonal();
-  // Tracker 2 is tracker 1 turned by the boresight angle about X (sim/scenario.cpp).
-  const Mat3 rot = exp_rotvec(Vec3::UnitX() * (s.boresight_angle_deg * kRadPerDeg)).toRotationMatrix();
+  const Mat3 rot = q_st1_from_st2(s.boresight_angle_deg).toRotationMatrix();
   const Mat3 r2 = rot * r1 * rot.transpose();
   const Mat3 p = (r1.inverse() + r2.inverse()).inverse();
   const Mat3 w1 = p * r1.inverse(), w2 = p * r2.inverse();
@@ -140,6 +140,26 @@ Floor prediction_floor(const ResidualSpectrum& design, const ResidualSpectrum& t
   }
   const double k = static_cast<double>(horizons_s.size());
   return {std::sqrt(mse_a / k), std::sqrt(mse_r / k)};
+}
+
+Vec3 realised_residual_rate_rms(int seeds, double duration_s, double residual_arcsec) {
+  Vec3 sq = Vec3::Zero();
+  for (int seed = 1; seed <= seeds; ++seed) {
+    ScenarioSpec s;
+    s.motion = "orbital_jitter";
+    s.duration_s = duration_s;
+    s.seed = static_cast<std::uint64_t>(seed);
+    s.control_residual_arcsec = residual_arcsec;
+    s.jitter = false;  // the residual alone (no 0.03 and 1.7 Hz jitter)
+    const ScenarioData d = generate(s);
+    Vec3 mean = Vec3::Zero();
+    for (const auto& t : d.truth) mean += t.omega_body_rad_s;
+    mean /= static_cast<double>(d.truth.size());
+    Vec3 run = Vec3::Zero();
+    for (const auto& t : d.truth) run += ((t.omega_body_rad_s - mean) * kArcsecPerRad).cwiseAbs2();
+    sq += run / static_cast<double>(d.truth.size());
+  }
+  return (sq / seeds).cwiseSqrt();
 }
 
 }  // namespace orientd::sim

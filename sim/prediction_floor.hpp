@@ -55,4 +55,8 @@ struct Floor {
 Floor prediction_floor(const ResidualSpectrum& design, const ResidualSpectrum& truth, const FloorAxis& ax,
                        const std::vector<double>& horizons_s, int n_epochs, double gyro_1s_arcsec_s);
 
+// The residual's rate RMS per body axis that `orbital_jitter` seeds 1..seeds actually drew
+// (about their mean rate, pooled), against the ensemble's sqrt(spectrum.cov(0, 2)).
+Vec3 realised_residual_rate_rms(int seeds, double duration_s, double residual_arcsec);
+
 }  // namespace orientd::sim

@@ -70,8 +70,8 @@ ScenarioData generate(const ScenarioSpec& s) {
   cfg = with_feed_rule(s.base_config, s.feed);
 
   // Tracker mounting: st1 = body; st2 = st1 turned by γ about X1 (boresights γ apart).
-  const Quat q_st1_from_st2 = exp_rotvec(Vec3::UnitX() * (s.boresight_angle_deg * kRadPerDeg));
-  out.true_lambda = q_st1_from_st2.conjugate();  // Λ = q_st2_from_st1
+  const Quat st1_from_st2 = q_st1_from_st2(s.boresight_angle_deg);
+  out.true_lambda = st1_from_st2.conjugate();  // Λ = q_st2_from_st1
   // 1σ per axis, so the error's size is about √3 of it; in a random direction.
   cfg.fusion.lambda_ground =
       (out.true_lambda * exp_rotvec(normal_vec3(rng) * (s.lambda_ground_error_arcsec * kRadPerArcsec))).normalized();
@@ -167,7 +167,7 @@ ScenarioData generate(const ScenarioSpec& s) {
       ts.t_arrival = at_seconds(ta);
       ts.tracker = id;
       const Quat q_body = truth.q_at(te);
-      const Quat q_st = id == 1 ? q_body : (q_body * q_st1_from_st2).normalized();
+      const Quat q_st = id == 1 ? q_body : (q_body * st1_from_st2).normalized();
       const double rate_deg_s = truth.omega_at(te).norm() / kRadPerDeg;
       const Vec3 sigma = s.tracker_sigma_arcsec * kRadPerArcsec * (1.0 + s.tracker_sigma_growth_per_deg_s * rate_deg_s);
       Vec3 xi = tracker_error_rotvec(sigma, trk) + lf_error(id, te);

@@ -6,8 +6,10 @@
 
 #include <cmath>
 
+#include "pipeline/pair_fusion.hpp"
 #include "sim/prediction_floor.hpp"
 #include "sim/rng.hpp"
+#include "sim/tracker_model.hpp"
 
 using namespace orientd;
 using namespace orientd::sim;
@@ -21,6 +23,16 @@ TEST(PredictionFloor, WhiteNoiseAloneIsTheLineFitsExtrapolation) {
   const Floor f = prediction_floor(none, none, ax, {1.5}, 10, 0.0);
   EXPECT_NEAR(f.attitude_arcsec, 2.0 * std::sqrt(0.1 + 36.0 / 82.5), 1e-3);
   EXPECT_NEAR(f.rate_arcsec_s, 2.0 / std::sqrt(82.5), 1e-4);
+}
+
+TEST(PredictionFloor, FusesTheEpochsAsTheEstimatorDoes) {
+  // The floor's per-axis epoch noise is the estimator's own pair fusion of the simulated mounting.
+  const ScenarioSpec spec;
+  const auto axes = fused_floor_axes(spec);
+  const Quat st1_from_st2 = q_st1_from_st2(spec.boresight_angle_deg);
+  const Vec3 sigma = spec.tracker_sigma_arcsec * kRadPerArcsec;
+  const FusedAttitude f = fuse_pair(quat_identity(), st1_from_st2, st1_from_st2.conjugate(), sigma, sigma);
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(axes[a].white_arcsec, f.sigma_st1_rad[a] * kArcsecPerRad, 1e-6) << "axis " << a;
 }
 
 TEST(PredictionFloor, MatchesAMonteCarloOfTheSimulatedResidual) {
