@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <utility>
 
 #include "pipeline/quat.hpp"
 #include "sim/tracker_model.hpp"
@@ -121,22 +122,54 @@ FloorWeights floor_weights(const ResidualSpectrum& design, const FloorAxis& ax, 
   return {ldlt.solve(ca), ldlt.solve(cr)};
 }
 
+namespace {
+
+// The squared errors of the weights (over the epochs, then the rate-sensor means) for x(h) and
+// ẋ(h) under `truth`: Var(target) − 2 wᵀc + wᵀ C w (the mean cancels: the weights are unbiased).
+std::pair<double, double> weights_mse(const ResidualSpectrum& truth, const FloorAxis& ax, double h, int n_epochs,
+                                      double gyro_1s_arcsec_s, const FloorWeights& w) {
+  const Observations o = layout(h, n_epochs, gyro_1s_arcsec_s);
+  const auto n = static_cast<int>(o.f.size());
+  const Eigen::MatrixXd c = observation_cov(truth, o, ax, gyro_1s_arcsec_s);
+  Eigen::VectorXd ca(n), cr(n);
+  for (int i = 0; i < n; ++i) {
+    ca(i) = cov_at(truth, h, o.f[i], 0);
+    cr(i) = cov_at(truth, h, o.f[i], 1);
+  }
+  return {truth.cov(0.0, 0) - 2.0 * w.attitude.dot(ca) + w.attitude.dot(c * w.attitude),
+          truth.cov(0.0, 2) - 2.0 * w.rate.dot(cr) + w.rate.dot(c * w.rate)};
+}
+
+}  // namespace
+
 Floor prediction_floor(const ResidualSpectrum& design, const ResidualSpectrum& truth, const FloorAxis& ax,
                        const std::vector<double>& horizons_s, int n_epochs, double gyro_1s_arcsec_s) {
   double mse_a = 0.0, mse_r = 0.0;
   for (double h : horizons_s) {
-    const FloorWeights w = floor_weights(design, ax, h, n_epochs, gyro_1s_arcsec_s);
-    const Observations o = layout(h, n_epochs, gyro_1s_arcsec_s);
-    const auto n = static_cast<int>(o.f.size());
-    // MSE = Var(target) − 2 wᵀc + wᵀ C w under the truth (the mean cancels: the weights are unbiased).
-    const Eigen::MatrixXd c = observation_cov(truth, o, ax, gyro_1s_arcsec_s);
-    Eigen::VectorXd ca(n), cr(n);
-    for (int i = 0; i < n; ++i) {
-      ca(i) = cov_at(truth, h, o.f[i], 0);
-      cr(i) = cov_at(truth, h, o.f[i], 1);
+    const auto [a, r] = weights_mse(truth, ax, h, n_epochs, gyro_1s_arcsec_s, floor_weights(design, ax, h, n_epochs, gyro_1s_arcsec_s));
+    mse_a += a;
+    mse_r += r;
+  }
+  const double k = static_cast<double>(horizons_s.size());
+  return {std::sqrt(mse_a / k), std::sqrt(mse_r / k)};
+}
+
+Floor line_fit_error(const ResidualSpectrum& truth, const FloorAxis& ax, const std::vector<double>& horizons_s, int n_epochs) {
+  // Epochs at t_i = −i: the line's value at h is Σ (1/n + (h − t̄)(t_i − t̄)/S) z_i, its slope
+  // Σ (t_i − t̄)/S z_i.
+  const double n = n_epochs, t_mean = -(n - 1.0) / 2.0;
+  double s = 0.0;
+  for (int i = 0; i < n_epochs; ++i) s += (-i - t_mean) * (-i - t_mean);
+  double mse_a = 0.0, mse_r = 0.0;
+  for (double h : horizons_s) {
+    FloorWeights w{Eigen::VectorXd(n_epochs), Eigen::VectorXd(n_epochs)};
+    for (int i = 0; i < n_epochs; ++i) {
+      w.attitude(i) = 1.0 / n + (h - t_mean) * (-i - t_mean) / s;
+      w.rate(i) = (-i - t_mean) / s;
     }
-    mse_a += truth.cov(0.0, 0) - 2.0 * w.attitude.dot(ca) + w.attitude.dot(c * w.attitude);
-    mse_r += truth.cov(0.0, 2) - 2.0 * w.rate.dot(cr) + w.rate.dot(c * w.rate);
+    const auto [a, r] = weights_mse(truth, ax, h, n_epochs, 0.0, w);
+    mse_a += a;
+    mse_r += r;
   }
   const double k = static_cast<double>(horizons_s.size());
   return {std::sqrt(mse_a / k), std::sqrt(mse_r / k)};

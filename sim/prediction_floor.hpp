@@ -55,6 +55,11 @@ struct Floor {
 Floor prediction_floor(const ResidualSpectrum& design, const ResidualSpectrum& truth, const FloorAxis& ax,
                        const std::vector<double>& horizons_s, int n_epochs, double gyro_1s_arcsec_s);
 
+// The same error for a least-squares line through the newest n_epochs epochs (equal weights),
+// its value at h as the attitude and its slope as the rate: the joint kind's predictor family
+// (pipeline/predictor.hpp fits lines over the newest 3, 8 or all epochs), for comparison.
+Floor line_fit_error(const ResidualSpectrum& truth, const FloorAxis& ax, const std::vector<double>& horizons_s, int n_epochs);
+
 // The residual's rate RMS per body axis that `orbital_jitter` seeds 1..seeds actually drew
 // (about their mean rate, pooled), against the ensemble's sqrt(spectrum.cov(0, 2)).
 Vec3 realised_residual_rate_rms(int seeds, double duration_s, double residual_arcsec);

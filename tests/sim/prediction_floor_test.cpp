@@ -25,6 +25,28 @@ TEST(PredictionFloor, WhiteNoiseAloneIsTheLineFitsExtrapolation) {
   EXPECT_NEAR(f.rate_arcsec_s, 2.0 / std::sqrt(82.5), 1e-4);
 }
 
+TEST(PredictionFloor, ALineFitIsTheClosedFormAndNoBetterThanTheFloor) {
+  // No residual: the line through the newest 10 epochs is the closed form above (and the floor).
+  const ResidualSpectrum none(kControlResidualLowHz, kControlResidualHighHz, 0.0, 0.0);
+  const FloorAxis ax{2.0, 0.0};
+  const Floor line = line_fit_error(none, ax, {1.5}, 10);
+  EXPECT_NEAR(line.attitude_arcsec, 2.0 * std::sqrt(0.1 + 36.0 / 82.5), 1e-3);
+  EXPECT_NEAR(line.rate_arcsec_s, 2.0 / std::sqrt(82.5), 1e-4);
+  // The simulated residual: the Wiener predictor is the best linear one, so no line beats it, and
+  // a 3-epoch line follows the residual better than a 20-epoch one (the competing windows' reason).
+  const ResidualSpectrum residual(kControlResidualLowHz, kControlResidualHighHz, 10.0, 0.0);
+  const FloorAxis noisy{2.0, 1.0};
+  const Floor floor = prediction_floor(residual, residual, noisy, {1.05, 1.55}, 30, 0.0);
+  double previous = 0.0;
+  for (int n : {3, 8, 20}) {
+    const Floor f = line_fit_error(residual, noisy, {1.05, 1.55}, n);
+    EXPECT_GT(f.attitude_arcsec, floor.attitude_arcsec) << n << " epochs";
+    EXPECT_GT(f.rate_arcsec_s, floor.rate_arcsec_s) << n << " epochs";
+    EXPECT_GT(f.attitude_arcsec, previous) << n << " epochs";
+    previous = f.attitude_arcsec;
+  }
+}
+
 TEST(PredictionFloor, FusesTheEpochsAsTheEstimatorDoes) {
   // The floor's per-axis epoch noise is the estimator's own pair fusion of the simulated mounting.
   const ScenarioSpec spec;
