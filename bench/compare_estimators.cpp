@@ -121,6 +121,12 @@ int main(int argc, char** argv) {
   int shortest_window = PredictorConfig{}.shortest_window;
   app.add_option("--shortest-window", shortest_window,
                  "joint kind: predictor.shortest_window (0: the paper's single prediction window)");
+  double residual_rms_arcsec = PredictorConfig{}.residual_rms_rad * kArcsecPerRad, residual_band_hz = PredictorConfig{}.residual_band_hz;
+  app.add_option("--residual-rms", residual_rms_arcsec,
+                 "joint kind: predictor.residual_rms_arcsec, the control residual its residual model assumes (0: none)")
+      ->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--residual-band", residual_band_hz, "joint kind: predictor.residual_band_hz, that residual's bandwidth")
+      ->check(CLI::Range(0.01, 1.0));
   double tracker_lf = -1.0;
   app.add_option("--tracker-lf", tracker_lf,
                  "simulator: 1 sigma of the trackers' slowly varying error, arcsec (default: the simulator's); 0 shows how much "
@@ -173,6 +179,8 @@ int main(int argc, char** argv) {
         s.tracker_sigma_arcsec *= tracker_noise_scale;
         s.base_config.kind = k;
         s.base_config.predictor.shortest_window = shortest_window;
+        s.base_config.predictor.residual_rms_rad = residual_rms_arcsec * kRadPerArcsec;
+        s.base_config.predictor.residual_band_hz = residual_band_hz;
         auto& c = s.base_config.kalman;
         c.detect_nis = detect_nis;
         c.detector_window = Duration::from_seconds(detect_window);

@@ -197,6 +197,14 @@ const std::vector<KeySpec>& key_specs() {
        "the competing fits are scored over about this many epochs (their mean miss; exponential after the first N); a shorter "
        "fit competes once scored on N and must beat a longer by sqrt(2/(2N-1))",
        FIELD(estimator.predictor.window_score_epochs)},
+      {"predictor.residual_rms_arcsec", Kind::kDouble, "arcsec", 0.0, 3600.0, kAs,
+       "the attitude-control residual the spacecraft flies with, RMS per axis: one more competing fit predicts it from the "
+       "epochs (a random process flat per log-frequency from 0.005 Hz to predictor.residual_band_hz, rolling off above), "
+       "with the competing windows (predictor.shortest_window > 0); 0: none",
+       FIELD(estimator.predictor.residual_rms_rad)},
+      {"predictor.residual_band_hz", Kind::kDouble, "Hz", 0.01, 1.0, 1,
+       "the attitude control loop's bandwidth: the residual rolls off above it (within 2x is enough)",
+       FIELD(estimator.predictor.residual_band_hz)},
       {"predictor.accept_arcsec", Kind::kVec3, "arcsec", 0.01, 36000.0, kAs, "condition (4) threshold xi per axis, fused attitude",
        FIELD(estimator.predictor.accept_rad)},
       {"predictor.accept_single_arcsec", Kind::kVec3, "arcsec", 0.01, 36000.0, kAs,

@@ -9,6 +9,7 @@ add_library(orientd_pipeline STATIC
   calibration.cpp
   predictor.cpp
   polyfit.cpp
+  residual_model.cpp
   joint_estimator.cpp
   kalman_filter.cpp
   kalman_estimator.cpp

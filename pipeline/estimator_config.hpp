@@ -90,6 +90,11 @@ struct PredictorConfig {
   // (Predictor). 0: the paper's single window.
   int shortest_window = 3;
   int window_score_epochs = 20;
+  // Beyond the paper: the attitude-control residual the spacecraft flies with (RMS per axis, and
+  // the loop's bandwidth above which it rolls off), for one more competing fit that predicts it
+  // (pipeline/residual_model.hpp). 0: none. Needs the competing windows (shortest_window > 0).
+  double residual_rms_rad = 10.0 * kRadPerArcsec;
+  double residual_band_hz = 0.1;
   Vec3 accept_rad = Vec3::Constant(6.0 * kRadPerArcsec);    // ξ, condition (4), fused attitude
   Vec3 accept_single_rad = Vec3(6.0, 6.0, 60.0) * kRadPerArcsec;  // ξ with one tracker, its axes
   // ξ is at least this many σ of the residual (the epoch's noise and the fit's error at its time).

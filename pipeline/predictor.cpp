@@ -17,6 +17,10 @@ Predictor::Predictor(const PredictorConfig& cfg) : cfg_(cfg) {
   if (shortest > cfg_.order && shortest < cfg_.m_max) {
     const int mid = static_cast<int>(std::lround(std::sqrt(static_cast<double>(shortest * cfg_.m_max))));
     if (mid > shortest && mid < cfg_.m_max) cand_[n_cand_++].length = mid;
+    if (cfg_.residual_rms_rad > 0.0) {
+      residual_.emplace(cfg_.residual_rms_rad, cfg_.residual_band_hz);
+      cand_[n_cand_++].kriged = true;
+    }
     cand_[n_cand_++].length = shortest;
   }
 }
@@ -54,10 +58,16 @@ void Predictor::refit() {
 }
 
 // The epochs a candidate's fit uses now: its newest `length` (all for 0).
-int Predictor::span(const Candidate& c) const { return c.length == 0 ? size_ : std::min(size_, c.length * epochs_per_tick_); }
+int Predictor::span(const Candidate& c) const {
+  return c.length == 0 || c.kriged ? size_ : std::min(size_, c.length * epochs_per_tick_);
+}
 
 // The fit over the candidate's span, with its scatter about those epochs.
-void Predictor::fit_candidate(Candidate& c, const double* x, const Vec3* y, const Vec3* w) const {
+void Predictor::fit_candidate(Candidate& c, const double* x, const Vec3* y, const Vec3* w) {
+  if (c.kriged) {
+    krige_candidate(c, x, y, w);
+    return;
+  }
   const int n = span(c);
   c.valid = c.length == 0 || (n < size_ && n > cfg_.order);
   c.chi2_reduced = Vec3::Ones();
@@ -92,6 +102,40 @@ void Predictor::score(Timestamp t, const Quat& q, const Vec3& threshold) {
     const double k = 1.0 / std::min(cd.scored + 1, cfg_.window_score_epochs);
     cd.score = (1.0 - k) * cd.score + k * miss2;
     ++cd.scored;
+  }
+}
+
+// The residual model's prediction as a quadratic through its values at 1, 2 and 3 s, and its
+// variance as the quadratic through the model's errors there (normal_inv's top row and column:
+// φᵀNφ = N00 + 2·N01·x + 2·N02·x²). Fewer than kMinEpochs epochs (a window rebuilding after a
+// cut) or epochs older than the model's table: not valid.
+void Predictor::krige_candidate(Candidate& c, const double* x, const Vec3* y, const Vec3* w) {
+  constexpr int kMinEpochs = 6;
+  constexpr std::array<double, kKrigePoints> kAt{1.0, 2.0, 3.0};
+  c.chi2_reduced = Vec3::Ones();  // the model states its own error: no scatter factor on top
+  c.excess_variance = Vec3::Zero();
+  KrigedPrediction p;
+  c.valid = size_ >= kMinEpochs && residual_ && krige(*residual_, x, y, w, size_, kAt, p, krige_weights_);
+  if (!c.valid) return;
+  // Through (1, v0), (2, v1), (3, v2): second difference, then slope and value.
+  auto through = [](double v0, double v1, double v2, double& a0, double& a1, double& a2) {
+    a2 = 0.5 * (v0 - 2.0 * v1 + v2);
+    a1 = (v1 - v0) - 3.0 * a2;
+    a0 = v0 - a1 - a2;
+  };
+  c.fit.poly.order = 2;
+  for (int a = 0; a < 3; ++a) {
+    double a0, a1, a2;
+    through(p.value[0][a], p.value[1][a], p.value[2][a], a0, a1, a2);
+    c.fit.poly.c[0][a] = a0;
+    c.fit.poly.c[1][a] = a1;
+    c.fit.poly.c[2][a] = a2;
+    through(p.variance[0][a], p.variance[1][a], p.variance[2][a], a0, a1, a2);
+    Eigen::Matrix3d n = Eigen::Matrix3d::Zero();
+    n(0, 0) = a0;
+    n(0, 1) = n(1, 0) = 0.5 * a1;
+    n(0, 2) = n(2, 0) = 0.5 * a2;
+    c.fit.normal_inv[a] = n;
   }
 }
 
@@ -134,7 +178,7 @@ Vec3 Predictor::fit_variance_at(Timestamp t) const {
   const double x = (t - t_ref_).to_seconds();
   Vec3 v;
   for (int a = 0; a < 3; ++a) v[a] = cand_[chosen_[a]].fit.variance_at(x)[a];
-  return v;
+  return v.cwiseMax(0.0);  // the residual model's quadratic could dip below 0 far from 1–3 s
 }
 
 bool Predictor::same_motion(const Fit& f, Timestamp t, const Quat& q, const Vec3& threshold) {

@@ -27,6 +27,16 @@
 // The misses include the epochs' own noise, which is the same for every fit, so a shorter fit
 // wins only where the motion makes the longer one miss by more than the noise it averages away,
 // and by more than the score's own scatter (select()).
+//
+// Beyond the paper: one more competitor predicts the attitude-control residual itself
+// (predictor.residual_rms_arcsec, residual_band_hz; pipeline/residual_model.hpp): the kriging
+// prediction from the whole window's epochs, unbiased to the orbit's pointing and rate, held as
+// the quadratic through its values 1, 2 and 3 s past the newest epoch (where outputs and the next
+// epochs fall; between those points it differs from the prediction by under 0.1″ for a 10″
+// residual at 0.1 Hz), and stating the model's own error as its variance. It
+// passes more of the epochs' noise than the 8-epoch line and less than the 3-epoch one, and
+// competes in that order. On `orbital_jitter` (5 seeds) it took the joint kind from
+// 4.30 / 5.56 / 6.63″ to 3.89 / 4.40 / 5.06″; in smooth flight the whole window keeps winning.
 #pragma once
 
 #include <array>
@@ -34,6 +44,7 @@
 
 #include "pipeline/estimator_config.hpp"
 #include "pipeline/polyfit.hpp"
+#include "pipeline/residual_model.hpp"
 
 namespace orientd {
 
@@ -100,7 +111,8 @@ class Predictor {
   };
   // A fit over the newest `length` epochs of the window (0: all of them), and its score.
   struct Candidate {
-    int length = 0;
+    int length = 0;       // its span's epochs (0: the whole window)
+    bool kriged = false;  // the residual model's prediction over the whole window instead of a line
     bool valid = false;
     WeightedPoly3 fit;
     Vec3 chi2_reduced = Vec3::Ones();   // per axis (1 when it has no residual dof)
@@ -108,18 +120,21 @@ class Predictor {
     Vec3 score = Vec3::Zero();          // mean of its squared misses of new epochs (score())
     int scored = 0;                     // epochs it has been scored on
   };
-  static constexpr int kMaxCandidates = 3;
+  static constexpr int kMaxCandidates = 4;
   static bool same_motion(const Fit& f, Timestamp t, const Quat& q, const Vec3& threshold);
   Fit current() const { return Fit{q_c_, t_ref_, poly_, size_}; }
   const Entry& at(int i) const;  // 0 = oldest
   void refit();
   int span(const Candidate& c) const;  // the epochs its fit uses now
-  void fit_candidate(Candidate& c, const double* x, const Vec3* y, const Vec3* w) const;
+  void fit_candidate(Candidate& c, const double* x, const Vec3* y, const Vec3* w);
+  void krige_candidate(Candidate& c, const double* x, const Vec3* y, const Vec3* w);
   void score(Timestamp t, const Quat& q, const Vec3& threshold);
   void select();
   void keep_newest(int n);
 
   PredictorConfig cfg_;
+  std::optional<ResidualCovariance> residual_;  // the residual model, when configured
+  KrigeWeights krige_weights_;                  // its weights for the newest epoch layout
   int m0_, m_max_;  // cfg_'s, times the epochs per tick
   int epochs_per_tick_ = 1;
   double win_margin_ = 1.0;  // a shorter fit's score must be below this times the longer's (select())

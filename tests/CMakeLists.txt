@@ -3,7 +3,7 @@ find_package(GTest REQUIRED)
 # ThreadSanitizer finds data races, and these tests' code runs no second thread (the estimator,
 # codecs, parsers, the golden replay): the tsan preset does not build them; ci and asan run them.
 # Every test of daemon/, the SPSC ring's and the command-line ones stay under TSan.
-set(orientd_single_thread_tests rate_filters_test predictor_test gyro_history_test kalman_filter_test quat_test
+set(orientd_single_thread_tests rate_filters_test predictor_test residual_model_test gyro_history_test kalman_filter_test quat_test
     calibration_test pair_fusion_test estimator_input_test gyro_noise_test evaluate_test trajectory_test
     output_codec_test dbc_decode_test dbc_second_reader_test can_bus_state_test tracker_protocol_test ads8688_test
     gpio_event_clock_test command_codec_test tracker_can_test housekeeping_codec_test csv_test config_test golden_test
@@ -47,7 +47,7 @@ orientd_tests(orientd_pipeline pipeline/rate_filters_test pipeline/predictor_tes
               pipeline/kalman_filter_test pipeline/spsc_ring_test)
 # These draw their data with the simulator's random generator or scenarios.
 orientd_tests(orientd_sim pipeline/quat_test pipeline/calibration_test pipeline/pair_fusion_test pipeline/estimator_input_test
-              sim/gyro_noise_test sim/evaluate_test sim/trajectory_test sim/prediction_floor_test)
+              sim/gyro_noise_test sim/evaluate_test sim/trajectory_test sim/prediction_floor_test pipeline/residual_model_test)
 orientd_tests(orientd_io io/output_codec_test io/dbc_decode_test io/dbc_second_reader_test io/can_bus_state_test
               io/tracker_protocol_test io/ads8688_test io/gpio_event_clock_test io/command_codec_test io/tracker_can_test
               io/housekeeping_codec_test io/csv_test)

@@ -175,3 +175,53 @@ TEST(Predictor, NoisySmoothMotionKeepsTheWholeWindow) {
   EXPECT_LT(competing_rms, 1.05 * single_rms);
   EXPECT_LT(shorter, 3 * n / 10);
 }
+
+TEST(Predictor, TheResidualModelFollowsAControlResidual) {
+  // A control residual as sim/scenario.cpp draws it (six sinusoids per axis at log-uniform
+  // frequencies in 0.005–0.1 Hz, 10″ RMS) about X, 2″ epochs, ξ 8″: the residual model's fit
+  // predicts it 1–2 s ahead better than the lines alone.
+  PredictorConfig lines_cfg;
+  lines_cfg.residual_rms_rad = 0.0;
+  const PredictorConfig cfg;  // the default: 10″, 0.1 Hz
+  std::uint64_t state = 777;
+  auto u = [&] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (static_cast<double>(state >> 11) + 0.5) / 9007199254740992.0;
+  };
+  auto gauss = [&] { return std::sqrt(-2.0 * std::log(u())) * std::cos(2.0 * kPi * u()); };
+  const Vec3 w = Vec3(0, -0.0667, 0) * kRadPerDeg;
+  double lines_sq = 0, model_sq = 0;
+  int n = 0;
+  for (int draw = 0; draw < 20; ++draw) {
+    Predictor lines(lines_cfg), model(cfg);
+    std::array<double, 6> f{}, ph{};
+    for (int k = 0; k < 6; ++k) {
+      f[k] = 0.005 * std::pow(20.0, u());
+      ph[k] = 2.0 * kPi * u();
+    }
+    auto x_rad = [&](double t) {
+      double s = 0;
+      for (int k = 0; k < 6; ++k) s += 10.0 * std::sqrt(2.0 / 6.0) * std::sin(2.0 * kPi * f[k] * t + ph[k]);
+      return s * kRadPerArcsec;
+    };
+    auto truth = [&](double t) { return attitude(t, w) * exp_rotvec(Vec3(x_rad(t), 0, 0)); };
+    for (int k = 0; k < 300; ++k) {
+      if (k >= 60)
+        for (double h = 1.05; h < 2.0; h += 0.1) {
+          const auto ql = lines.predict(sec(k - 1 + h)), qm = model.predict(sec(k - 1 + h));
+          if (!ql || !qm) continue;
+          lines_sq += std::pow(log_rotvec(truth(k - 1 + h).conjugate() * *ql)[0], 2);
+          model_sq += std::pow(log_rotvec(truth(k - 1 + h).conjugate() * *qm)[0], 2);
+          ++n;
+        }
+      const Quat measured = truth(k) * exp_rotvec(Vec3(gauss(), gauss(), gauss()) * 2.0 * kRadPerArcsec);
+      const Vec3 xi = Vec3::Constant(8.0 * kRadPerArcsec), sigma = Vec3::Constant(2.0 * kRadPerArcsec);
+      lines.add(sec(k), measured, xi, sigma);
+      model.add(sec(k), measured, xi, sigma);
+    }
+  }
+  const double lines_rms = std::sqrt(lines_sq / n) * kArcsecPerRad, model_rms = std::sqrt(model_sq / n) * kArcsecPerRad;
+  std::printf("control residual about X, 1–2 s ahead: lines %.3f″, with the residual model %.3f″ (%d outputs)\n", lines_rms,
+              model_rms, n);
+  EXPECT_LT(model_rms, 0.95 * lines_rms);
+}

@@ -59,9 +59,10 @@ TEST(Kalman, OrbitalThirtyMinutesAndTrackersHalfASecondApart) {
 TEST(Kalman, AttitudeControlResidual) {
   const auto p = pooled("kalman orbital_jitter", [](std::uint64_t s) { return motion("orbital_jitter", 1800, s); }, "all", 120,
                         consistent("kalman orbital_jitter", "all", 120));
-  // Measured 3.8 / 4.8 / 6.0″ and 2.6 / 3.0 / 4.0 ″/s (the joint kind: 4.3 / 5.6 / 6.6″ and
-  // 11.5 ″/s). The acceptance (5″; rate 3 ″/s) is not met on Z: that axis is seen by tracker 2
-  // alone, 2″ once a second, against a residual up to 0.1 Hz predicted 1.1 s ahead.
+  // Measured 3.8 / 4.8 / 6.0″ and 2.6 / 3.0 / 4.0 ″/s (the joint kind: 3.9 / 4.4 / 5.1″ with its
+  // residual model's fit, and 11.5 ″/s). The acceptance (5″; rate 3 ″/s; no axis worse than the
+  // joint kind) is not met on Y and Z: Z is seen by tracker 2 alone, 2″ once a second, against a
+  // residual up to 0.1 Hz predicted 1.1 s ahead, and this kind's motion model knows no spectrum.
   expect_within(p.attitude_arcsec, 7.0, "attitude (acceptance 5″ not met on Z; see comment)");
   expect_within(p.rate_arcsec_s, 4.5, "rate (acceptance 3 ″/s not met on Z; see comment)");
 }

@@ -59,13 +59,14 @@ TEST(Orbital, AttitudeControlResidual) {
     spec.motion = "orbital_jitter";
     return spec;
   }, "all", 120);
-  // The acceptance asks 5″. Measured 4.4 / 5.6 / 6.9″ (900 s; the paper's single 20-epoch
-  // window: 8.6 / 9.5 / 10.9″). The prediction is 1–2 s ahead of the newest epoch, and a
-  // polynomial over any window cannot follow 10″ of motion at up to 0.1 Hz that far: the
-  // competing windows (predictor.shortest_window) take the 3- or 8-epoch fit where it misses
-  // least, which leaves the noise of so few epochs; the gyro's angle noise over that horizon is
-  // 12–17″ (docs/estimator.md). Held here at what the joint estimator does, so it cannot get
-  // worse unseen; the Kalman estimator (estimator.kind = "kalman") does 3.8 / 4.8 / 6.0″.
-  expect_within(p.attitude_arcsec, 8.0, "attitude (acceptance: 5″, not met on Y and Z; see comment)");
+  // The acceptance asks 5″. Measured 3.9 / 4.5 / 5.3″ (900 s; the paper's single 20-epoch
+  // window: 8.6 / 9.5 / 10.9″; the competing lines without the residual model's fit
+  // (predictor.residual_rms_arcsec = 0): 4.4 / 5.6 / 6.9″). The prediction is 1–2 s ahead of the
+  // newest epoch; the competing fits take, per axis, a line over the newest 3, 8 or 20 epochs or
+  // the residual model's kriged prediction, whichever has missed the new epochs least. What any
+  // linear predictor can do with these data is 2.8 / 3.5 / 3.5″, and only by knowing the
+  // simulated band's sharp edge (bench/prediction_floor; docs/estimator.md). Seeds 1–5 drew a
+  // larger residual about Z than the ensemble's. Held at 6″ so it cannot get worse unseen.
+  expect_within(p.attitude_arcsec, 6.0, "attitude (acceptance: 5″, not met on Z; see comment)");
   expect_within(p.rate_arcsec_s, 12.0, "rate");
 }
