@@ -108,7 +108,7 @@ void Predictor::score(Timestamp t, const Quat& q, const Vec3& threshold) {
 // The residual model's prediction as a quadratic through its values at 1, 2 and 3 s, and its
 // variance as the quadratic through the model's errors there (normal_inv's top row and column:
 // φᵀNφ = N00 + 2·N01·x + 2·N02·x²). Fewer than kMinEpochs epochs (a window rebuilding after a
-// cut) or epochs older than the model's table: not valid.
+// cut): not valid; epochs older than the model's table are left out (krige()).
 void Predictor::krige_candidate(Candidate& c, const double* x, const Vec3* y, const Vec3* w) {
   constexpr int kMinEpochs = 6;
   constexpr std::array<double, kKrigePoints> kAt{1.0, 2.0, 3.0};

@@ -31,12 +31,12 @@
 // Beyond the paper: one more competitor predicts the attitude-control residual itself
 // (predictor.residual_rms_arcsec, residual_band_hz; pipeline/residual_model.hpp): the kriging
 // prediction from the whole window's epochs, unbiased to the orbit's pointing and rate, held as
-// the quadratic through its values 1, 2 and 3 s past the newest epoch (where outputs and the next
-// epochs fall; between those points it differs from the prediction by under 0.1″ for a 10″
-// residual at 0.1 Hz), and stating the model's own error as its variance. It
-// passes more of the epochs' noise than the 8-epoch line and less than the 3-epoch one, and
-// competes in that order. On `orbital_jitter` (5 seeds) it took the joint kind from
-// 4.30 / 5.56 / 6.63″ to 3.89 / 4.40 / 5.06″; in smooth flight the whole window keeps winning.
+// the quadratic through its values 1, 2 and 3 s past the newest epoch, where outputs and the
+// next epochs fall (between them a quadratic departs from a sinusoid of amplitude A at f by at
+// most A·(2πf)³/16: 0.09″ for 5.8″ at 0.1 Hz), and stating the model's own error as its
+// variance. It passes more of the epochs' noise than the 8-epoch line and less than the 3-epoch
+// one, and competes in that order. On `orbital_jitter` (5 seeds) it took the joint kind from
+// 4.30 / 5.56 / 6.63″ to 3.89 / 4.42 / 5.07″; in smooth flight the whole window keeps winning.
 #pragma once
 
 #include <array>
