@@ -34,7 +34,7 @@ class ResidualCovariance {
 
   // rms_rad: the residual's RMS per axis; band_hz > kLowHz.
   ResidualCovariance(double rms_rad, double band_hz);
-  // Cov(x(t + τ), x(t)), rad²; |τ| ≤ kMaxLag_s.
+  // Cov(x(t + τ), x(t)), rad²; beyond kMaxLag_s the table's last value.
   double at(double tau_s) const;
   double variance() const { return table_.front(); }
 

@@ -44,6 +44,9 @@ TEST(ResidualModel, TheTableIsItsSpectrumsCovariance) {
     EXPECT_NEAR(c.at(tau), direct_cov(tau), 1e-3 * kRms * kRms) << "lag " << tau;
     EXPECT_EQ(c.at(tau), c.at(-tau));
   }
+  // Beyond the table, and not a number: its last value, never outside it.
+  EXPECT_EQ(c.at(1e300), c.at(ResidualCovariance::kMaxLag_s + 0.1));
+  EXPECT_EQ(c.at(std::nan("")), c.at(1e300));
   // A residual at up to 0.1 Hz decorrelates within seconds: half its variance by about 2 s.
   EXPECT_GT(c.at(1.0), 0.5 * c.variance());
   EXPECT_LT(c.at(5.0), 0.5 * c.variance());
