@@ -10,6 +10,7 @@
 // known. --line N also prints what a least-squares line through the newest N epochs does under
 // the same truth (the joint kind's predictor fits such lines).
 #include <CLI/CLI.hpp>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -63,11 +64,11 @@ int main(int argc, char** argv) {
                 f.rate_arcsec_s);
   }
   for (int n : lines) {
-    std::printf("line through the newest %d epochs: attitude", n);
-    for (int i = 0; i < 3; ++i) std::printf(" %s%.2f", i ? "/ " : "", sim::line_fit_error(truth, axes[i], horizons, n).attitude_arcsec);
-    std::printf(" ″, rate");
-    for (int i = 0; i < 3; ++i) std::printf(" %s%.2f", i ? "/ " : "", sim::line_fit_error(truth, axes[i], horizons, n).rate_arcsec_s);
-    std::printf(" ″/s\n");
+    std::array<sim::Floor, 3> f{};
+    for (int i = 0; i < 3; ++i) f[i] = sim::line_fit_error(truth, axes[i], horizons, n);
+    std::printf("line through the newest %d epochs: attitude %.2f / %.2f / %.2f ″, rate %.2f / %.2f / %.2f ″/s\n", n,
+                f[0].attitude_arcsec, f[1].attitude_arcsec, f[2].attitude_arcsec, f[0].rate_arcsec_s, f[1].rate_arcsec_s,
+                f[2].rate_arcsec_s);
   }
   if (seeds > 0) {
     const Vec3 r = sim::realised_residual_rate_rms(seeds, 1800.0, s.control_residual_arcsec);

@@ -8,34 +8,37 @@ namespace orientd {
 
 namespace {
 
-// Log-spaced frequencies from kLowHz to 40× the band (the roll-off has fallen by 40^-4 there);
-// 400 keep the table within 0.1 % of the spectrum's integral over its span (residual_model_test)
-// and its construction at 3.2 M instructions (callgrind), once.
+// Log-spaced frequencies from kLowHz to kResidualTopFactor × the band (the roll-off has fallen by
+// 40^-4 there); 400 keep the table within 0.1 % of the spectrum's integral over its span
+// (residual_model_test) and its construction at 3.2 M instructions (callgrind), once.
 constexpr int kSpectrumPoints = 400;
-constexpr double kTopFactor = 40.0;
 
 // Right-hand sides: the covariances with the prediction points and the trend (1, x).
 constexpr int kRhs = kKrigePoints + 2;
 }  // namespace
 
+double residual_power_per_log_hz(double f_hz, double band_hz, double rolloff) {
+  return f_hz <= band_hz ? 1.0 : std::pow(f_hz / band_hz, -rolloff);
+}
+
 ResidualCovariance::ResidualCovariance(double rms_rad, double band_hz) {
   const auto n_lags = static_cast<std::size_t>(std::ceil(kMaxLag_s / kStep_s)) + 2;
   table_.assign(n_lags, 0.0);
-  const double l0 = std::log(kLowHz), l1 = std::log(kTopFactor * band_hz);
-  std::vector<double> power(kSpectrumPoints);
+  const double l0 = std::log(kLowHz), l1 = std::log(kResidualTopFactor * band_hz);
+  std::vector<double> freq(kSpectrumPoints), power(kSpectrumPoints);
   double total = 0.0;
   for (int k = 0; k < kSpectrumPoints; ++k) {
-    const double f = std::exp(l0 + (k + 0.5) * (l1 - l0) / kSpectrumPoints);
-    power[k] = f <= band_hz ? 1.0 : std::pow(f / band_hz, -kRolloff);
+    freq[k] = std::exp(l0 + (k + 0.5) * (l1 - l0) / kSpectrumPoints);
+    power[k] = residual_power_per_log_hz(freq[k], band_hz, kRolloff);
     total += power[k];
   }
   for (int k = 0; k < kSpectrumPoints; ++k) {
-    const double f = std::exp(l0 + (k + 0.5) * (l1 - l0) / kSpectrumPoints);
     const double v = power[k] * rms_rad * rms_rad / total;
     // cos(2πf·i·step) by the three-term recurrence cos((i+1)θ) = 2cosθ·cos(iθ) − cos((i−1)θ),
     // whose rounding grows only linearly over the table's 652 steps.
-    const double two_cos = 2.0 * std::cos(2.0 * kPi * f * kStep_s);
-    double prev = std::cos(2.0 * kPi * f * kStep_s), cur = 1.0;  // cos(−θ), cos(0)
+    const double theta = 2.0 * kPi * freq[k] * kStep_s;
+    const double two_cos = 2.0 * std::cos(theta);
+    double prev = std::cos(theta), cur = 1.0;  // cos(−θ), cos(0)
     for (std::size_t i = 0; i < n_lags; ++i) {
       table_[i] += v * cur;
       const double next = two_cos * cur - prev;
@@ -82,9 +85,11 @@ bool compute_weights(const ResidualCovariance& cov, const double* x, const Vec3*
     rhs[kKrigePoints][i] = 1.0;
     rhs[kKrigePoints + 1][i] = x[i];
   }
-  // The Cholesky factor L (row-major, lower) and its transpose, for contiguous back substitution.
-  std::array<double, kKrigeMaxEpochs * kKrigeMaxEpochs> l, lt;
+  // The Cholesky factor L (row-major, lower; 32 KB of the output thread's prefaulted stack).
+  std::array<double, kKrigeMaxEpochs * kKrigeMaxEpochs> l;
   std::array<std::array<double, kKrigeMaxEpochs>, kRhs> solved;  // K⁻¹ · rhs
+  // K⁻¹ v in place: L y = v by rows, then Lᵀ x = y by L's rows too (each solved x_i is taken
+  // out of the entries above it).
   auto solve = [&](double* v) {
     for (int i = 0; i < n; ++i) {
       double s = v[i];
@@ -93,10 +98,9 @@ bool compute_weights(const ResidualCovariance& cov, const double* x, const Vec3*
       v[i] = s / row[i];
     }
     for (int i = n - 1; i >= 0; --i) {
-      double s = v[i];
-      const double* row = &lt[static_cast<std::size_t>(i) * kKrigeMaxEpochs];
-      for (int j = i + 1; j < n; ++j) s -= row[j] * v[j];
-      v[i] = s / row[i];
+      const double* row = &l[static_cast<std::size_t>(i) * kKrigeMaxEpochs];
+      v[i] /= row[i];
+      for (int j = 0; j < i; ++j) v[j] -= row[j] * v[i];
     }
   };
   auto dot = [n](const std::array<double, kKrigeMaxEpochs>& a, const std::array<double, kKrigeMaxEpochs>& b) {
@@ -122,7 +126,6 @@ bool compute_weights(const ResidualCovariance& cov, const double* x, const Vec3*
           } else {
             li[j] = s / lj[j];
           }
-          lt[static_cast<std::size_t>(j) * kKrigeMaxEpochs + i] = li[j];
         }
       }
       for (int c = 0; c < kRhs; ++c) {

@@ -25,6 +25,12 @@
 
 namespace orientd {
 
+// The residual's shape: power per log-frequency at f, flat up to band_hz and ∝ (f / band)^-rolloff
+// above, where a spectrum built from it stops at kResidualTopFactor × band. The model below uses
+// rolloff = ResidualCovariance::kRolloff; sim/prediction_floor.hpp evaluates others against it.
+inline constexpr double kResidualTopFactor = 40.0;
+double residual_power_per_log_hz(double f_hz, double band_hz, double rolloff);
+
 class ResidualCovariance {
  public:
   static constexpr double kLowHz = 0.005;       // slower than this the window's trend absorbs it

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "pipeline/quat.hpp"
+#include "pipeline/residual_model.hpp"
 #include "sim/tracker_model.hpp"
 
 namespace orientd::sim {
@@ -72,12 +73,12 @@ Eigen::MatrixXd observation_cov(const ResidualSpectrum& signal, const Observatio
 }  // namespace
 
 ResidualSpectrum::ResidualSpectrum(double lo_hz, double hi_hz, double rms_arcsec, double rolloff) {
-  const double top = rolloff > 0.0 ? 40.0 * hi_hz : hi_hz;
+  const double top = rolloff > 0.0 ? kResidualTopFactor * hi_hz : hi_hz;
   const double l0 = std::log(lo_hz), l1 = std::log(top);
   double total = 0.0;
   for (int i = 0; i < kSpectrumPoints; ++i) {
     const double f = std::exp(l0 + (i + 0.5) * (l1 - l0) / kSpectrumPoints);
-    const double p = f <= hi_hz ? 1.0 : std::pow(f / hi_hz, -rolloff);
+    const double p = residual_power_per_log_hz(f, hi_hz, rolloff);
     w_rad_s_.push_back(2.0 * kPi * f);
     var_.push_back(p);
     total += p;
