@@ -141,6 +141,10 @@ const std::vector<KeySpec>& key_specs() {
        FIELD(estimator.kalman.accel_tau_s)},
       {"kalman.adapt_updates", Kind::kInt, "results", 1, 100000, 1,
        "kalman: tracker results the innovation matching averages over", FIELD(estimator.kalman.adapt_updates)},
+      {"kalman.residual_terms", Kind::kInt, "-", 0, 2, 1,
+       "kalman: the attitude-control residual (predictor.residual_rms_arcsec, residual_band_hz) as this many second-order "
+       "terms per axis, in a second filter; the outputs carry it on the axes where it predicts the trackers better (0: none)",
+       FIELD(estimator.kalman.residual_terms)},
       {"kalman.jerk_manoeuvre_arcsec_s3_sqrt_hz", Kind::kDouble, "arcsec/s^3/sqrt(Hz)", 0.0, 1e6, kAs,
        "kalman: white jerk driving the angular acceleration during a manoeuvre", FIELD(estimator.kalman.jerk_manoeuvre_rad_s3_sqrt_hz)},
       {"kalman.accel_noise_arcsec_s2_sqrt_hz", Kind::kDouble, "arcsec/s^2/sqrt(Hz)", 0.0, 1e6, kAs,
@@ -200,7 +204,8 @@ const std::vector<KeySpec>& key_specs() {
       {"predictor.residual_rms_arcsec", Kind::kDouble, "arcsec", 0.0, 3600.0, kAs,
        "the attitude-control residual the spacecraft flies with, RMS per axis: one more competing fit predicts it from the "
        "epochs (a random process flat per log-frequency from 0.005 Hz to predictor.residual_band_hz, rolling off above), "
-       "with the competing windows (predictor.shortest_window > 0); 0: none",
+       "with the competing windows (predictor.shortest_window > 0), and the kalman kind models it (kalman.residual_terms); "
+       "0: none",
        FIELD(estimator.predictor.residual_rms_rad)},
       {"predictor.residual_band_hz", Kind::kDouble, "Hz", 0.01, 1.0, 1,
        "the attitude control loop's bandwidth: the residual rolls off above it (within 2x is enough)",

@@ -63,6 +63,7 @@ namespace orientd {
   X(kalman_gyro_short) /* blocks with under half their samples (a gap's edges), not fused */ \
   X(kalman_tracker_updates) /* tracker results applied at the horizon */ \
   X(kalman_tracker_gated) /* tracker results refused by the chi-square gate */ \
+  X(kalman_model_switches) /* the outputs changed motion model (with and without the control residual) */ \
   X(kalman_tracker_late) /* tracker results exposed before the horizon (arrived too late) */ \
   X(kalman_resets) /* the filter restarted from a tracker (start, or persistent gate refusals) */ \
   X(kalman_manoeuvre_starts) \

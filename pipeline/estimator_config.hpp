@@ -142,6 +142,10 @@ struct KalmanConfig {
   double accel_sigma_max_rad_s2 = 10.0 * kRadPerArcsec;
   double accel_tau_s = 1.0;
   int adapt_updates = 100;
+  // The attitude-control residual (predictor.residual_rms / residual_band, the spacecraft's) as
+  // this many second-order terms per axis on top of the smooth motion (0: none; at most
+  // kKfResidualTerms, pipeline/kalman_filter.hpp).
+  int residual_terms = 2;
   double jerk_manoeuvre_rad_s3_sqrt_hz = 8.0 * kRadPerArcsec;
   double accel_noise_rad_s2_sqrt_hz = 0.01 * kRadPerArcsec;
   // 1σ at start (or for a state not restored).

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "pipeline/input_checks.hpp"
+#include "pipeline/residual_model.hpp"
 
 namespace orientd {
 namespace {
@@ -19,6 +20,11 @@ constexpr int kOnsetBlocks = 4;        // 0.2 s of 50 ms blocks
 constexpr double kOnsetChi2 = 16.0;      // 3 dof
 constexpr double kOnsetLongChi2 = 8.0;     // ... and their 1 s mean beyond this
 constexpr double kOnsetLong_s = 1.0;
+// The two motion models' log-likelihood ratio per axis (a leaky sum over about
+// kModelMemoryResults tracker results) must pass this, in nats, for the output filter to change
+// model on that axis.
+constexpr double kModelSwitchNats = 2.0;
+constexpr double kModelMemoryResults = 1000.0;
 
 }  // namespace
 
@@ -37,6 +43,13 @@ KalmanEstimator::KalmanEstimator(const EstimatorConfig& cfg)
   ref_from_sensor_rates_ = sensor_from_ref.inverse();  // the triad is checked non-degenerate at config load
   horizon_.f.set_axes(axes);
   pass_.f.set_axes(axes);
+  const int terms = std::clamp(kcfg_.residual_terms, 0, kKfResidualTerms);
+  std::array<double, kKfResidualTerms> f0{}, sigma{};
+  residual_terms(cfg.predictor.residual_rms_rad, cfg.predictor.residual_band_hz, terms, f0.data(), sigma.data());
+  for (int k = 0; k < terms; ++k) residual_model_[k] = KalmanResidualTerm{f0[k], sigma[k]};
+  companion_.f.set_axes(axes);
+  companion_.f.set_residual(residual_model_);
+  companion_on_ = companion_.f.has_residual();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -120,7 +133,7 @@ void KalmanEstimator::on_tracker(const TrackerSample& s_in) {
 // A Λ sample from two results at one exposure time (simultaneous, or one carried by the filter):
 // its 1σ per st1 axis is tracker 1's, tracker 2's seen in st1 axes and the carrying's (isotropic).
 void KalmanEstimator::add_lambda_pair(const Quat& q1, const Quat& q2, double extra_rad) {
-  const Vec3 sigma = cfg_.tracker.sigma_rad * (1.0 + cfg_.tracker.sigma_growth_per_deg_s * horizon_.f.omega().norm() / kRadPerDeg);
+  const Vec3 sigma = cfg_.tracker.sigma_rad * (1.0 + cfg_.tracker.sigma_growth_per_deg_s * horizon_.f.rate().norm() / kRadPerDeg);
   const Mat3 st1_from_st2 = lambda_.lambda().toRotationMatrix().transpose();
   const Vec3 sample_sigma =
       (sigma.cwiseAbs2() + st1_from_st2.cwiseAbs2() * sigma.cwiseAbs2() + Vec3::Constant(extra_rad * extra_rad)).cwiseSqrt();
@@ -139,9 +152,9 @@ void KalmanEstimator::add_lambda_pair(const Quat& q1, const Quat& q2, double ext
 KalmanProcessNoise KalmanEstimator::noise(const Detector& d) const {
   KalmanProcessNoise n;
   if (d.manoeuvre) {
-    n.jerk_psd = kcfg_.jerk_manoeuvre_rad_s3_sqrt_hz * kcfg_.jerk_manoeuvre_rad_s3_sqrt_hz;
+    n.jerk_psd.setConstant(kcfg_.jerk_manoeuvre_rad_s3_sqrt_hz * kcfg_.jerk_manoeuvre_rad_s3_sqrt_hz);
   } else {
-    n.jerk_psd = 2.0 * d.accel_sigma_rad_s2 * d.accel_sigma_rad_s2 / kcfg_.accel_tau_s;
+    n.jerk_psd = 2.0 * d.accel_sigma_rad_s2.cwiseAbs2() / kcfg_.accel_tau_s;
     n.accel_tau_s = kcfg_.accel_tau_s;
   }
   n.accel_psd = kcfg_.accel_noise_rad_s2_sqrt_hz * kcfg_.accel_noise_rad_s2_sqrt_hz;
@@ -205,12 +218,12 @@ Vec3 KalmanEstimator::Detector::recent_mean(int n, double& chi2) const {
 // ---------------------------------------------------------------------------------------------
 // Events on a filter
 
-bool KalmanEstimator::apply_tracker(Step& st, const TrackerSample& s, double* nis, Quat* q_ref_pred) const {
+bool KalmanEstimator::apply_tracker(Step& st, const TrackerSample& s, double* nis, Quat* q_ref_pred, Vec3* axis_log_lik) const {
   st.f.predict((s.t_exposure - st.t).to_seconds(), noise(st.det));
   st.t = std::max(st.t, s.t_exposure);
-  if (q_ref_pred != nullptr) *q_ref_pred = st.f.q();
+  if (q_ref_pred != nullptr) *q_ref_pred = st.f.attitude();
   const Quat c = ref_from_st(s.tracker);
-  const bool ok = st.f.update_tracker(s.q_inertial_from_st, c, tracker_covariance(s.tracker, st.f.omega()), kcfg_.gate_nis, nis);
+  const bool ok = st.f.update_tracker(s.q_inertial_from_st, c, tracker_covariance(s.tracker, st.f.rate()), kcfg_.gate_nis, nis, axis_log_lik);
   if (ok) st.newest_exposure[s.tracker - 1] = s.t_exposure;
   return ok;
 }
@@ -281,7 +294,7 @@ void KalmanEstimator::start(const TrackerSample& s) {
   const bool keep = started_;
   const Vec3 b = horizon_.f.bias(), sc = horizon_.f.scale();
   const Vec3 b_sigma = horizon_.f.sigma(KalmanFilter::kBias), s_sigma = horizon_.f.sigma(KalmanFilter::kScale);
-  KfVec sigma0;
+  KfVec sigma0 = KfVec::Zero();  // the residual terms: reset() sets them
   const Mat3 ref_from_st = c.toRotationMatrix();
   sigma0.segment<3>(KalmanFilter::kTheta) = (ref_from_st.cwiseAbs2() * cfg_.tracker.sigma_rad.cwiseAbs2()).cwiseSqrt();
   sigma0.segment<3>(KalmanFilter::kOmega).setConstant(kcfg_.rate_sigma0_rad_s);
@@ -299,12 +312,26 @@ void KalmanEstimator::start(const TrackerSample& s) {
     }
   }
   if (restored_ && !keep) set_calibration(*restored_);
-  const double accel_sigma = keep ? horizon_.det.accel_sigma_rad_s2 : kcfg_.accel_sigma_quiet_rad_s2;
+  const Vec3 accel_sigma = keep ? horizon_.det.accel_sigma_rad_s2 : Vec3::Constant(kcfg_.accel_sigma_quiet_rad_s2);
+  // The companion's quiet motion is the residual model's: its α starts at the floor and rises
+  // only if the data ask (from the quiet filter's start, orbital_jitter was 3.63 / 4.13 / 4.87″
+  // against 3.57 / 4.11 / 4.81″).
+  const Vec3 companion_accel_sigma = keep ? companion_.det.accel_sigma_rad_s2 : Vec3::Constant(kcfg_.accel_sigma_min_rad_s2);
   horizon_.det = Detector{};
   horizon_.det.accel_sigma_rad_s2 = accel_sigma;
   horizon_.t = s.t_exposure;
   horizon_.newest_exposure = {};
   horizon_.newest_exposure[s.tracker - 1] = s.t_exposure;
+  if (companion_on_) {
+    companion_ = horizon_;
+    companion_.f.set_residual(residual_model_);
+    companion_.f.reset_residual();
+    companion_.det.accel_sigma_rad_s2 = companion_accel_sigma;
+    // The output filter: the companion, without the residual on the axes the data refuse it.
+    chosen_ = companion_;
+    for (int a = 0; a < 3; ++a) chosen_.f.set_residual_axis(a, residual_axes_[a]);
+    sync_chosen_motion();
+  }
   started_ = true;
   consecutive_gated_ = 0;
   gated_trackers_ = 0;
@@ -322,7 +349,7 @@ void KalmanEstimator::propagated_pair(const TrackerSample& s, const Quat& q_ref_
   const Quat delta_ref = other->q_ref_post.conjugate() * q_ref_pred;
   const Quat c_other = ref_from_st(other->s.tracker);
   const Quat q_other_now = (other->s.q_inertial_from_st * c_other.conjugate() * delta_ref * c_other).normalized();
-  const double carry_rad = horizon_.f.sigma(KalmanFilter::kOmega).norm() * dt.to_seconds();
+  const double carry_rad = diag_sqrt(horizon_.f.rate_cov()).norm() * dt.to_seconds();
   other->paired = true;
   if (s.tracker == 1) add_lambda_pair(s.q_inertial_from_st, q_other_now, carry_rad);
   else add_lambda_pair(q_other_now, s.q_inertial_from_st, carry_rad);
@@ -331,12 +358,33 @@ void KalmanEstimator::propagated_pair(const TrackerSample& s, const Quat& q_ref_
 // Covariance matching of the quiet motion model: the mean normalised innovation of the tracker
 // results (3 degrees of freedom) says whether the model predicts the motion as well as it claims.
 // The RMS moves by at most ±2 % per result, so a few outliers or a noisy minute do not swing it.
-void KalmanEstimator::adapt(double nis) {
-  Detector& d = horizon_.det;
+void KalmanEstimator::adapt(Detector& d, double nis) const {
   const double n = std::max(1, kcfg_.adapt_updates);
   d.nis_mean += (std::min(nis, kcfg_.gate_nis) - d.nis_mean) / n;
   const double step = std::clamp(std::pow(d.nis_mean / 3.0, 1.0 / n), 0.98, 1.02);
-  d.accel_sigma_rad_s2 = std::clamp(d.accel_sigma_rad_s2 * step * step, kcfg_.accel_sigma_min_rad_s2, kcfg_.accel_sigma_max_rad_s2);
+  d.accel_sigma_rad_s2 = (d.accel_sigma_rad_s2 * (step * step)).cwiseMax(kcfg_.accel_sigma_min_rad_s2).cwiseMin(kcfg_.accel_sigma_max_rad_s2);
+}
+
+// The output filter's quiet α per axis: the companion's where it carries the residual, the quiet
+// filter's elsewhere (it does not match its own).
+void KalmanEstimator::sync_chosen_motion() {
+  for (int a = 0; a < 3; ++a)
+    chosen_.det.accel_sigma_rad_s2[a] = residual_axes_[a] ? companion_.det.accel_sigma_rad_s2[a] : horizon_.det.accel_sigma_rad_s2[a];
+}
+
+// The two motion models compared on the same tracker result, per reference axis: `diff` is the
+// companion's (with the residual) log-likelihood minus the quiet filter's. The output filter
+// carries the residual on an axis once the leaky sum is above kModelSwitchNats there, and drops
+// it once the sum is below −kModelSwitchNats.
+void KalmanEstimator::compare_models(const Vec3& diff) {
+  model_log_ratio_ = model_log_ratio_ * (1.0 - 1.0 / kModelMemoryResults) + diff;
+  for (int a = 0; a < 3; ++a) {
+    const bool on = residual_axes_[a] ? model_log_ratio_[a] > -kModelSwitchNats : model_log_ratio_[a] > kModelSwitchNats;
+    if (on == residual_axes_[a]) continue;
+    residual_axes_[a] = on;
+    chosen_.f.set_residual_axis(a, on);
+    ++counters_.kalman_model_switches;
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -355,14 +403,23 @@ void KalmanEstimator::advance_horizon(Timestamp t_target) {
         continue;
       }
       double nis = 0.0;
+      Vec3 log_lik = Vec3::Zero(), log_lik_c = Vec3::Zero();
       Quat q_pred = quat_identity();
-      if (apply_tracker(horizon_, s, &nis, &q_pred)) {
+      if (companion_on_) {
+        double nis_c = 0.0;
+        if (apply_tracker(companion_, s, &nis_c, nullptr, &log_lik_c) && !companion_.det.manoeuvre) adapt(companion_.det, nis_c);
+        apply_tracker(chosen_, s, nullptr);
+      }
+      const bool ok = apply_tracker(horizon_, s, &nis, &q_pred, &log_lik);
+      if (companion_on_) compare_models(log_lik_c - log_lik);
+      if (ok) {
         ++counters_.kalman_tracker_updates;
         propagated_pair(s, q_pred);
-        applied_[s.tracker - 1] = Applied{s, horizon_.f.q(), false};
+        applied_[s.tracker - 1] = Applied{s, horizon_.f.attitude(), false};
         consecutive_gated_ = 0;
         gated_trackers_ = 0;
-        if (!horizon_.det.manoeuvre) adapt(nis);
+        if (!horizon_.det.manoeuvre) adapt(horizon_.det, nis);
+        if (companion_on_) sync_chosen_motion();
       } else {
         ++counters_.kalman_tracker_gated;
         ++counters_.tracker_outlier;
@@ -383,6 +440,10 @@ void KalmanEstimator::advance_horizon(Timestamp t_target) {
     blocks_head_ = (blocks_head_ + 1) % blocks_.size();
     --blocks_size_;
     if (!started_) continue;
+    if (companion_on_) {
+      apply_block(companion_, b);
+      apply_block(chosen_, b);
+    }
     switch (apply_block(horizon_, b)) {
       case DetectorEvent::kStart: ++counters_.kalman_manoeuvre_starts; break;
       case DetectorEvent::kChange: ++counters_.kalman_motion_changes; break;
@@ -403,7 +464,7 @@ void KalmanEstimator::advance_horizon(Timestamp t_target) {
 // quiet model made of the onset.
 void KalmanEstimator::run_pass() {
   for (int attempt = 0; attempt < 2; ++attempt) {
-    pass_ = horizon_;
+    pass_ = companion_on_ ? chosen_ : horizon_;
     bool detected = false;
     std::size_t bi = 0, pi = 0;
     for (;;) {
@@ -458,11 +519,10 @@ EstimatorOutput KalmanEstimator::output_at(Timestamp t) {
 
     const Quat& body = cfg_.q_ref_from_body;
     const Mat3 body_from_ref = body.toRotationMatrix().transpose();
-    out.q_inertial_from_body = (pass_.f.q() * body).normalized();
-    out.omega_body_rad_s = body_from_ref * pass_.f.omega();
-    const KfMat& P = pass_.f.P();
-    out.sigma_attitude_rad = diag_sqrt(body_from_ref * P.block<3, 3>(KalmanFilter::kTheta, KalmanFilter::kTheta) * body_from_ref.transpose());
-    const Mat3 rate_cov = body_from_ref * P.block<3, 3>(KalmanFilter::kOmega, KalmanFilter::kOmega) * body_from_ref.transpose() +
+    out.q_inertial_from_body = (pass_.f.attitude() * body).normalized();
+    out.omega_body_rad_s = body_from_ref * pass_.f.rate();
+    out.sigma_attitude_rad = diag_sqrt(body_from_ref * pass_.f.attitude_cov() * body_from_ref.transpose());
+    const Mat3 rate_cov = body_from_ref * pass_.f.rate_cov() * body_from_ref.transpose() +
                           Mat3::Identity() * (kcfg_.rate_jitter_rad_s * kcfg_.rate_jitter_rad_s);
     // A manoeuvre's first half second: the motion has changed, the detector has not fired yet,
     // and the quiet model's covariance does not know. The newest 0.2 s of rate-sensor
@@ -519,11 +579,16 @@ CalibrationState KalmanEstimator::calibration() const {
   return c;
 }
 
+// On every filter that runs (the companion and the output filter too, once started: an import
+// during flight reaches the outputs).
 void KalmanEstimator::set_calibration(const CalibrationState& s) {
-  for (int i = 0; i < 3; ++i) {
-    const double k_g = ground_.scale_per_rad_s[i];
-    horizon_.f.set_bias(i, (s.params.offset[i] - ground_.offset[i]) / k_g, kcfg_.restored_offset_sigma_rad_s);
-    horizon_.f.set_scale(i, s.params.scale_per_rad_s[i] / k_g - 1.0, kcfg_.restored_scale_sigma_rel);
+  for (Step* st : {&horizon_, &companion_, &chosen_}) {
+    if (st != &horizon_ && !(companion_on_ && started_)) continue;
+    for (int i = 0; i < 3; ++i) {
+      const double k_g = ground_.scale_per_rad_s[i];
+      st->f.set_bias(i, (s.params.offset[i] - ground_.offset[i]) / k_g, kcfg_.restored_offset_sigma_rad_s);
+      st->f.set_scale(i, s.params.scale_per_rad_s[i] / k_g - 1.0, kcfg_.restored_scale_sigma_rel);
+    }
   }
 }
 

@@ -55,7 +55,7 @@ class KalmanEstimator final : public Estimator {
     Timestamp inflated_at;  // the newest change of model (entered, or the motion changed again)
     Timestamp ahead_applied;  // the change seen ahead that this filter has applied
     // The quiet model's α RMS, matched to the tracker innovations (see adapt()).
-    double accel_sigma_rad_s2 = 0.0;
+    Vec3 accel_sigma_rad_s2 = Vec3::Zero();  // per reference axis
     double nis_mean = 3.0;
     double statistic() const;
     // The newest `n` blocks' mean innovation per sensor and its χ² against their stated spread.
@@ -73,10 +73,12 @@ class KalmanEstimator final : public Estimator {
   void push_block(const Block& b);
   void advance_horizon(Timestamp t_target);
   void start(const TrackerSample& s);
-  void adapt(double tracker_nis);
+  void adapt(Detector& d, double tracker_nis) const;
+  void compare_models(const Vec3& log_lik_diff);
+  void sync_chosen_motion();
   // One event on a Step; the horizon counts, the output pass does not.
   // q_ref_pred, if set, gets the attitude predicted to the exposure (before the update).
-  bool apply_tracker(Step& st, const TrackerSample& s, double* nis, Quat* q_ref_pred = nullptr) const;
+  bool apply_tracker(Step& st, const TrackerSample& s, double* nis, Quat* q_ref_pred = nullptr, Vec3* axis_log_lik = nullptr) const;
   DetectorEvent apply_block(Step& st, const Block& b) const;
   void enter_manoeuvre(Step& st, double rate_var, double accel_var) const;
   void run_pass();
@@ -118,6 +120,18 @@ class KalmanEstimator final : public Estimator {
 
   bool started_ = false;
   Step horizon_;
+  // The same events on a filter that also carries the attitude-control residual
+  // (predictor.residual_rms / residual_band as kalman.residual_terms second-order terms), and on
+  // the output filter, which carries it on the axes where the companion predicts the tracker
+  // results better than the quiet filter (compare_models). The quiet filter (horizon_) keeps the
+  // books: counters, Λ pairs, calibration, restarts.
+  KalmanResidualModel residual_model_{};
+  bool companion_on_ = false;
+  Step companion_;
+  Step chosen_;
+  Vec3 model_log_ratio_ = Vec3::Zero();
+  // The spacecraft flies with the residual it is configured with, until the data say otherwise.
+  std::array<bool, 3> residual_axes_{true, true, true};
   Step pass_;  // scratch for the output pass
   int consecutive_gated_ = 0;       // tracker results refused in a row ...
   unsigned gated_trackers_ = 0;     // ... and from which trackers (bit 0: 1, bit 1: 2)

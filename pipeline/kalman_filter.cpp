@@ -11,12 +11,139 @@ Mat3 skew(const Vec3& v) {
   return m;
 }
 
+// A residual term's rate is ω0 times its angle (both stationary, uncorrelated).
+double term_omega0(const KalmanResidualTerm& t) { return 2.0 * kPi * t.f0_hz; }
+
+// The covariance of the sum of the 3-wide state blocks starting at first[] (P's blocks summed).
+Mat3 summed_cov(const KfMat& P, const std::array<int, 1 + kKfResidualTerms>& first) {
+  Mat3 c = Mat3::Zero();
+  for (const int a : first)
+    for (const int b : first) c += P.block<3, 3>(a, b);
+  return c;
+}
+
+// A smooth-motion block (θ or ω) and the residual terms' blocks of the same kind.
+std::array<int, 1 + kKfResidualTerms> with_residual(int base, bool rate) {
+  std::array<int, 1 + kKfResidualTerms> b{};
+  b[0] = base;
+  for (int k = 0; k < kKfResidualTerms; ++k) b[1 + k] = rate ? KalmanFilter::residual_rate(k) : KalmanFilter::residual_angle(k);
+  return b;
+}
+
 }  // namespace
 
 void KalmanFilter::reset(const Quat& q, const KfVec& sigma0) {
   q_ = q.normalized();
   omega_ = alpha_ = bias_ = gm_ = scale_ = Vec3::Zero();
   P_ = sigma0.cwiseAbs2().asDiagonal();
+  reset_residual();
+}
+
+void KalmanFilter::reset_residual() {
+  res_x_.fill(Vec3::Zero());
+  res_v_.fill(Vec3::Zero());
+  P_.middleRows<6 * kKfResidualTerms>(kResidual).setZero();
+  P_.middleCols<6 * kKfResidualTerms>(kResidual).setZero();
+  for (int i = 0; i < 3; ++i)
+    if (residual_on_[i]) set_residual_stationary(i);
+}
+
+void KalmanFilter::set_residual_stationary(int a) {
+  for (int k = 0; k < kKfResidualTerms; ++k) {
+    const double sx = residual_[k].sigma_rad, sv = term_omega0(residual_[k]) * sx;
+    P_(residual_angle(k) + a, residual_angle(k) + a) = sx * sx;
+    P_(residual_rate(k) + a, residual_rate(k) + a) = sv * sv;
+  }
+}
+
+void KalmanFilter::set_residual_axis(int a, bool on) {
+  if (residual_on_[a] == on) return;
+  residual_on_[a] = on;
+  if (on) {
+    set_residual_stationary(a);
+    return;
+  }
+  // θ_a += Σ x_k,a and ω_a += Σ v_k,a (state and covariance: P ← J P Jᵀ by rows, then columns).
+  double x_sum = 0.0;
+  for (int k = 0; k < kKfResidualTerms; ++k) {
+    x_sum += res_x_[k][a];
+    omega_[a] += res_v_[k][a];
+    P_.row(kTheta + a) += P_.row(residual_angle(k) + a);
+    P_.row(kOmega + a) += P_.row(residual_rate(k) + a);
+  }
+  for (int k = 0; k < kKfResidualTerms; ++k) {
+    P_.col(kTheta + a) += P_.col(residual_angle(k) + a);
+    P_.col(kOmega + a) += P_.col(residual_rate(k) + a);
+  }
+  q_ = (q_ * exp_rotvec(Vec3::Unit(a) * x_sum)).normalized();
+  for (int k = 0; k < kKfResidualTerms; ++k) {
+    res_x_[k][a] = 0.0;
+    res_v_[k][a] = 0.0;
+    for (const int i : {residual_angle(k) + a, residual_rate(k) + a}) {
+      P_.row(i).setZero();
+      P_.col(i).setZero();
+    }
+  }
+}
+
+Vec3 KalmanFilter::residual_angle_sum() const {
+  Vec3 r = Vec3::Zero();
+  for (const Vec3& x : res_x_) r += x;
+  return r;
+}
+
+Vec3 KalmanFilter::residual_rate_sum() const {
+  Vec3 r = Vec3::Zero();
+  for (const Vec3& v : res_v_) r += v;
+  return r;
+}
+
+Quat KalmanFilter::attitude() const { return (q_ * exp_rotvec(residual_angle_sum())).normalized(); }
+Vec3 KalmanFilter::rate() const { return omega_ + residual_rate_sum(); }
+
+Mat3 KalmanFilter::attitude_cov() const {
+  return summed_cov(P_, with_residual(kTheta, false));
+}
+
+Mat3 KalmanFilter::rate_cov() const {
+  return summed_cov(P_, with_residual(kOmega, true));
+}
+
+// Each term, per axis, is the damped oscillator ẍ + 2ζω0·ẋ + ω0²·x = w with ζ = 1/√2, whose
+// transition over dt is exact (e^{A·dt} in closed form) and whose process noise is
+// P∞ − Φ P∞ Φᵀ, P∞ = diag(σ², (ω0σ)²): exact for a stationary process at any dt.
+void KalmanFilter::predict_residual(double dt) {
+  for (int k = 0; k < kKfResidualTerms; ++k) {
+    const KalmanResidualTerm& term = residual_[k];
+    if (!(term.sigma_rad > 0.0)) continue;
+    const double w0 = term_omega0(term);
+    const double a = w0 / std::sqrt(2.0);  // ζ·ω0, equal to the damped frequency at ζ = 1/√2
+    const double e = std::exp(-a * dt), c = std::cos(a * dt), sn = std::sin(a * dt);
+    const double p11 = e * (c + sn), p12 = e * sn / a, p21 = -e * w0 * w0 * sn / a, p22 = e * (c - sn);
+    const int ix = residual_angle(k), iv = residual_rate(k);
+    Eigen::Matrix<double, 3, kKfN> rx = p11 * P_.middleRows<3>(ix) + p12 * P_.middleRows<3>(iv);
+    Eigen::Matrix<double, 3, kKfN> rv = p21 * P_.middleRows<3>(ix) + p22 * P_.middleRows<3>(iv);
+    P_.middleRows<3>(ix) = rx;
+    P_.middleRows<3>(iv) = rv;
+    Eigen::Matrix<double, kKfN, 3> cx = p11 * P_.middleCols<3>(ix) + p12 * P_.middleCols<3>(iv);
+    Eigen::Matrix<double, kKfN, 3> cv = p21 * P_.middleCols<3>(ix) + p22 * P_.middleCols<3>(iv);
+    P_.middleCols<3>(ix) = cx;
+    P_.middleCols<3>(iv) = cv;
+    const Vec3 x = res_x_[k], v = res_v_[k];
+    res_x_[k] = p11 * x + p12 * v;
+    res_v_[k] = p21 * x + p22 * v;
+    const double sx2 = term.sigma_rad * term.sigma_rad, sv2 = w0 * w0 * sx2;
+    const double q11 = sx2 - (p11 * p11 * sx2 + p12 * p12 * sv2);
+    const double q12 = -(p11 * p21 * sx2 + p12 * p22 * sv2);
+    const double q22 = sv2 - (p21 * p21 * sx2 + p22 * p22 * sv2);
+    for (int i = 0; i < 3; ++i) {
+      if (!residual_on_[i]) continue;
+      P_(ix + i, ix + i) += q11;
+      P_(ix + i, iv + i) += q12;
+      P_(iv + i, ix + i) += q12;
+      P_(iv + i, iv + i) += q22;
+    }
+  }
 }
 
 void KalmanFilter::predict(double dt, const KalmanProcessNoise& n) {
@@ -53,12 +180,13 @@ void KalmanFilter::predict(double dt, const KalmanProcessNoise& n) {
   // Q of a triple integrator driven by white jerk (PSD qj) plus a double integrator driven by
   // white acceleration (PSD qa), per axis (the Singer decay over one block, dt ≪ τ, is left out
   // of Q).
-  const double qj = n.jerk_psd, qa = n.accel_psd;
+  const double qa = n.accel_psd;
   const double d2 = dt * dt, d3 = d2 * dt, d4 = d3 * dt, d5 = d4 * dt;
-  const double q_tt = qj * d5 / 20.0 + qa * d3 / 3.0, q_tw = qj * d4 / 8.0 + qa * d2 / 2.0, q_ta = qj * d3 / 6.0;
-  const double q_ww = qj * d3 / 3.0 + qa * dt, q_wa = qj * d2 / 2.0, q_aa = qj * dt;
   const double q_bb = n.bias_psd * dt, q_gg = n.gm_sigma_rad_s * n.gm_sigma_rad_s * (1.0 - phi * phi);
   for (int i = 0; i < 3; ++i) {
+    const double qj = n.jerk_psd[i];
+    const double q_tt = qj * d5 / 20.0 + qa * d3 / 3.0, q_tw = qj * d4 / 8.0 + qa * d2 / 2.0, q_ta = qj * d3 / 6.0;
+    const double q_ww = qj * d3 / 3.0 + qa * dt, q_wa = qj * d2 / 2.0, q_aa = qj * dt;
     P(kTheta + i, kTheta + i) += q_tt;
     P(kTheta + i, kOmega + i) += q_tw;
     P(kOmega + i, kTheta + i) += q_tw;
@@ -71,6 +199,7 @@ void KalmanFilter::predict(double dt, const KalmanProcessNoise& n) {
     P(kBias + i, kBias + i) += q_bb;
     P(kGm + i, kGm + i) += q_gg;
   }
+  predict_residual(dt);
 }
 
 void KalmanFilter::inject(const KfVec& dx) {
@@ -80,25 +209,32 @@ void KalmanFilter::inject(const KfVec& dx) {
   bias_ += dx.segment<3>(kBias);
   gm_ += dx.segment<3>(kGm);
   scale_ += dx.segment<3>(kScale);
+  for (int k = 0; k < kKfResidualTerms; ++k) {
+    res_x_[k] += dx.segment<3>(residual_angle(k));
+    res_v_[k] += dx.segment<3>(residual_rate(k));
+  }
 }
 
 KalmanFilter::Innovation KalmanFilter::update_gyro(const Vec3& z, double lag_s, const Vec3& r_var) {
   // Three scalar updates, one per sensor (their noises are independent): no 18×3 gain, no 3×3
   // inverse, and each uses the state the previous one left.
+  // The residual's rate counts at the block's end (its change over the block's lag, about
+  // 2″/s² × 25 ms, is left out).
   Innovation out;
   for (int i = 0; i < 3; ++i) {
     const Vec3& ax = axes_[i];
-    const Vec3 w_mean = omega_ - alpha_ * lag_s;
+    const Vec3 w_mean = omega_ - alpha_ * lag_s + residual_rate_sum();
     const double gain = 1.0 + scale_[i];
     const double h = gain * ax.dot(w_mean) + bias_[i] + gm_[i];
-    Eigen::Matrix<double, 1, kKfN> H = Eigen::Matrix<double, 1, kKfN>::Zero();
-    H.segment<3>(kOmega) = gain * ax.transpose();
-    H.segment<3>(kAlpha) = -gain * lag_s * ax.transpose();
-    H(kBias + i) = 1.0;
-    H(kGm + i) = 1.0;
-    H(kScale + i) = ax.dot(w_mean);
-    const KfVec ph = P_ * H.transpose();
-    const double s = H.dot(ph) + r_var[i];
+    // H is sparse (ω, α, v_k along the axis; this sensor's b, g and s): P·Hᵀ by its columns.
+    const Vec3 h_w = gain * ax, h_a = -gain * lag_s * ax;
+    const double h_s = ax.dot(w_mean);
+    KfVec ph = P_.middleCols<3>(kOmega) * h_w + P_.middleCols<3>(kAlpha) * h_a + P_.col(kBias + i) + P_.col(kGm + i) +
+               P_.col(kScale + i) * h_s;
+    for (int k = 0; k < kKfResidualTerms; ++k) ph.noalias() += P_.middleCols<3>(residual_rate(k)) * h_w;
+    double hph = h_w.dot(ph.segment<3>(kOmega)) + h_a.dot(ph.segment<3>(kAlpha)) + ph[kBias + i] + ph[kGm + i] + h_s * ph[kScale + i];
+    for (int k = 0; k < kKfResidualTerms; ++k) hph += h_w.dot(ph.segment<3>(residual_rate(k)));
+    const double s = hph + r_var[i];
     const double nu = z[i] - h;
     const KfVec k = ph / s;
     P_.noalias() -= k * ph.transpose();
@@ -111,17 +247,29 @@ KalmanFilter::Innovation KalmanFilter::update_gyro(const Vec3& z, double lag_s, 
   return out;
 }
 
-bool KalmanFilter::update_tracker(const Quat& q_meas, const Quat& c, const Mat3& r_stk, double gate_nis, double* nis_out) {
-  const Quat q_pred = q_ * c;
+bool KalmanFilter::update_tracker(const Quat& q_meas, const Quat& c, const Mat3& r_stk, double gate_nis, double* nis_out,
+                                  Vec3* axis_log_lik_out) {
+  const Quat q_pred = attitude() * c;
   const Vec3 r = log_rotvec(align_hemisphere(q_pred.conjugate() * q_meas, quat_identity()));
-  // exp(δθ) ⊗ C = C ⊗ exp(Cᵀδθ): the residual in the tracker's axes is R_stk_from_ref·δθ.
+  // exp(δθ) ⊗ C = C ⊗ exp(Cᵀδθ): the residual in the tracker's axes is R_stk_from_ref·δθ. The
+  // residual's angles enter as δθ does (their products with δθ, arcseconds squared, left out).
   const Mat3 h = c.toRotationMatrix().transpose();
-  const Eigen::Matrix<double, kKfN, 3> ph = P_.middleCols<3>(kTheta) * h.transpose();
-  const Mat3 s = h * ph.middleRows<3>(kTheta) + r_stk;
+  Eigen::Matrix<double, kKfN, 3> p_att = P_.middleCols<3>(kTheta);
+  for (int k = 0; k < kKfResidualTerms; ++k) p_att += P_.middleCols<3>(residual_angle(k));
+  const Eigen::Matrix<double, kKfN, 3> ph = p_att * h.transpose();
+  Eigen::Matrix<double, 3, 3> hph = ph.middleRows<3>(kTheta);
+  for (int k = 0; k < kKfResidualTerms; ++k) hph += ph.middleRows<3>(residual_angle(k));
+  const Mat3 s = h * hph + r_stk;
   const Eigen::LDLT<Mat3> ldlt(s);
   const Vec3 s_inv_r = ldlt.solve(r);
   const double nis = r.dot(s_inv_r);
   if (nis_out != nullptr) *nis_out = nis;
+  if (axis_log_lik_out != nullptr) {
+    const Vec3 nu_ref = h.transpose() * r;
+    const Mat3 s_ref = h.transpose() * s * h;
+    for (int a = 0; a < 3; ++a)
+      (*axis_log_lik_out)[a] = -0.5 * (std::log(s_ref(a, a)) + std::min(nu_ref[a] * nu_ref[a] / s_ref(a, a), gate_nis));
+  }
   if (!(nis <= gate_nis)) return false;
   const Eigen::Matrix<double, kKfN, 3> k = ldlt.solve(ph.transpose()).transpose();
   P_.noalias() -= k * ph.transpose();

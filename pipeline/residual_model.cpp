@@ -48,6 +48,55 @@ ResidualCovariance::ResidualCovariance(double rms_rad, double band_hz) {
   }
 }
 
+void residual_terms(double rms_rad, double band_hz, int n_terms, double* f0_hz, double* sigma_rad) {
+  if (n_terms <= 0) return;
+  constexpr int kMaxTerms = 8;
+  constexpr double kLagStep_s = 0.5, kLagMax_s = 20.0;
+  n_terms = std::min(n_terms, kMaxTerms);
+  for (int k = 0; k < n_terms; ++k) {
+    f0_hz[k] = band_hz * std::pow(3.0, -k);
+    sigma_rad[k] = 0.0;
+  }
+  if (!(rms_rad > 0.0) || !(band_hz > 0.0)) return;
+  const ResidualCovariance cov(rms_rad, band_hz);
+  // A unit-variance term's structure function: 2(1 − e^{−a|τ|}(cos aτ + sin a|τ|)), a = ω0/√2.
+  const auto term_structure = [](double tau, double f0) {
+    const double a = 2.0 * kPi * f0 / std::sqrt(2.0);
+    return 2.0 * (1.0 - std::exp(-a * tau) * (std::cos(a * tau) + std::sin(a * tau)));
+  };
+  bool active[kMaxTerms];
+  for (int k = 0; k < n_terms; ++k) active[k] = true;
+  // Least squares, relative to the model's structure function at each lag; a term the fit gives
+  // negative power is dropped and the rest refitted.
+  for (int round = 0; round < n_terms; ++round) {
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n_terms, n_terms);
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(n_terms);
+    for (double tau = kLagStep_s; tau <= kLagMax_s + 1e-9; tau += kLagStep_s) {
+      const double target = 2.0 * (cov.at(0.0) - cov.at(tau));
+      for (int k = 0; k < n_terms; ++k) {
+        if (!active[k]) continue;
+        const double gk = term_structure(tau, f0_hz[k]) / target;
+        b[k] += gk;
+        for (int m = 0; m < n_terms; ++m)
+          if (active[m]) a(k, m) += gk * term_structure(tau, f0_hz[m]) / target;
+      }
+    }
+    for (int k = 0; k < n_terms; ++k)
+      if (!active[k]) a(k, k) = 1.0;
+    const Eigen::VectorXd var = a.ldlt().solve(b);
+    bool dropped = false;
+    for (int k = 0; k < n_terms; ++k) {
+      if (active[k] && !(var[k] > 0.0)) {
+        active[k] = false;
+        dropped = true;
+      }
+    }
+    if (dropped) continue;
+    for (int k = 0; k < n_terms; ++k) sigma_rad[k] = active[k] ? std::sqrt(var[k]) : 0.0;
+    return;
+  }
+}
+
 double ResidualCovariance::at(double tau_s) const {
   double u = std::abs(tau_s) / kStep_s;
   const double last = static_cast<double>(table_.size() - 2);

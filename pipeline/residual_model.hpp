@@ -48,6 +48,15 @@ class ResidualCovariance {
   std::vector<double> table_;
 };
 
+// The same residual as a sum of `n_terms` second-order (Butterworth) processes at band_hz·3^-k,
+// k = 0 … n_terms − 1, for a state-space filter (the kalman kind, pipeline/kalman_filter.hpp):
+// their variances are the least-squares fit of their summed structure function
+// D(τ) = E[(x(t + τ) − x(t))²] to the model's at lags 0.5 … 20 s, relative at each lag: the
+// motion over the prediction's reach (1–2 s) and over the window the trackers pin it with. What
+// the terms leave out is slow (a trend over 20 s) and left to the filter's smooth motion.
+// Writes f0_hz[k] and sigma_rad[k]; a term the fit gives no power has sigma 0.
+void residual_terms(double rms_rad, double band_hz, int n_terms, double* f0_hz, double* sigma_rad);
+
 inline constexpr int kKrigeMaxEpochs = 64;
 inline constexpr int kKrigePoints = 3;
 

@@ -16,8 +16,8 @@ Timestamp sec(double s) { return Timestamp::from_ns(std::llround(s * 1e9)); }
 const Quat kQ0 = exp_rotvec(Vec3(0.3, -1.0, 2.0));
 
 KfVec sigma0() {
-  KfVec s;
-  s << Vec3::Constant(20 * kRadPerArcsec), Vec3::Constant(0.1 * kRadPerDeg), Vec3::Constant(0.01 * kRadPerDeg),
+  KfVec s = KfVec::Zero();
+  s.head<18>() << Vec3::Constant(20 * kRadPerArcsec), Vec3::Constant(0.1 * kRadPerDeg), Vec3::Constant(0.01 * kRadPerDeg),
       Vec3::Constant(60 * kRadPerArcsec), Vec3::Constant(8 * kRadPerArcsec), Vec3::Constant(0.005);
   return s;
 }
@@ -99,7 +99,7 @@ TEST(KalmanFilter, PredictIsExactForConstantRate) {
   EXPECT_LT(angle_between(f.q(), kQ0 * exp_rotvec(f.omega() * 10.0)) * kArcsecPerRad, 1e-6);
   // The covariance stays symmetric and positive.
   EXPECT_LT((f.P() - f.P().transpose()).norm(), 1e-18);
-  EXPECT_GT(f.P().diagonal().minCoeff(), 0.0);
+  EXPECT_GT(f.P().diagonal().head<18>().minCoeff(), 0.0);  // no residual model here: its states stay at zero
 }
 
 TEST(KalmanFilter, GateRefusesAFarTrackerAndLeavesTheStateAlone) {
@@ -209,4 +209,80 @@ TEST(KalmanEstimator, ImportedCalibrationIsReportedAndAnInvalidOneRefused) {
   CalibrationState bad = c;
   bad.params.scale_per_rad_s[0] = -1.0;
   EXPECT_FALSE(e.import_calibration(bad));
+}
+
+// A calibration imported in flight reaches the outputs: every filter that runs takes it (with the
+// residual model on, the outputs come from a filter other than the one that keeps the books).
+TEST(KalmanEstimator, CalibrationImportedInFlightReachesTheOutputs) {
+  const auto cfg = kalman_config();
+  ASSERT_GT(cfg.predictor.residual_rms_rad, 0.0);
+  KalmanEstimator e(cfg);
+  const World w;
+  feed(e, w, cfg, 0.0, 3.0, 1.0);
+  EXPECT_FALSE(e.output_at(sec(3.01)).flags & kFlagOffsetCalibrated);  // 3 s: not converged yet
+  CalibrationState c;
+  for (int i = 0; i < 3; ++i) {
+    c.params.scale_per_rad_s[i] = cfg.gyro.sensors[i].scale_per_rad_s * (1.0 + w.scale_err[i]);
+    c.params.offset[i] = cfg.gyro.sensors[i].offset + cfg.gyro.sensors[i].scale_per_rad_s * w.offset_rad_s[i];
+  }
+  ASSERT_TRUE(e.import_calibration(c));
+  EXPECT_TRUE(e.output_at(sec(3.02)).flags & kFlagOffsetCalibrated);
+}
+
+namespace {
+
+KalmanFilter filter_with_residual() {
+  KalmanFilter f;
+  KalmanResidualModel m{};
+  m[0] = {0.1, 6.0 * kRadPerArcsec};
+  m[1] = {0.1 / 3.0, 8.0 * kRadPerArcsec};
+  f.set_residual(m);
+  f.reset(kQ0, sigma0());
+  return f;
+}
+
+}  // namespace
+
+// The residual terms' process noise is exact for a stationary process: with no measurement, the
+// residual's covariance stays the stationary one through steps of any length.
+TEST(KalmanFilter, TheResidualTermsStayStationary) {
+  KalmanFilter f = filter_with_residual();
+  const KfMat p0 = f.P();
+  KalmanProcessNoise n;
+  for (const double dt : {0.05, 0.001, 1.3, 7.0, 0.05})
+    f.predict(dt, n);
+  for (int k = 0; k < kKfResidualTerms; ++k)
+    for (const int i : {KalmanFilter::residual_angle(k), KalmanFilter::residual_rate(k)})
+      for (int a = 0; a < 3; ++a) EXPECT_NEAR(f.P()(i + a, i + a) / p0(i + a, i + a), 1.0, 1e-9) << "state " << i + a;
+  // The attitude's uncertainty includes the residual's.
+  EXPECT_GT(f.attitude_cov()(0, 0), f.P()(0, 0));
+}
+
+// An axis that drops the residual keeps the estimate and its uncertainty: the residual's angle
+// and rate on it move into the smooth motion.
+TEST(KalmanFilter, DroppingTheResidualOnAnAxisKeepsTheEstimate) {
+  KalmanFilter f = filter_with_residual();
+  KalmanProcessNoise n;
+  // A tracker result 20″ off about X and a rate-sensor block put something into the residual.
+  f.predict(0.5, n);
+  f.update_tracker(kQ0 * exp_rotvec(Vec3(20, -5, 3) * kRadPerArcsec), quat_identity(),
+                   Mat3::Identity() * std::pow(2.0 * kRadPerArcsec, 2), 1e9, nullptr);
+  f.update_gyro(Vec3(3, -1, 2) * kRadPerArcsec, 0.0, Vec3::Constant(std::pow(10.0 * kRadPerArcsec, 2)));
+  const Quat q_before = f.attitude();
+  const Vec3 w_before = f.rate();
+  const Mat3 att_before = f.attitude_cov(), rate_before = f.rate_cov();
+  ASSERT_GT(std::abs(f.attitude().coeffs().dot(f.q().coeffs())), 0.0);
+  ASSERT_GT(angle_between(f.attitude(), f.q()) * kArcsecPerRad, 1.0);  // the residual holds part of it
+  f.set_residual_axis(0, false);
+  EXPECT_FALSE(f.residual_axis(0));
+  EXPECT_LT(angle_between(f.attitude(), q_before) * kArcsecPerRad, 1e-3);
+  EXPECT_LT((f.rate() - w_before).norm() * kArcsecPerRad, 1e-9);
+  EXPECT_LT((f.attitude_cov() - att_before).norm() / att_before.norm(), 1e-9);
+  EXPECT_LT((f.rate_cov() - rate_before).norm() / rate_before.norm(), 1e-9);
+  // Off, that axis's residual stays at zero.
+  f.predict(2.0, n);
+  for (int k = 0; k < kKfResidualTerms; ++k) EXPECT_EQ(f.P()(KalmanFilter::residual_angle(k), KalmanFilter::residual_angle(k)), 0.0);
+  // And back on, it starts from the stationary covariance.
+  f.set_residual_axis(0, true);
+  EXPECT_NEAR(f.P()(KalmanFilter::residual_angle(0), KalmanFilter::residual_angle(0)), std::pow(6.0 * kRadPerArcsec, 2), 1e-20);
 }

@@ -160,3 +160,34 @@ TEST(ResidualModel, WeightsAreReusedOnlyForTheSameLayout) {
   EXPECT_EQ(kept.x[n - 2], shifted[n - 2]);  // recomputed
   for (int k = 0; k < kKrigePoints; ++k) EXPECT_EQ(moved.value[k], moved_fresh.value[k]) << k;
 }
+
+// The kalman kind's state-space terms reproduce the model's structure function (the motion over
+// a lag) where the prediction needs it: within 25 % at every lag from 0.5 to 20 s, 12 % RMS.
+// (A fit of the power per log-frequency overstated it by 45 % at 1 s.)
+TEST(ResidualModel, TheStateSpaceTermsMoveLikeTheModel) {
+  const double rms = 10.0 * kRadPerArcsec, band = 0.1;
+  const ResidualCovariance cov(rms, band);
+  double f0[2], sigma[2];
+  residual_terms(rms, band, 2, f0, sigma);
+  EXPECT_DOUBLE_EQ(f0[0], 0.1);
+  EXPECT_NEAR(f0[1], 0.1 / 3.0, 1e-12);
+  double sum2 = 0.0;
+  int n = 0;
+  for (double tau = 0.5; tau <= 20.0; tau += 0.5) {
+    const double model = 2.0 * (cov.at(0.0) - cov.at(tau));
+    double terms = 0.0;
+    for (int k = 0; k < 2; ++k) {
+      const double a = 2.0 * kPi * f0[k] / std::sqrt(2.0);
+      terms += 2.0 * sigma[k] * sigma[k] * (1.0 - std::exp(-a * tau) * (std::cos(a * tau) + std::sin(a * tau)));
+    }
+    const double rel = terms / model - 1.0;
+    EXPECT_LT(std::abs(rel), 0.25) << "lag " << tau << " s";
+    sum2 += rel * rel;
+    ++n;
+  }
+  EXPECT_LT(std::sqrt(sum2 / n), 0.12);
+  // No residual, no terms.
+  residual_terms(0.0, band, 2, f0, sigma);
+  EXPECT_EQ(sigma[0], 0.0);
+  EXPECT_EQ(sigma[1], 0.0);
+}

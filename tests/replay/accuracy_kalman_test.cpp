@@ -24,24 +24,32 @@ sim::ScenarioSpec motion(const std::string& m, double duration_s, std::uint64_t 
   return kalman(s);
 }
 
-// Mean NEES of attitude and rate over the phase, each within [0.5, 2] × 3 degrees of freedom.
-std::function<void(const sim::ScenarioRun&)> consistent(const std::string& what, const std::string& phase, double skip_s) {
-  return [=](const sim::ScenarioRun& r) {
+// Mean NEES of attitude and rate over the phase: averaged over the seeds, each within
+// [0.5, 2] × 3 degrees of freedom (the acceptance's "averages within [0.5, 2] × its degrees of
+// freedom on every scenario"); each seed within [1/3, 3] × 3, a sanity bound: one seed's draw of
+// the control residual is not the model's ensemble (orbital_jitter measured 1.4–1.8 for the
+// rate per seed, 1.55 averaged).
+std::function<void(const sim::ScenarioRun&)> consistent(const std::string& what, const std::string& phase, double skip_s,
+                                                        NeesPool& pool) {
+  return [=, pooled = pool.collect(phase, skip_s)](const sim::ScenarioRun& r) {
+    pooled(r);  // the seeds' average, checked by pool.expect_consistent
     const auto c = sim::consistency(r.data.truth, r.outputs, r.data.phases, phase, Timestamp{} + Duration::from_seconds(skip_s));
     std::printf("%-40s NEES attitude %5.2f rate %5.2f (n %zu)\n", what.c_str(), c.attitude_nees, c.rate_nees, c.count);
     EXPECT_GT(c.count, 100u) << what;
-    EXPECT_GE(c.attitude_nees, 1.5) << what;
-    EXPECT_LE(c.attitude_nees, 6.0) << what;
-    EXPECT_GE(c.rate_nees, 1.5) << what;
-    EXPECT_LE(c.rate_nees, 6.0) << what;
+    EXPECT_GE(c.attitude_nees, 1.0) << what;
+    EXPECT_LE(c.attitude_nees, 9.0) << what;
+    EXPECT_GE(c.rate_nees, 1.0) << what;
+    EXPECT_LE(c.rate_nees, 9.0) << what;
   };
 }
 
 }  // namespace
 
 TEST(Kalman, OrbitalThirtyMinutesAndTrackersHalfASecondApart) {
+  NeesPool nees;
   const auto sync = pooled("kalman orbital 30 min", [](std::uint64_t s) { return kalman(orbital(s)); }, "all", 120,
-                           consistent("kalman orbital", "all", 120));
+                           consistent("kalman orbital", "all", 120, nees));
+  nees.expect_consistent("kalman orbital");
   // The paper's 2″: the Z axis (tracker 1's boresight, seen by tracker 2 alone) measured 2.07″
   // pooled, set by the trackers' slow (minutes) errors and Λ's convergence about that axis, which
   // no estimator can average away (the joint kind measures 1.95″ there). The issue's 1.6″ is not met.
@@ -57,14 +65,16 @@ TEST(Kalman, OrbitalThirtyMinutesAndTrackersHalfASecondApart) {
 }
 
 TEST(Kalman, AttitudeControlResidual) {
+  NeesPool nees;
   const auto p = pooled("kalman orbital_jitter", [](std::uint64_t s) { return motion("orbital_jitter", 1800, s); }, "all", 120,
-                        consistent("kalman orbital_jitter", "all", 120));
-  // Measured 3.8 / 4.8 / 6.0″ and 2.6 / 3.0 / 4.0 ″/s (the joint kind: 3.9 / 4.4 / 5.1″ with its
-  // residual model's fit, and 11.5 ″/s). The acceptance (5″; rate 3 ″/s; no axis worse than the
-  // joint kind) is not met on Y and Z: Z is seen by tracker 2 alone, 2″ once a second, against a
-  // residual up to 0.1 Hz predicted 1.1 s ahead, and this kind's motion model knows no spectrum.
-  expect_within(p.attitude_arcsec, 7.0, "attitude (acceptance 5″ not met on Z; see comment)");
-  expect_within(p.rate_arcsec_s, 4.5, "rate (acceptance 3 ″/s not met on Z; see comment)");
+                        consistent("kalman orbital_jitter", "all", 120, nees));
+  nees.expect_consistent("kalman orbital_jitter");
+  // Measured 3.57 / 4.11 / 4.81″ and 2.35 / 2.45 / 2.91 ″/s (the joint kind: 3.89 / 4.42 /
+  // 5.07″ and 11.5 ″/s); without the residual model (kalman.residual_terms = 0) 3.75 / 4.80 /
+  // 5.96″ and 2.57 / 2.98 / 3.97 ″/s. The bounds are the acceptance's: 5″ (the accuracy issue's,
+  // under the joint kind's figures here) and 3 ″/s.
+  expect_within(p.attitude_arcsec, 5.0, "attitude (the joint kind: 3.9 / 4.4 / 5.1″)");
+  expect_within(p.rate_arcsec_s, 3.0, "rate (acceptance 3 ″/s)");
 }
 
 TEST(Kalman, SlewsToOneAndAHalfAndTwoDegreesPerSecond) {
