@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 extern char** environ;
@@ -42,6 +43,8 @@ void print_row(const char* name, const LatencySummary& s) {
 
 double ratio(double a, double b) { return b > 0 ? a / b : 0.0; }
 
+double send_deadline_us(const OrientdConfig& cfg) { return cfg.run.send_deadline.to_seconds() * 1e6; }
+
 // Starts cyclictest with its output in `out_path`; returns its pid or -1.
 pid_t start_cyclictest(const ThreadConfig& t, double rate_hz, double duration_s, const std::string& out_path) {
   const std::string interval = std::to_string(static_cast<long>(1e6 / rate_hz + 0.5));
@@ -62,8 +65,22 @@ pid_t start_cyclictest(const ThreadConfig& t, double rate_hz, double duration_s,
   return rc == 0 ? pid : -1;
 }
 
-void write_plot(const std::string& png, const std::vector<Named>& hs,
-                const std::vector<std::pair<double, std::uint64_t>>* cyclic_bins) {
+using Bins = std::vector<std::pair<double, std::uint64_t>>;
+
+// A cyclictest run beside one of the daemon's threads: its CPU, priority and period.
+struct CyclicRun {
+  // The title goes into a single-quoted gnuplot string: no apostrophes.
+  CyclicRun(const char* n, const char* t, std::string path) : name(n), title(t), out_path(std::move(path)) {}
+  const char* name;   // its histogram's name in the report and the plot
+  const char* title;  // the plot's legend
+  std::string out_path;
+  pid_t pid = -1;
+  bool parsed = false;
+  LatencySummary summary{};
+  Bins bins;
+};
+
+void write_plot(const std::string& png, const std::vector<Named>& hs, const std::vector<const CyclicRun*>& cyclic) {
   const std::string dat = png + ".dat";
   std::ofstream d(dat);
   int blocks = 0;
@@ -76,11 +93,12 @@ void write_plot(const std::string& png, const std::vector<Named>& hs,
     titles.push_back(std::string(n.name) + ": " + n.from_to);
     ++blocks;
   }
-  if (cyclic_bins) {
-    d << "# cyclictest\n";
-    for (const auto& [edge, count] : *cyclic_bins) d << edge << " " << count << "\n";
+  for (const CyclicRun* c : cyclic) {
+    if (!c->parsed) continue;
+    d << "# " << c->name << "\n";
+    for (const auto& [edge, count] : c->bins) d << edge << " " << count << "\n";
     d << "\n\n";
-    titles.push_back("cyclictest: timer -> awake (same CPU, priority)");
+    titles.push_back(std::string(c->name) + ": " + c->title);
     ++blocks;
   }
   d.close();
@@ -121,13 +139,21 @@ bool parse_cyclictest_histogram(const std::string& text, LatencySummary& out,
   return true;
 }
 
+std::uint64_t count_at_least(const std::vector<std::pair<double, std::uint64_t>>& bins, double threshold_us) {
+  std::uint64_t n = 0;
+  for (const auto& [edge, count] : bins)
+    if (edge - 1.0 >= threshold_us) n += count;  // the bin's lower edge; the overflow bin sits at the max
+  return n;
+}
+
 namespace {
 
 // The JSON report: every histogram's summary, cyclictest's beside trigger_wake, the counters, the
 // worst loop bodies and the live error against the simulated truth.
-void write_report_json(const std::string& path, const RunResult& r, const std::vector<Named>& hs, const LatencySummary* cyclic) {
-  const bool have_cyc = cyclic != nullptr;
-  const LatencySummary cyc = have_cyc ? *cyclic : LatencySummary{};
+void write_report_json(const std::string& path, const RunResult& r, const std::vector<Named>& hs,
+                       const CyclicRun& at_acquisition, const CyclicRun& at_output, double deadline_us) {
+  const bool have_cyc = at_acquisition.parsed;
+  const LatencySummary cyc = at_acquisition.summary;
   const LatencySummary wake = hs.front().h->summary();  // trigger_wake
   std::ofstream j(path);
   j << "{\n  \"duration_s\": " << r.run_s << ",\n  \"stop_reason\": \"" << r.stop_reason << "\",\n  \"healthy\": "
@@ -139,6 +165,14 @@ void write_report_json(const std::string& path, const RunResult& r, const std::v
     j << "  \"trigger_wake_over_cyclictest\": {\"median\": " << ratio(wake.median_us, cyc.median_us)
       << ", \"p99\": " << ratio(wake.p99_us, cyc.p99_us) << ", \"p99_9\": " << ratio(wake.p999_us, cyc.p999_us)
       << ", \"max\": " << ratio(wake.max_us, cyc.max_us) << "},\n";
+  }
+  // Beside the output thread: how often any thread of its CPU and priority is kept off the CPU
+  // past the send deadline, against how often the output thread's send missed it.
+  if (at_output.parsed) {
+    j << "  \"cyclictest_output_us\": " << summary_json(at_output.summary) << ",\n"
+      << "  \"send_late_vs_cyclictest_output\": {\"deadline_us\": " << deadline_us << ", \"sends\": "
+      << r.counters.output_cycles << ", \"sends_late\": " << r.counters.deadline_misses << ", \"wakeups\": "
+      << at_output.summary.count << ", \"wakeups_late\": " << count_at_least(at_output.bins, deadline_us) << "},\n";
   }
   j << "  \"counters\": {";
   bool first = true;
@@ -163,27 +197,28 @@ int run_latency_command(LatencyOptions o) {
   ro.print_status = true;
   const OrientdConfig cfg = ro.config;
 
-  const std::string cyclic_out = o.report_json + ".cyclictest.txt";
-  pid_t cyclic = -1;
-  if (o.cyclictest) {
-    cyclic = start_cyclictest(cfg.threads.acquisition, cfg.estimator.gyro.nominal_rate_hz, cfg.run.duration.to_seconds(),
-                              cyclic_out);
-    if (cyclic < 0) std::fprintf(stderr, "orientd latency: cannot start cyclictest (install rt-tests)\n");
-  }
+  CyclicRun at_acq{"cyclictest", "timer -> awake, beside acquisition", o.report_json + ".cyclictest.txt"};
+  CyclicRun at_out{"cyclictest_output", "timer -> awake, beside output",
+                   o.report_json + ".cyclictest-output.txt"};
+  const double duration_s = cfg.run.duration.to_seconds();
+  if (o.cyclictest) at_acq.pid = start_cyclictest(cfg.threads.acquisition, cfg.estimator.gyro.nominal_rate_hz, duration_s, at_acq.out_path);
+  if (o.cyclictest_output) at_out.pid = start_cyclictest(cfg.threads.output, cfg.output.rate_hz, duration_s, at_out.out_path);
+  if ((o.cyclictest && at_acq.pid < 0) || (o.cyclictest_output && at_out.pid < 0))
+    std::fprintf(stderr, "orientd latency: cannot start cyclictest (install rt-tests)\n");
   Runtime rt(std::move(ro));
   const RunResult r = rt.run();
-  LatencySummary cyc{};
-  std::vector<std::pair<double, std::uint64_t>> cyc_bins;
-  bool have_cyc = false;
-  if (cyclic > 0) {
+  for (CyclicRun* c : {&at_acq, &at_out}) {
+    if (c->pid <= 0) continue;
     int status = 0;
-    waitpid(cyclic, &status, 0);
-    std::ifstream in(cyclic_out);
+    waitpid(c->pid, &status, 0);
+    std::ifstream in(c->out_path);
     std::stringstream ss;
     ss << in.rdbuf();
-    have_cyc = parse_cyclictest_histogram(ss.str(), cyc, cyc_bins);
-    if (!have_cyc) std::fprintf(stderr, "orientd latency: could not read cyclictest's histogram (%s)\n", cyclic_out.c_str());
+    c->parsed = parse_cyclictest_histogram(ss.str(), c->summary, c->bins);
+    if (!c->parsed) std::fprintf(stderr, "orientd latency: could not read cyclictest's histogram (%s)\n", c->out_path.c_str());
   }
+  const bool have_cyc = at_acq.parsed;
+  const LatencySummary& cyc = at_acq.summary;
   if (r.exit_code != 0 || !r.started) return r.exit_code;  // no run, no report
 
   const RuntimeHistograms& h = rt.histograms();
@@ -204,16 +239,26 @@ int run_latency_command(LatencyOptions o) {
   std::printf("\n%-22s %9s %9s %9s %9s %9s %9s   (us)\n", "histogram", "count", "min", "median", "p99", "p99.9", "max");
   for (const auto& n : hs) print_row(n.name, n.h->summary());
   if (have_cyc) print_row("cyclictest", cyc);
+  if (at_out.parsed) print_row("cyclictest_output", at_out.summary);
   std::printf("\nwhat each histogram measures (all on CLOCK_MONOTONIC, so none can be negative):\n");
   for (const auto& n : hs) std::printf("  %-20s %s\n", n.name, n.what);
-  if (have_cyc) std::printf("  %-20s %s\n", "cyclictest", "cyclictest's own wake-up lateness, same CPU and priority as acquisition");
+  if (have_cyc) std::printf("  %-20s %s\n", "cyclictest", "cyclictest's own wake-up lateness, same CPU, priority and period as acquisition");
+  if (at_out.parsed) std::printf("  %-20s %s\n", "cyclictest_output", "cyclictest's own wake-up lateness, same CPU, priority and period as output");
   const LatencySummary wake = h.trigger_wake.summary();
   if (have_cyc)
     std::printf("trigger_wake / cyclictest: median %.2fx, p99 %.2fx, p99.9 %.2fx, max %.2fx\n", ratio(wake.median_us, cyc.median_us),
                 ratio(wake.p99_us, cyc.p99_us), ratio(wake.p999_us, cyc.p999_us), ratio(wake.max_us, cyc.max_us));
+  if (at_out.parsed) {
+    const double deadline_us = send_deadline_us(cfg);
+    std::printf("sends later than %.0f us after t_j: %llu of %llu; cyclictest_output wake-ups as late: %llu of %llu\n",
+                deadline_us, static_cast<unsigned long long>(r.counters.deadline_misses),
+                static_cast<unsigned long long>(r.counters.output_cycles),
+                static_cast<unsigned long long>(count_at_least(at_out.bins, deadline_us)),
+                static_cast<unsigned long long>(at_out.summary.count));
+  }
 
-  write_report_json(o.report_json, r, hs, have_cyc ? &cyc : nullptr);
-  write_plot(o.plot_png, hs, have_cyc ? &cyc_bins : nullptr);
+  write_report_json(o.report_json, r, hs, at_acq, at_out, send_deadline_us(cfg));
+  write_plot(o.plot_png, hs, {&at_acq, &at_out});
   std::printf("report: %s, plot: %s\n", o.report_json.c_str(), o.plot_png.c_str());
   return 0;
 }
@@ -228,7 +273,10 @@ Subcommand add_latency_subcommand(CLI::App& parent) {
       ->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   lat->add_option("--report", o->report_json, "JSON report to write")->capture_default_str();
   lat->add_option("--plot", o->plot_png, "histogram PNG to write")->capture_default_str();
-  lat->add_flag("--cyclictest", o->cyclictest, "run cyclictest beside it (same CPU and priority as acquisition)");
+  lat->add_flag("--cyclictest", o->cyclictest, "run cyclictest beside it (same CPU, priority and period as acquisition)");
+  lat->add_flag("--cyclictest-output", o->cyclictest_output,
+                "run cyclictest beside the output thread too (its CPU, priority and period): how often this machine "
+                "keeps such a thread off the CPU past run.send_deadline_s, beside the sends that missed it");
   return {lat, [o] { return run_latency_command(*o); }};
 }
 

@@ -59,3 +59,19 @@ TEST(Cyclictest, ParsesItsHistogramOutput) {
   LatencySummary none;
   EXPECT_FALSE(parse_cyclictest_histogram("garbage\n", none, bins = {}));
 }
+
+// The late wake-ups beside the output thread are counted from the same bins: bin "us" holds
+// [us, us+1), so a threshold on a bin's lower edge counts it, and the overflow bin is counted.
+TEST(Cyclictest, CountsTheWakeUpsAtLeastThisLate) {
+  const std::string text =
+      "# Histogram\n000002 000005\n000003 000090\n000004 000004\n# Min Latencies: 00002\n"
+      "# Max Latencies: 25000\n# Histogram Overflows: 00001\n";
+  LatencySummary s;
+  std::vector<std::pair<double, std::uint64_t>> bins;
+  ASSERT_TRUE(parse_cyclictest_histogram(text, s, bins));
+  EXPECT_EQ(count_at_least(bins, 0.0), 100u);
+  EXPECT_EQ(count_at_least(bins, 3.0), 95u);
+  EXPECT_EQ(count_at_least(bins, 4.0), 5u);
+  EXPECT_EQ(count_at_least(bins, 5.0), 1u);  // the overflow, 25 ms
+  EXPECT_EQ(count_at_least(bins, 30000.0), 0u);
+}

@@ -134,6 +134,10 @@ check() {
     *" latency "*)
       grep -q "^what each histogram measures" <<< "$out" || fail "latency: no explanation of the histograms"$'\n'"$out"
       grep -q "^report: " <<< "$out" || fail "latency: no report"
+      if [[ " $cmd " == *" --cyclictest-output "* ]]; then  # the late sends beside the bare thread's
+        grep -Eq "^sends later than [0-9]+ us after t_j: [0-9]+ of [0-9]+; cyclictest_output wake-ups as late: [0-9]+ of [0-9]+$" <<< "$out" ||
+          fail "latency --cyclictest-output: no count of late sends beside cyclictest's"$'\n'"$out"
+      fi
       # no negative latency: every histogram's minimum (column 3) is >= 0
       awk '$2 ~ /^[0-9]+$/ && NF == 7 && $3 < 0 {print; bad = 1} END {exit bad}' <<< "$out" || fail "a negative latency" ;;
     *"can-decode"*"--dbc"*)
