@@ -218,12 +218,15 @@ Vec3 KalmanEstimator::Detector::recent_mean(int n, double& chi2) const {
 // ---------------------------------------------------------------------------------------------
 // Events on a filter
 
-bool KalmanEstimator::apply_tracker(Step& st, const TrackerSample& s, double* nis, Quat* q_ref_pred, Vec3* axis_log_lik) const {
+bool KalmanEstimator::apply_tracker(Step& st, const TrackerSample& s, double* nis, Quat* q_ref_pred, Vec3* axis_log_lik,
+                                    double* nis_expected) const {
   st.f.predict((s.t_exposure - st.t).to_seconds(), noise(st.det));
   st.t = std::max(st.t, s.t_exposure);
   if (q_ref_pred != nullptr) *q_ref_pred = st.f.attitude();
   const Quat c = ref_from_st(s.tracker);
-  const bool ok = st.f.update_tracker(s.q_inertial_from_st, c, tracker_covariance(s.tracker, st.f.rate()), kcfg_.gate_nis, nis, axis_log_lik);
+  const Mat3 r_slow = Mat3::Identity() * (cfg_.tracker.slow_sigma_rad * cfg_.tracker.slow_sigma_rad);
+  const bool ok = st.f.update_tracker(s.q_inertial_from_st, c, tracker_covariance(s.tracker, st.f.rate()), kcfg_.gate_nis, nis,
+                                      axis_log_lik, &r_slow, nis_expected);
   if (ok) st.newest_exposure[s.tracker - 1] = s.t_exposure;
   return ok;
 }
@@ -356,12 +359,18 @@ void KalmanEstimator::propagated_pair(const TrackerSample& s, const Quat& q_ref_
 }
 
 // Covariance matching of the quiet motion model: the mean normalised innovation of the tracker
-// results (3 degrees of freedom) says whether the model predicts the motion as well as it claims.
-// The RMS moves by at most ±2 % per result, so a few outliers or a noisy minute do not swing it.
-void KalmanEstimator::adapt(Detector& d, double nis) const {
+// results says whether the model predicts the motion as well as it claims. It should average 3
+// (its degrees of freedom) plus what the trackers' slow error (tracker.slow_sigma_arcsec, not a
+// state: it cannot be told from the attitude over minutes) adds to it; matched to 3 alone, α
+// grew until the motion model's own spread had taken the slow error's place, and the filter,
+// trusting its motion less, passed more of the trackers' white noise (orbital 1.34 / 1.81 /
+// 2.07″; docs/estimator.md). Both means are leaky over about `adapt_updates` results, and the
+// RMS moves by at most ±2 % per result, so a few outliers or a noisy minute do not swing it.
+void KalmanEstimator::adapt(Detector& d, double nis, double nis_expected) const {
   const double n = std::max(1, kcfg_.adapt_updates);
   d.nis_mean += (std::min(nis, kcfg_.gate_nis) - d.nis_mean) / n;
-  const double step = std::clamp(std::pow(d.nis_mean / 3.0, 1.0 / n), 0.98, 1.02);
+  d.nis_expected_mean += (nis_expected - d.nis_expected_mean) / n;
+  const double step = std::clamp(std::pow(d.nis_mean / d.nis_expected_mean, 1.0 / n), 0.98, 1.02);
   d.accel_sigma_rad_s2 = (d.accel_sigma_rad_s2 * (step * step)).cwiseMax(kcfg_.accel_sigma_min_rad_s2).cwiseMin(kcfg_.accel_sigma_max_rad_s2);
 }
 
@@ -406,11 +415,13 @@ void KalmanEstimator::advance_horizon(Timestamp t_target) {
       Vec3 log_lik = Vec3::Zero(), log_lik_c = Vec3::Zero();
       Quat q_pred = quat_identity();
       if (companion_on_) {
-        double nis_c = 0.0;
-        if (apply_tracker(companion_, s, &nis_c, nullptr, &log_lik_c) && !companion_.det.manoeuvre) adapt(companion_.det, nis_c);
+        double nis_c = 0.0, expected_c = 3.0;
+        if (apply_tracker(companion_, s, &nis_c, nullptr, &log_lik_c, &expected_c) && !companion_.det.manoeuvre)
+          adapt(companion_.det, nis_c, expected_c);
         apply_tracker(chosen_, s, nullptr);
       }
-      const bool ok = apply_tracker(horizon_, s, &nis, &q_pred, &log_lik);
+      double nis_expected = 3.0;
+      const bool ok = apply_tracker(horizon_, s, &nis, &q_pred, &log_lik, &nis_expected);
       if (companion_on_) compare_models(log_lik_c - log_lik);
       if (ok) {
         ++counters_.kalman_tracker_updates;
@@ -418,7 +429,7 @@ void KalmanEstimator::advance_horizon(Timestamp t_target) {
         applied_[s.tracker - 1] = Applied{s, horizon_.f.attitude(), false};
         consecutive_gated_ = 0;
         gated_trackers_ = 0;
-        if (!horizon_.det.manoeuvre) adapt(horizon_.det, nis);
+        if (!horizon_.det.manoeuvre) adapt(horizon_.det, nis, nis_expected);
         if (companion_on_) sync_chosen_motion();
       } else {
         ++counters_.kalman_tracker_gated;
@@ -501,6 +512,29 @@ void KalmanEstimator::run_pass() {
   }
 }
 
+// What the filter's covariance leaves out of the attitude's: the trackers' slow error
+// (tracker.slow_sigma_arcsec per axis, minutes), which it follows instead of averaging, and Λ's
+// error, a constant it takes for white (tracker_covariance). Both come in each tracker's share
+// per reference axis (inverse-variance weights of one result of each, diagonal): the slow error
+// in full (the shares sum to one), and in tracker 2's share Λ's 1σ and both trackers' slow
+// error once more (Λ is their difference), as the joint kind states it.
+Mat3 KalmanEstimator::slow_attitude_cov(const Step& st) const {
+  const double slow2 = cfg_.tracker.slow_sigma_rad * cfg_.tracker.slow_sigma_rad;
+  const auto& ne = st.newest_exposure;
+  const bool has1 = ne[0].has_value(), has2 = ne[1].has_value();
+  if (!has1 && !has2) return Mat3::Zero();
+  Vec3 w2 = Vec3::Zero();
+  if (has2 && !has1) w2.setOnes();
+  else if (has1 && has2) {
+    const Mat3 st1_from_st2 = lambda_.lambda().toRotationMatrix().transpose();
+    const Vec3 var1 = cfg_.tracker.sigma_rad.cwiseAbs2();
+    const Vec3 var2 = st1_from_st2.cwiseAbs2() * cfg_.tracker.sigma_rad.cwiseAbs2();
+    w2 = var1.cwiseQuotient(var1 + var2);
+  }
+  const Vec3 var = Vec3::Constant(slow2) + w2.cwiseAbs2().cwiseProduct(lambda_.sigma_st1_rad().cwiseAbs2() + Vec3::Constant(2.0 * slow2));
+  return var.asDiagonal();
+}
+
 EstimatorOutput KalmanEstimator::output_at(Timestamp t) {
   advance_horizon(t - kcfg_.horizon);
   EstimatorOutput out;
@@ -521,7 +555,7 @@ EstimatorOutput KalmanEstimator::output_at(Timestamp t) {
     const Mat3 body_from_ref = body.toRotationMatrix().transpose();
     out.q_inertial_from_body = (pass_.f.attitude() * body).normalized();
     out.omega_body_rad_s = body_from_ref * pass_.f.rate();
-    out.sigma_attitude_rad = diag_sqrt(body_from_ref * pass_.f.attitude_cov() * body_from_ref.transpose());
+    out.sigma_attitude_rad = diag_sqrt(body_from_ref * (pass_.f.attitude_cov() + slow_attitude_cov(pass_)) * body_from_ref.transpose());
     const Mat3 rate_cov = body_from_ref * pass_.f.rate_cov() * body_from_ref.transpose() +
                           Mat3::Identity() * (kcfg_.rate_jitter_rad_s * kcfg_.rate_jitter_rad_s);
     // A manoeuvre's first half second: the motion has changed, the detector has not fired yet,

@@ -57,6 +57,7 @@ class KalmanEstimator final : public Estimator {
     // The quiet model's α RMS, matched to the tracker innovations (see adapt()).
     Vec3 accel_sigma_rad_s2 = Vec3::Zero();  // per reference axis
     double nis_mean = 3.0;
+    double nis_expected_mean = 3.0;  // what nis_mean should be (adapt())
     double statistic() const;
     // The newest `n` blocks' mean innovation per sensor and its χ² against their stated spread.
     Vec3 recent_mean(int n, double& chi2) const;
@@ -73,18 +74,22 @@ class KalmanEstimator final : public Estimator {
   void push_block(const Block& b);
   void advance_horizon(Timestamp t_target);
   void start(const TrackerSample& s);
-  void adapt(Detector& d, double tracker_nis) const;
+  // tracker_nis against what it should average (3, more with the trackers' slow error).
+  void adapt(Detector& d, double tracker_nis, double nis_expected) const;
   void compare_models(const Vec3& log_lik_diff);
   void sync_chosen_motion();
   // One event on a Step; the horizon counts, the output pass does not.
   // q_ref_pred, if set, gets the attitude predicted to the exposure (before the update).
-  bool apply_tracker(Step& st, const TrackerSample& s, double* nis, Quat* q_ref_pred = nullptr, Vec3* axis_log_lik = nullptr) const;
+  // nis_expected, if set, gets the NIS the result should average (KalmanFilter::update_tracker).
+  bool apply_tracker(Step& st, const TrackerSample& s, double* nis, Quat* q_ref_pred = nullptr, Vec3* axis_log_lik = nullptr,
+                     double* nis_expected = nullptr) const;
   DetectorEvent apply_block(Step& st, const Block& b) const;
   void enter_manoeuvre(Step& st, double rate_var, double accel_var) const;
   void run_pass();
   KalmanProcessNoise noise(const Detector& d) const;
   Vec3 block_variance(int n, std::uint64_t lost) const;
   Mat3 tracker_covariance(int tracker, const Vec3& omega_ref) const;
+  Mat3 slow_attitude_cov(const Step& st) const;
   // C = q_ref_from_st of tracker 1 or 2 (1, or Λ⁻¹).
   Quat ref_from_st(int tracker) const { return tracker == 1 ? quat_identity() : lambda_.lambda().conjugate(); }
   // Sets sensor offsets and scale factors from k and b (restored or commanded), trusted to the

@@ -248,7 +248,7 @@ KalmanFilter::Innovation KalmanFilter::update_gyro(const Vec3& z, double lag_s, 
 }
 
 bool KalmanFilter::update_tracker(const Quat& q_meas, const Quat& c, const Mat3& r_stk, double gate_nis, double* nis_out,
-                                  Vec3* axis_log_lik_out) {
+                                  Vec3* axis_log_lik_out, const Mat3* r_slow_stk, double* nis_expected_out) {
   const Quat q_pred = attitude() * c;
   const Vec3 r = log_rotvec(align_hemisphere(q_pred.conjugate() * q_meas, quat_identity()));
   // exp(δθ) ⊗ C = C ⊗ exp(Cᵀδθ): the residual in the tracker's axes is R_stk_from_ref·δθ. The
@@ -264,6 +264,7 @@ bool KalmanFilter::update_tracker(const Quat& q_meas, const Quat& c, const Mat3&
   const Vec3 s_inv_r = ldlt.solve(r);
   const double nis = r.dot(s_inv_r);
   if (nis_out != nullptr) *nis_out = nis;
+  if (nis_expected_out != nullptr) *nis_expected_out = 3.0 + (r_slow_stk != nullptr ? ldlt.solve(*r_slow_stk).trace() : 0.0);
   if (axis_log_lik_out != nullptr) {
     const Vec3 nu_ref = h.transpose() * r;
     const Mat3 s_ref = h.transpose() * s * h;

@@ -90,8 +90,12 @@ class KalmanFilter {
   // `r_stk` (in the tracker's axes). Rejected (state unchanged) if its NIS exceeds gate_nis.
   // axis_log_lik_out, if given, gets the innovation's log-likelihood per reference axis (each
   // axis's marginal, its normalised square capped at gate_nis), to compare motion models.
+  // nis_expected_out, if given, gets the NIS this result should average if the tracker's error
+  // also has a slowly varying part of covariance `r_slow_stk` that the filter does not model
+  // (it follows it rather than averaging it away): 3 + tr(S⁻¹·r_slow).
   bool update_tracker(const Quat& q_meas, const Quat& c_ref_from_stk, const Mat3& r_stk, double gate_nis,
-                      double* nis_out, Vec3* axis_log_lik_out = nullptr);
+                      double* nis_out, Vec3* axis_log_lik_out = nullptr, const Mat3* r_slow_stk = nullptr,
+                      double* nis_expected_out = nullptr);
   // The residual states to zero and their covariance to the model's stationary one (on the axes
   // that carry it).
   void reset_residual();

@@ -50,10 +50,12 @@ TEST(Kalman, OrbitalThirtyMinutesAndTrackersHalfASecondApart) {
   const auto sync = pooled("kalman orbital 30 min", [](std::uint64_t s) { return kalman(orbital(s)); }, "all", 120,
                            consistent("kalman orbital", "all", 120, nees));
   nees.expect_consistent("kalman orbital");
-  // The paper's 2″: the Z axis (tracker 1's boresight, seen by tracker 2 alone) measured 2.07″
-  // pooled, set by the trackers' slow (minutes) errors and Λ's convergence about that axis, which
-  // no estimator can average away (the joint kind measures 1.95″ there). The 1.6″ is not met.
-  expect_within(sync.attitude_arcsec, 2.3, "attitude (paper 2″; Z ≈ 2.0″, see comment)");
+  // Measured 1.23 / 1.66 / 1.92″ pooled (the joint kind 1.18 / 1.69 / 1.96″). Y and Z are set by
+  // the trackers' slow (minutes) errors and, on Z (tracker 1's boresight, seen by tracker 2
+  // alone), Λ's convergence about that axis, which no estimator can average away: without the
+  // slow error the same runs measure 1.02 / 1.29 / 1.56″ (docs/estimator.md). The 1.6″
+  // is not met on Y and Z. Bound: the paper's 2″ with a tenth for the seeds' draw.
+  expect_within(sync.attitude_arcsec, 2.1, "attitude (paper 2″; measured 1.2 / 1.7 / 1.9″)");
   expect_within(sync.rate_arcsec_s, 1.0, "rate (acceptance: 1 ″/s; the joint kind: 11.5)");
   const auto apart = pooled("kalman orbital, trackers 0.5 s apart", [](std::uint64_t s) {
     auto spec = kalman(orbital(s));
@@ -69,9 +71,10 @@ TEST(Kalman, AttitudeControlResidual) {
   const auto p = pooled("kalman orbital_jitter", [](std::uint64_t s) { return motion("orbital_jitter", 1800, s); }, "all", 120,
                         consistent("kalman orbital_jitter", "all", 120, nees));
   nees.expect_consistent("kalman orbital_jitter");
-  // Measured 3.57 / 4.11 / 4.81″ and 2.35 / 2.45 / 2.91 ″/s (the joint kind: 3.89 / 4.42 /
-  // 5.07″ and 11.5 ″/s); without the residual model (kalman.residual_terms = 0) 3.75 / 4.80 /
-  // 5.96″ and 2.57 / 2.98 / 3.97 ″/s. The bounds are the acceptance's: 5″ (the accuracy issue's,
+  // Measured 3.53 / 4.16 / 4.80″ and 2.32 / 2.48 / 2.90 ″/s (the joint kind: 3.89 / 4.42 /
+  // 5.07″ and 11.5 ″/s); before the residual model (kalman.residual_terms = 0, and the motion
+  // model's α matched to a NIS of 3 without the trackers' slow error) 3.75 / 4.80 / 5.96″ and
+  // 2.57 / 2.98 / 3.97 ″/s. The bounds are the acceptance's: 5″ (the accuracy issue's,
   // under the joint kind's figures here) and 3 ″/s.
   expect_within(p.attitude_arcsec, 5.0, "attitude (the joint kind: 3.9 / 4.4 / 5.1″)");
   expect_within(p.rate_arcsec_s, 3.0, "rate (acceptance 3 ″/s)");
