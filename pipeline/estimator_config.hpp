@@ -49,7 +49,8 @@ struct TrackerConfig {
   double sigma_growth_per_deg_s = 0.5;
   // 1σ per axis of the part of each tracker's error that changes over minutes, not seconds
   // (low spatial frequency, thermal): it does not average out over a fit of a few seconds, so
-  // the joint kind adds it to the 1σ it states with each output (its estimates do not use it).
+  // both kinds add it to the 1σ they state with each output, and the kalman kind matches its
+  // quiet motion model to the tracker innovations this error makes expected (adapt()).
   double slow_sigma_rad = 1.0 * kRadPerArcsec;
 };
 
