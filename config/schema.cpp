@@ -155,6 +155,13 @@ const std::vector<KeySpec>& key_specs() {
       {"kalman.restart_after_refusals", Kind::kInt, "results", 2, 1000, 1,
        "kalman: this many tracker results refused in a row, from both trackers, restart the filter",
        FIELD(estimator.kalman.restart_after_refusals)},
+      {"kalman.restart_after_change_refusals", Kind::kInt, "results", 2, 1000, 1,
+       "kalman: ... and this many within kalman.change_window_s of a change of model the manoeuvre detector made "
+       "(an offset step shows as one)",
+       FIELD(estimator.kalman.restart_after_change_refusals)},
+      {"kalman.change_window_s", Kind::kDuration, "s", 0.0, 600.0, 1,
+       "kalman: how long after a change of model the detector made the shorter restart count holds",
+       FIELD(estimator.kalman.change_window)},
       {"kalman.rate_jitter_arcsec_s", Kind::kDouble, "arcsec/s", 0.0, 36000.0, kAs,
        "kalman: body rate faster than the filter follows (wheel, structure), added to the stated rate uncertainty",
        FIELD(estimator.kalman.rate_jitter_rad_s)},

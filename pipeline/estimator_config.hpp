@@ -156,8 +156,14 @@ struct KalmanConfig {
   double scale_sigma0_rel = 0.005;
   // Tracker χ² gate (3 degrees of freedom; 16.27 is p = 0.001).
   double gate_nis = 16.27;
-  // This many results refused in a row, from both trackers, restart the filter.
+  // This many results refused in a row, from both trackers, restart the filter; within
+  // `change_window` of a change of model the detector made (a manoeuvre's start, or a change
+  // within one), `restart_after_change_refusals` do: right after the rate sensors said the motion
+  // changed, trackers that all disagree say the sensors were wrong (an offset step), and the
+  // error grows by the step every second the restart waits.
   int restart_after_refusals = 4;
+  int restart_after_change_refusals = 2;
+  Duration change_window = Duration::from_s(5);
   // Manoeuvre detector: the rate-sensor innovations averaged over `detector_window`, as a χ²
   // with 3 degrees of freedom against their expected spread; above `detect_nis` the manoeuvre
   // model is used until it has stayed below for `manoeuvre_hold`.

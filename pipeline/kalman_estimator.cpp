@@ -281,6 +281,11 @@ KalmanEstimator::DetectorEvent KalmanEstimator::apply_block(Step& st, const Bloc
       const Vec3 mean = d.sum_nu / d.size;
       const double half_window_s = 0.5 * window * kcfg_.block.to_seconds();
       enter_manoeuvre(st, mean.squaredNorm(), mean.squaredNorm() / (half_window_s * half_window_s));
+      // The sensors' departure is motion or a step of one sensor's offset, and only the trackers
+      // can tell which: each offset is uncertain by its sensor's mean departure too. (Measured,
+      // 100 ″/s offset step, 5 seeds, X: 13.04″ over the run; this alone 11.67; the shorter
+      // restart below alone 9.19; both 8.37, the joint kind 8.36. No other scenario moved.)
+      for (int i = 0; i < 3; ++i) st.f.inflate(KalmanFilter::kBias + i, mean[i] * mean[i]);
       return was ? DetectorEvent::kChange : DetectorEvent::kStart;
     }
   } else if (d.manoeuvre && st.t > d.until && st.f.alpha().norm() < kcfg_.manoeuvre_end_accel_rad_s2) {
@@ -437,10 +442,13 @@ void KalmanEstimator::advance_horizon(Timestamp t_target) {
         // Every result refused for a while, from both trackers: the filter, not the trackers, is
         // off (an offset step the rate sensors sold as motion, a long dropout). Restart from the
         // newest, the offsets uncertain again. Outliers (one tracker's result at a time, a few
-        // per cent) do not make four refusals in a row from both.
+        // per cent) do not make four refusals in a row from both; within kalman.change_window of
+        // a change of model the detector made, two do (the sensors have just been seen to depart).
         ++consecutive_gated_;
         gated_trackers_ |= 1u << (s.tracker - 1);
-        if (consecutive_gated_ >= kcfg_.restart_after_refusals && gated_trackers_ == 3u) {
+        const bool after_change = horizon_.det.manoeuvre && horizon_.t - horizon_.det.inflated_at < kcfg_.change_window;
+        const int refusals = after_change ? kcfg_.restart_after_change_refusals : kcfg_.restart_after_refusals;
+        if (consecutive_gated_ >= refusals && gated_trackers_ == 3u) {
           ++counters_.tracker_outlier_forced;
           start(s);
         }

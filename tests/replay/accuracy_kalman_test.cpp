@@ -166,7 +166,20 @@ TEST_F(KalmanBadInput, GyroOffsetStep) {
     auto spec = orbital600(s);
     spec.gyro_steps.push_back({200.0, 1, 100.0 * kRadPerArcsec});
     return spec;
-  }, "gyrostep", 120);
+  }, "gyrostep", 120, [](const sim::ScenarioRun& r) {
+    // The step itself: the detector sees the sensor depart, each offset is opened by its
+    // sensor's departure, and both trackers refusing twice in a row restart the filter.
+    const std::vector<sim::Phase> step = {{"step", Timestamp{} + Duration::from_s(200), Timestamp{} + Duration::from_s(230)}};
+    const auto ev = sim::evaluate(r.data.truth, r.outputs, step, Timestamp{} + Duration::from_s(120));
+    const auto& a = sim::find_phase(ev, "step").attitude_arcsec;
+    std::printf("  the 30 s from the step: RMS %6.2f %6.2f %6.2f ″, worst %6.1f %6.1f %6.1f ″, restarts forced %llu\n", a.rms[0],
+                a.rms[1], a.rms[2], a.max[0], a.max[1], a.max[2], static_cast<unsigned long long>(r.counters.tracker_outlier_forced));
+    // Measured per seed: worst 175 / 76 / 239 / 264 / 83″, RMS about the worst axis 35 / 14 / 51 /
+    // 58 / 15″; before the offsets were opened with the detector and two refusals restarted the
+    // filter, 227 / 343 / 321 / 358 / 376″ and 48 / 72 / 73.5 / 80 / 80″.
+    EXPECT_LE(std::max({a.max[0], a.max[1], a.max[2]}), 300.0) << "worst output in the 30 s from the step";
+    EXPECT_LE(std::max({a.rms[0], a.rms[1], a.rms[2]}), 65.0) << "RMS over the 30 s from the step";
+  });
   expect_within_of_nominal(p, 1.2, "offset step (acceptance: nominal within 30 s)");
 }
 
