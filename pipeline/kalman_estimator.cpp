@@ -523,14 +523,14 @@ void KalmanEstimator::run_pass() {
 // What the filter's covariance leaves out of the attitude's: the trackers' slow error
 // (tracker.slow_sigma_arcsec per axis, minutes), which it follows instead of averaging, and Λ's
 // error, a constant it takes for white (tracker_covariance). Both come in each tracker's share
-// per reference axis (inverse-variance weights of one result of each, diagonal): the slow error
+// per reference axis (inverse-variance weights of one result of each, diagonal; tracker 2's share
+// is all of it when only its results are recent, none when only tracker 1's are): the slow error
 // in full (the shares sum to one), and in tracker 2's share Λ's 1σ and both trackers' slow
-// error once more (Λ is their difference), as the joint kind states it.
-Mat3 KalmanEstimator::slow_attitude_cov(const Step& st) const {
+// error once more (Λ is their difference), as the joint kind states it. Neither tracker recent
+// (a dropout): the estimate still carries what both put in it.
+Mat3 KalmanEstimator::slow_attitude_cov(bool has1, bool has2) const {
   const double slow2 = cfg_.tracker.slow_sigma_rad * cfg_.tracker.slow_sigma_rad;
-  const auto& ne = st.newest_exposure;
-  const bool has1 = ne[0].has_value(), has2 = ne[1].has_value();
-  if (!has1 && !has2) return Mat3::Zero();
+  if (!has1 && !has2) has1 = has2 = true;
   Vec3 w2 = Vec3::Zero();
   if (has2 && !has1) w2.setOnes();
   else if (has1 && has2) {
@@ -563,7 +563,12 @@ EstimatorOutput KalmanEstimator::output_at(Timestamp t) {
     const Mat3 body_from_ref = body.toRotationMatrix().transpose();
     out.q_inertial_from_body = (pass_.f.attitude() * body).normalized();
     out.omega_body_rad_s = body_from_ref * pass_.f.rate();
-    out.sigma_attitude_rad = diag_sqrt(body_from_ref * (pass_.f.attitude_cov() + slow_attitude_cov(pass_)) * body_from_ref.transpose());
+    // The trackers whose results are recent enough to carry the estimate.
+    const Duration recent = kcfg_.horizon + cfg_.predictor.max_epoch_gap;
+    const auto& ne = pass_.newest_exposure;
+    const bool has1 = ne[0] && t - *ne[0] <= recent, has2 = ne[1] && t - *ne[1] <= recent;
+    out.sigma_attitude_rad =
+        diag_sqrt(body_from_ref * (pass_.f.attitude_cov() + slow_attitude_cov(has1, has2)) * body_from_ref.transpose());
     const Mat3 rate_cov = body_from_ref * pass_.f.rate_cov() * body_from_ref.transpose() +
                           Mat3::Identity() * (kcfg_.rate_jitter_rad_s * kcfg_.rate_jitter_rad_s);
     // A manoeuvre's first half second: the motion has changed, the detector has not fired yet,
@@ -585,9 +590,6 @@ EstimatorOutput KalmanEstimator::output_at(Timestamp t) {
       onset_cov = (onset_body.cwiseAbs2()).asDiagonal();
     }
     out.sigma_rate_rad_s = diag_sqrt(rate_cov + onset_cov);
-    const Duration recent = kcfg_.horizon + cfg_.predictor.max_epoch_gap;
-    const auto& ne = pass_.newest_exposure;
-    const bool has1 = ne[0] && t - *ne[0] <= recent, has2 = ne[1] && t - *ne[1] <= recent;
     if (has1 && has2) out.source = OutputSource::kPredict;
     else if (has1 || has2) out.source = OutputSource::kSingle;
     else if (gyro_recent) out.source = OutputSource::kGyro;

@@ -89,7 +89,8 @@ class KalmanEstimator final : public Estimator {
   KalmanProcessNoise noise(const Detector& d) const;
   Vec3 block_variance(int n, std::uint64_t lost) const;
   Mat3 tracker_covariance(int tracker, const Vec3& omega_ref) const;
-  Mat3 slow_attitude_cov(const Step& st) const;
+  // has1, has2: the trackers with recent results.
+  Mat3 slow_attitude_cov(bool has1, bool has2) const;
   // C = q_ref_from_st of tracker 1 or 2 (1, or Λ⁻¹).
   Quat ref_from_st(int tracker) const { return tracker == 1 ? quat_identity() : lambda_.lambda().conjugate(); }
   // Sets sensor offsets and scale factors from k and b (restored or commanded), trusted to the
