@@ -53,7 +53,7 @@ TEST(Kalman, OrbitalThirtyMinutesAndTrackersHalfASecondApart) {
   // Measured 1.23 / 1.66 / 1.92″ pooled (the joint kind 1.18 / 1.69 / 1.96″). Y and Z are set by
   // the trackers' slow (minutes) errors and, on Z (tracker 1's boresight, seen by tracker 2
   // alone), Λ's convergence about that axis, which no estimator can average away: without the
-  // slow error the same runs measure 1.02 / 1.29 / 1.56″ (docs/estimator.md). The 1.6″
+  // slow error the same runs measure 0.95 / 1.15 / 1.44″ (docs/estimator.md). The 1.6″
   // is not met on Y and Z. Bound: the paper's 2″ with a tenth for the seeds' draw.
   expect_within(sync.attitude_arcsec, 2.1, "attitude (paper 2″; measured 1.2 / 1.7 / 1.9″)");
   expect_within(sync.rate_arcsec_s, 1.0, "rate (acceptance: 1 ″/s; the joint kind: 11.5)");
