@@ -282,9 +282,9 @@ KalmanEstimator::DetectorEvent KalmanEstimator::apply_block(Step& st, const Bloc
       const double half_window_s = 0.5 * window * kcfg_.block.to_seconds();
       enter_manoeuvre(st, mean.squaredNorm(), mean.squaredNorm() / (half_window_s * half_window_s));
       // The sensors' departure is motion or a step of one sensor's offset, and only the trackers
-      // can tell which: each offset is uncertain by its sensor's mean departure too. (Measured,
-      // 100 ″/s offset step, 5 seeds, X: 13.04″ over the run; this alone 11.67; the shorter
-      // restart below alone 9.19; both 8.37, the joint kind 8.36. No other scenario moved.)
+      // can tell which: each offset is uncertain by its sensor's mean departure too. With the
+      // shorter restart after a change (advance_horizon), a 100 ″/s offset step on one sensor
+      // went from 13.04 to 8.37″ over the run on X (5 seeds; the joint kind 8.36″).
       for (int i = 0; i < 3; ++i) st.f.inflate(KalmanFilter::kBias + i, mean[i] * mean[i]);
       return was ? DetectorEvent::kChange : DetectorEvent::kStart;
     }
