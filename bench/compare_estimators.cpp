@@ -106,6 +106,8 @@ int main(int argc, char** argv) {
          jerk_man = kc.jerk_manoeuvre_rad_s3_sqrt_hz * kArcsecPerRad, rate_noise = kc.rate_noise_1s_rad_s * kArcsecPerRad,
          accel_noise = kc.accel_noise_rad_s2_sqrt_hz * kArcsecPerRad, gm = kc.gm_sigma_rad_s * kArcsecPerRad;
   app.add_option("--detect-nis", detect_nis);
+  int detect_confirm = kc.detect_confirm_blocks;
+  app.add_option("--detect-confirm", detect_confirm, "blocks in a row above --detect-nis")->check(CLI::Range(1, 64));
   double detect_window = kc.detector_window.to_seconds(), hold = kc.manoeuvre_hold.to_seconds();
   app.add_option("--detect-window", detect_window, "s");
   double block_s = kc.block.to_seconds(), scale0 = kc.scale_sigma0_rel;
@@ -131,6 +133,9 @@ int main(int argc, char** argv) {
   app.add_option("--tracker-lf", tracker_lf,
                  "simulator: 1 sigma of the trackers' slowly varying error, arcsec (default: the simulator's); 0 shows how much "
                  "of the attitude error it makes");
+  double gyro_lost = -1.0;
+  app.add_option("--gyro-lost", gyro_lost, "simulator: probability that a rate-sensor sample is missing (default: the simulator's)")
+      ->check(CLI::Range(0.0, 0.5));
   double gyro_noise_scale = 1.0, tracker_noise_scale = 1.0;
   app.add_option("--gyro-noise-scale", gyro_noise_scale,
                  "simulator: the rate sensors' noise times this (0 shows how much of the error it makes; the estimators' noise model is unchanged)")
@@ -173,6 +178,7 @@ int main(int argc, char** argv) {
       const auto p = sim::run_pooled(seed_list, [&](std::uint64_t seed) {
         auto s = sc.make(seed);
         if (tracker_lf >= 0.0) s.tracker_lf_sigma_arcsec = tracker_lf;
+        if (gyro_lost >= 0.0) s.gyro_missing_probability = gyro_lost;
         s.noise.white_sigma_rad_s *= gyro_noise_scale;
         s.noise.fd_sigma_rad_s *= gyro_noise_scale;
         s.noise.gm_sigma_rad_s *= gyro_noise_scale;
@@ -183,6 +189,7 @@ int main(int argc, char** argv) {
         s.base_config.predictor.residual_band_hz = residual_band_hz;
         auto& c = s.base_config.kalman;
         c.detect_nis = detect_nis;
+        c.detect_confirm_blocks = detect_confirm;
         c.detector_window = Duration::from_seconds(detect_window);
         c.block = Duration::from_seconds(block_s);
         c.scale_sigma0_rel = scale0;

@@ -165,8 +165,9 @@ struct KalmanConfig {
   int restart_after_change_refusals = 2;
   Duration change_window = Duration::from_s(5);
   // Manoeuvre detector: the rate-sensor innovations averaged over `detector_window`, as a χ²
-  // with 3 degrees of freedom against their expected spread; above `detect_nis` the manoeuvre
-  // model is used until it has stayed below for `manoeuvre_hold`.
+  // with 3 degrees of freedom against their expected spread; above `detect_nis` on
+  // `detect_confirm_blocks` blocks in a row the manoeuvre model is used until it has stayed
+  // below for `manoeuvre_hold`.
   // Why 0.5 s: a step of acceleration Δa shows in the window's mean as Δa·T²/(2W) after T, so
   // it is seen after T ∝ √(W·σ_W), σ_W the rate noise of a W-long mean (18.5 ″/s at 0.5 s,
   // 11.6 at 1 s): 0.5 s sees it about 11 % sooner, and the filter's error grows as Δa·T until
@@ -176,6 +177,7 @@ struct KalmanConfig {
   // (docs/estimator.md).
   Duration detector_window = Duration::from_ms(500);
   double detect_nis = 40.0;
+  int detect_confirm_blocks = 1;  // ... on this many blocks in a row (KalmanEstimator::apply_block)
   Duration manoeuvre_hold = Duration::from_s(3);
   // ... and the estimated angular acceleration is below this (a slew's uniform acceleration
   // raises no innovations once followed, but is no quiet flight).

@@ -20,6 +20,7 @@ constexpr int kOnsetBlocks = 4;        // 0.2 s of 50 ms blocks
 constexpr double kOnsetChi2 = 16.0;      // 3 dof
 constexpr double kOnsetLongChi2 = 8.0;     // ... and their 1 s mean beyond this
 constexpr double kOnsetLong_s = 1.0;
+constexpr int kAdaptFirstResults = 30;  // adapt(): the shortest mean from a start
 // The two motion models' log-likelihood ratio per axis (a leaky sum over about
 // kModelMemoryResults tracker results) must pass this, in nats, for the output filter to change
 // model on that axis.
@@ -270,7 +271,15 @@ KalmanEstimator::DetectorEvent KalmanEstimator::apply_block(Step& st, const Bloc
   d.filled = std::min(d.filled + 1, cap);
   if (d.size < window) return ahead;
   const double stat = d.statistic();
-  if (stat > kcfg_.detect_nis) {
+  // A change is seen once the statistic has been above the threshold on `detect_confirm_blocks`
+  // blocks in a row (within a manoeuvre, at once). Shipped: one block above 40, as before. The
+  // rate-sensor noise is anti-persistent (a 0.5 s mean is off by 18.5 ″/s, Table 1, where the
+  // blocks' white model says 13.2), so single windows cross 40 in quiet flight now and then, and
+  // each false start costs up to 20″ for seconds. Two blocks above 30 would do better in quiet
+  // flight and on the slews, but started falsely with 1 % of samples lost (docs/estimator.md,
+  // Known limits, with the command that shows both).
+  d.above = stat > kcfg_.detect_nis ? d.above + 1 : 0;
+  if (d.above >= kcfg_.detect_confirm_blocks || (d.manoeuvre && d.above > 0)) {
     d.until = st.t + kcfg_.manoeuvre_hold;
     // The motion changed (from quiet flight, or again within a manoeuvre, once per two windows,
     // which also covers a change already applied from ahead): the model says so at once (the
@@ -371,8 +380,13 @@ void KalmanEstimator::propagated_pair(const TrackerSample& s, const Quat& q_ref_
 // trusting its motion less, passed more of the trackers' white noise (orbital 1.34 / 1.81 /
 // 2.07″; docs/estimator.md). Both means are leaky over about `adapt_updates` results, and the
 // RMS moves by at most ±2 % per result, so a few outliers or a noisy minute do not swing it.
+// From a start the means grow over the results seen so far (at least kAdaptFirstResults) until
+// they reach `adapt_updates`: over a fixed 100 from the first result, α took most of ten minutes
+// to come down from its 1 ″/s² start (a ratio of 0.8 moved α² 0.45 % per result), and the 600 s
+// runs carried the loose model through their first minutes (1 s gap, X: 1.37 → 1.25″, 5 seeds).
 void KalmanEstimator::adapt(Detector& d, double nis, double nis_expected) const {
-  const double n = std::max(1, kcfg_.adapt_updates);
+  d.adapt_results = std::min(d.adapt_results + 1, std::max(1, kcfg_.adapt_updates));
+  const double n = std::max(std::min(kAdaptFirstResults, kcfg_.adapt_updates), d.adapt_results);
   d.nis_mean += (std::min(nis, kcfg_.gate_nis) - d.nis_mean) / n;
   d.nis_expected_mean += (nis_expected - d.nis_expected_mean) / n;
   const double step = std::clamp(std::pow(d.nis_mean / d.nis_expected_mean, 1.0 / n), 0.98, 1.02);

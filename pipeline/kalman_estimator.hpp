@@ -58,6 +58,8 @@ class KalmanEstimator final : public Estimator {
     Vec3 accel_sigma_rad_s2 = Vec3::Zero();  // per reference axis
     double nis_mean = 3.0;
     double nis_expected_mean = 3.0;  // what nis_mean should be (adapt())
+    int adapt_results = 0;           // results the two means hold (up to adapt_updates)
+    int above = 0;                   // consecutive blocks with statistic() above detect_nis
     double statistic() const;
     // The newest `n` blocks' mean innovation per sensor and its χ² against their stated spread.
     Vec3 recent_mean(int n, double& chi2) const;
