@@ -50,12 +50,12 @@ TEST(Kalman, OrbitalThirtyMinutesAndTrackersHalfASecondApart) {
   const auto sync = pooled("kalman orbital 30 min", [](std::uint64_t s) { return kalman(orbital(s)); }, "all", 120,
                            consistent("kalman orbital", "all", 120, nees));
   nees.expect_consistent("kalman orbital");
-  // Measured 1.23 / 1.66 / 1.92″ pooled (the joint kind 1.18 / 1.69 / 1.96″). Y and Z are set by
+  // Measured 1.19 / 1.62 / 1.89″ pooled (the joint kind 1.18 / 1.69 / 1.96″). Y and Z are set by
   // the trackers' slow (minutes) errors and, on Z (tracker 1's boresight, seen by tracker 2
   // alone), Λ's convergence about that axis, which no estimator can average away: without the
-  // slow error the same runs measure 0.95 / 1.15 / 1.44″ (docs/estimator.md). The 1.6″
+  // slow error the same runs measure 0.91 / 1.09 / 1.41″ (docs/estimator.md). The 1.6″
   // is not met on Y and Z. Bound: the paper's 2″ with a tenth for the seeds' draw.
-  expect_within(sync.attitude_arcsec, 2.1, "attitude (paper 2″; measured 1.2 / 1.7 / 1.9″)");
+  expect_within(sync.attitude_arcsec, 2.1, "attitude (paper 2″; measured 1.2 / 1.6 / 1.9″)");
   expect_within(sync.rate_arcsec_s, 1.0, "rate (acceptance: 1 ″/s; the joint kind: 11.5)");
   const auto apart = pooled("kalman orbital, trackers 0.5 s apart", [](std::uint64_t s) {
     auto spec = kalman(orbital(s));
@@ -71,7 +71,7 @@ TEST(Kalman, AttitudeControlResidual) {
   const auto p = pooled("kalman orbital_jitter", [](std::uint64_t s) { return motion("orbital_jitter", 1800, s); }, "all", 120,
                         consistent("kalman orbital_jitter", "all", 120, nees));
   nees.expect_consistent("kalman orbital_jitter");
-  // Measured 3.53 / 4.16 / 4.80″ and 2.32 / 2.48 / 2.90 ″/s (the joint kind: 3.89 / 4.42 /
+  // Measured 3.52 / 4.16 / 4.79″ and 2.31 / 2.49 / 2.90 ″/s, rate NEES 1.55 (the joint kind: 3.89 / 4.42 /
   // 5.07″ and 11.5 ″/s); before the residual model (kalman.residual_terms = 0, and the motion
   // model's α matched to a NIS of 3 without the trackers' slow error) 3.75 / 4.80 / 5.96″ and
   // 2.57 / 2.98 / 3.97 ″/s. The bounds are the acceptance's: 5″ (the accuracy issue's,
@@ -89,8 +89,8 @@ TEST(Kalman, SlewsToOneAndAHalfAndTwoDegreesPerSecond) {
                             lag.add(r);
                           });
     lag.expect_exact(std::string("kalman ") + m);  // measured -0.42 and -0.32 ms
-    // Measured 7.9 / 9.1 / 9.9″ (1.5 °/s) and 8.2 / 9.7 / 11.1″ (2 °/s); rate 8.8 / 10.2 / 16.0
-    // and 8.9 / 10.4 / 16.6 ″/s. The bounds are the (12″, 18 ″/s; the paper's 20″ and
+    // Measured 7.9 / 9.1 / 10.0″ (1.5 °/s) and 8.3 / 9.6 / 11.2″ (2 °/s); rate 9.0 / 10.4 / 16.1
+    // and 9.2 / 10.4 / 16.7 ″/s. The bounds are the (12″, 18 ″/s; the paper's 20″ and
     // 18 ″/s). Most of the slew-axis rate error is the first second after each step of
     // acceleration, before the detector (0.5 s of innovations) has seen it.
     expect_within(p.attitude_arcsec, 12.0, std::string(m) + " attitude (acceptance 12″)");
@@ -129,8 +129,8 @@ TEST_F(KalmanBadInput, OutliersFlaggedValid) {
     EXPECT_GT(r.counters.kalman_tracker_gated, 15u);
     EXPECT_EQ(r.counters.kalman_resets, 1u);  // the start only: outliers restart nothing
   });
-  // The acceptance: no axis worse than 1.1× the clean case (measured: 1.57 / 2.05 / 2.19″ against
-  // 1.53 / 2.07 / 2.79″ on the same seeds).
+  // The acceptance: no axis worse than 1.1× the clean case (measured: 1.33 / 1.69 / 1.87″ against
+  // 1.25 / 1.78 / 2.61″ on the same seeds).
   for (int a = 0; a < 3; ++a) EXPECT_LE(p.attitude_arcsec[a], 1.1 * nominal_->attitude_arcsec[a]) << "axis " << a;
 }
 
@@ -218,10 +218,11 @@ TEST_F(KalmanBadInput, LostRateSensorSamples) {
   // 1 % and 5 % of the samples lost at random (about 7 and 35 gaps a second). A lost sample leaves
   // its share of the anti-persistent noise uncancelled in its block's mean; before the blocks said
   // so (KalmanEstimator::block_variance), seed 1 (300 s) gave 11.8 / 12.7 / 13.7″ at 1 % and about
-  // 60″ at 5 %. Held: within 1.1× of nominal (measured: 1.46 / 2.02 / 2.77″ and 0.62 / 0.61 /
-  // 0.68 ″/s at 1 %, the same at 5 %, against 1.53 / 2.06 / 2.78″ and 0.95 / 0.76 / 0.80 ″/s),
-  // and the stated uncertainty consistent: attitude NEES within [1.5, 6] (measured 2.5–5.5);
-  // the rate's is within [1, 6] (measured 1.29–2.61: the lost-sample term overstates a little).
+  // 60″ at 5 %. Held: within 1.1× of nominal (measured: 1.16 / 1.72 / 2.58″ and 0.56 / 0.53 /
+  // 0.63 ″/s at 1 %, the same at 5 %, against 1.25 / 1.78 / 2.61″ and 0.90 / 0.69 / 0.77 ″/s:
+  // nominal has a manoeuvre started on noise in one of its five runs, the lost-sample runs none), and the
+  // stated uncertainty consistent: attitude NEES within [1.5, 6] (measured 1.9–4.5); the rate's
+  // is within [1, 6] (measured 2.3–4.4).
   for (const double lost : {0.01, 0.05}) {
     const auto what = "kalman " + std::to_string(static_cast<int>(lost * 100)) + " % of samples lost";
     const auto p = pooled(what, [&](std::uint64_t s) {
@@ -244,8 +245,8 @@ TEST_F(KalmanBadInput, LostRateSensorSamples) {
 TEST_F(KalmanBadInput, SixtyArcsecGroundLambdaError) {
   // The acceptance: within 2× nominal from 120 s, nominal from 600 s (here within 1.2×, as for
   // the other "nominal" checks). 60″ in all: 34.6″ per axis. Runs of 900 s, so that the second
-  // check has 300 s to average. Measured 1.45 / 1.95 / 2.51″ from 120 s (nominal, 600 s runs:
-  // 1.53 / 2.07 / 2.79″) and 1.29 / 1.75 / 1.94″ from 600 s (nominal 1.28 / 1.75 / 1.93″).
+  // check has 300 s to average. Measured 1.21 / 1.68 / 2.31″ from 120 s (nominal, 600 s runs:
+  // 1.25 / 1.78 / 2.61″) and 1.13 / 1.52 / 1.64″ from 600 s (nominal 1.13 / 1.51 / 1.64″).
   const auto lambda60 = [](std::uint64_t s) {
     auto spec = kalman(orbital(s, 900));
     spec.lambda_ground_error_arcsec = 60.0 / std::sqrt(3.0);
