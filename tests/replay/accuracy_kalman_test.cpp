@@ -220,7 +220,8 @@ TEST_F(KalmanBadInput, LostRateSensorSamples) {
   // so (KalmanEstimator::block_variance), seed 1 (300 s) gave 11.8 / 12.7 / 13.7″ at 1 % and about
   // 60″ at 5 %. Held: within 1.1× of nominal (measured: 1.16 / 1.72 / 2.58″ and 0.56 / 0.53 /
   // 0.63 ″/s at 1 %, the same at 5 %, against 1.25 / 1.78 / 2.61″ and 0.90 / 0.69 / 0.77 ″/s:
-  // nominal has a manoeuvre started on noise in one of its five runs, the lost-sample runs none), and the
+  // the same seeds' 1 s gap runs start a manoeuvre on noise in one of five, at 164 s, before the
+  // gap; with samples lost none does: compare_estimators --only gap1s [--gyro-lost 0.01]), and the
   // stated uncertainty consistent: attitude NEES within [1.5, 6] (measured 1.9–4.5); the rate's
   // is within [1, 6] (measured 2.3–4.4).
   for (const double lost : {0.01, 0.05}) {
