@@ -232,7 +232,11 @@ bool KalmanEstimator::apply_tracker(Step& st, const TrackerSample& s, double* ni
   return ok;
 }
 
-void KalmanEstimator::enter_manoeuvre(Step& st, double rate_var, double accel_var) const {
+void KalmanEstimator::enter_manoeuvre(Step& st, double rate_var, double accel_var, const Vec3& departure) const {
+  if (!st.det.manoeuvre) {
+    st.det.entered_at = st.t;
+    st.det.departure_rad_s = departure;
+  }
   st.det.manoeuvre = true;
   st.det.until = st.t + kcfg_.manoeuvre_hold;
   st.det.inflated_at = st.t;
@@ -247,7 +251,7 @@ KalmanEstimator::DetectorEvent KalmanEstimator::apply_block(Step& st, const Bloc
   if (change_ahead_ && st.det.ahead_applied != *change_ahead_ && b.t_end >= *change_ahead_ - kcfg_.detector_window) {
     // Seen ahead: the model changes where the motion did (the acceleration is the unknown).
     ahead = st.det.manoeuvre ? DetectorEvent::kChange : DetectorEvent::kStart;
-    enter_manoeuvre(st, 0.0, kcfg_.manoeuvre_accel_sigma_rad_s2 * kcfg_.manoeuvre_accel_sigma_rad_s2);
+    enter_manoeuvre(st, 0.0, kcfg_.manoeuvre_accel_sigma_rad_s2 * kcfg_.manoeuvre_accel_sigma_rad_s2, change_ahead_departure_);
     st.det.ahead_applied = *change_ahead_;
   }
   st.f.predict((b.t_end - st.t).to_seconds(), noise(st.det));
@@ -289,7 +293,7 @@ KalmanEstimator::DetectorEvent KalmanEstimator::apply_block(Step& st, const Bloc
     if (!was || st.t - d.inflated_at >= kcfg_.detector_window * 2) {
       const Vec3 mean = d.sum_nu / d.size;
       const double half_window_s = 0.5 * window * kcfg_.block.to_seconds();
-      enter_manoeuvre(st, mean.squaredNorm(), mean.squaredNorm() / (half_window_s * half_window_s));
+      enter_manoeuvre(st, mean.squaredNorm(), mean.squaredNorm() / (half_window_s * half_window_s), mean);
       // The sensors' departure is motion or a step of one sensor's offset, and only the trackers
       // can tell which: each offset is uncertain by its sensor's mean departure too. With the
       // shorter restart after a change (advance_horizon), a 100 ″/s offset step on one sensor
@@ -418,6 +422,34 @@ void KalmanEstimator::compare_models(const Vec3& diff) {
 // ---------------------------------------------------------------------------------------------
 // The horizon: blocks and tracker results up to t_target, in time order (a result first on a tie).
 
+// The snapshot is at most kalman.change_window old; from it the quiet model carries each filter
+// to the refused pair's exposure (the blocks in between are not fused again: the offset they
+// carry is what is now unknown), the pair is applied there, and the blocks from then on open
+// into the offsets, not the motion. The refused results stay counted as gated.
+bool KalmanEstimator::rewind_to_quiet(const TrackerSample& s, const TrackerSample* partner) {
+  const Vec3 departure = horizon_.det.departure_rad_s;
+  auto rewound = [&](const Step& before, Step& out) {
+    out = before;
+    for (int i = 0; i < 3; ++i) out.f.inflate(KalmanFilter::kBias + i, departure[i] * departure[i]);
+    const bool partner_ok = partner == nullptr || apply_tracker(out, *partner, nullptr);
+    return apply_tracker(out, s, nullptr) && partner_ok;
+  };
+  Step h;
+  if (!rewound(quiet_.horizon, h)) return false;
+  horizon_ = h;
+  if (companion_on_) {
+    rewound(quiet_.companion, companion_);
+    rewound(quiet_.chosen, chosen_);
+    sync_chosen_motion();
+  }
+  quiet_.valid = false;
+  change_ahead_.reset();
+  consecutive_gated_ = 0;
+  gated_trackers_ = 0;
+  ++counters_.kalman_offset_rewinds;
+  return true;
+}
+
 void KalmanEstimator::advance_horizon(Timestamp t_target) {
   for (;;) {
     const bool has_block = blocks_size_ > 0 && blocks_[blocks_head_].t_end <= t_target;
@@ -458,14 +490,25 @@ void KalmanEstimator::advance_horizon(Timestamp t_target) {
         // newest, the offsets uncertain again. Outliers (one tracker's result at a time, a few
         // per cent) do not make four refusals in a row from both; within kalman.change_window of
         // a change of model the detector made, two do (the sensors have just been seen to depart).
+        // If that change took the filters out of quiet flight, the refusals say it was not
+        // motion: rewind_to_quiet() takes them back to before it, which keeps what they knew of
+        // the attitude and the motion (a restart starts again from one pair of results). On a
+        // 100 ″/s step of one sensor's offset: 8.35 / 2.11 / 3.10 → 5.96 / 1.94 / 2.79″ over the
+        // run from 120 s (compare_estimators --only offset_step100, 5 seeds).
         ++consecutive_gated_;
         gated_trackers_ |= 1u << (s.tracker - 1);
         const bool after_change = horizon_.det.manoeuvre && horizon_.t - horizon_.det.inflated_at < kcfg_.change_window;
         const int refusals = after_change ? kcfg_.restart_after_change_refusals : kcfg_.restart_after_refusals;
         if (consecutive_gated_ >= refusals && gated_trackers_ == 3u) {
-          ++counters_.tracker_outlier_forced;
-          start(s);
+          const bool pair = last_refused_ && last_refused_->tracker != s.tracker &&
+                            (last_refused_->t_exposure - s.t_exposure).abs() <= cfg_.fusion.pair_tolerance;
+          const bool entered_recently = horizon_.det.manoeuvre && quiet_.valid && horizon_.t - horizon_.det.entered_at < kcfg_.change_window;
+          if (!(entered_recently && rewind_to_quiet(s, pair ? &*last_refused_ : nullptr))) {
+            ++counters_.tracker_outlier_forced;
+            start(s);
+          }
         }
+        last_refused_ = s;
       }
       continue;
     }
@@ -473,16 +516,27 @@ void KalmanEstimator::advance_horizon(Timestamp t_target) {
     blocks_head_ = (blocks_head_ + 1) % blocks_.size();
     --blocks_size_;
     if (!started_) continue;
+    // A copy per block of quiet flight (three filters, ≈ 30 KB; no allocation), for the rewind.
+    if (!horizon_.det.manoeuvre) {
+      quiet_.horizon = horizon_;
+      if (companion_on_) {
+        quiet_.companion = companion_;
+        quiet_.chosen = chosen_;
+      }
+      quiet_.valid = false;
+    }
     if (companion_on_) {
       apply_block(companion_, b);
       apply_block(chosen_, b);
     }
+    const bool was_quiet = !horizon_.det.manoeuvre;
     switch (apply_block(horizon_, b)) {
       case DetectorEvent::kStart: ++counters_.kalman_manoeuvre_starts; break;
       case DetectorEvent::kChange: ++counters_.kalman_motion_changes; break;
       case DetectorEvent::kEnd: ++counters_.kalman_manoeuvre_ends; break;
       case DetectorEvent::kNone: break;
     }
+    if (was_quiet && horizon_.det.manoeuvre) quiet_.valid = true;
     ++counters_.kalman_gyro_blocks;
     if (change_ahead_ && horizon_.t >= *change_ahead_) change_ahead_.reset();
   }
@@ -512,6 +566,7 @@ void KalmanEstimator::run_pass() {
         const bool own = event == DetectorEvent::kStart || event == DetectorEvent::kChange;
         if (own && pass_.det.ahead_applied != b->t_end && (!change_ahead_ || *change_ahead_ < b->t_end) && attempt == 0) {
           change_ahead_ = b->t_end;
+          change_ahead_departure_ = pass_.det.sum_nu / pass_.det.size;
           detected = true;
           break;
         }

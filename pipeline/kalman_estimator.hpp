@@ -51,6 +51,8 @@ class KalmanEstimator final : public Estimator {
     int filled = 0;  // entries held (up to 64), for means longer than the window
     Vec3 sum_nu = Vec3::Zero(), sum_s = Vec3::Zero();
     bool manoeuvre = false;
+    Timestamp entered_at;  // the newest entry from quiet flight ...
+    Vec3 departure_rad_s = Vec3::Zero();  // ... and the sensors' mean departure that made it
     Timestamp until;
     Timestamp inflated_at;  // the newest change of model (entered, or the motion changed again)
     Timestamp ahead_applied;  // the change seen ahead that this filter has applied
@@ -86,7 +88,11 @@ class KalmanEstimator final : public Estimator {
   bool apply_tracker(Step& st, const TrackerSample& s, double* nis, Quat* q_ref_pred = nullptr, Vec3* axis_log_lik = nullptr,
                      double* nis_expected = nullptr) const;
   DetectorEvent apply_block(Step& st, const Block& b) const;
-  void enter_manoeuvre(Step& st, double rate_var, double accel_var) const;
+  void enter_manoeuvre(Step& st, double rate_var, double accel_var, const Vec3& departure) const;
+  // Both trackers refused just after the filters entered a manoeuvre from quiet flight: back to
+  // the filters as they were before, each offset uncertain by its sensor's departure, and the
+  // refused results applied there. False (nothing changed) if they are refused there too.
+  bool rewind_to_quiet(const TrackerSample& s, const TrackerSample* partner);
   void run_pass();
   KalmanProcessNoise noise(const Detector& d) const;
   Vec3 block_variance(int n, std::uint64_t lost) const;
@@ -148,6 +154,15 @@ class KalmanEstimator final : public Estimator {
   // filter that reaches that time (the horizon, the pass run again) changes its model there,
   // before its own innovations could show it.
   std::optional<Timestamp> change_ahead_;
+  Vec3 change_ahead_departure_ = Vec3::Zero();  // the pass's mean departure there, per sensor
+  // The three filters before the horizon's newest block of quiet flight; `valid` while the
+  // manoeuvre that block started lasts (rewind_to_quiet).
+  struct QuietSnapshot {
+    Step horizon, companion, chosen;
+    bool valid = false;
+  };
+  QuietSnapshot quiet_;
+  std::optional<TrackerSample> last_refused_;  // the newest result the horizon refused
   std::array<std::optional<TrackerSample>, 2> last_valid_{};
   std::optional<CalibrationState> restored_;
   // Per tracker, its newest result applied at the horizon and the filter's attitude just after:

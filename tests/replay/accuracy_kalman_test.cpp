@@ -162,24 +162,35 @@ TEST_F(KalmanBadInput, BothTrackersOut30Seconds) {
 }
 
 TEST_F(KalmanBadInput, GyroOffsetStep) {
+  std::uint64_t rewinds = 0;
   const auto p = pooled("kalman 30 s after a 100″/s offset step", [](std::uint64_t s) {
     auto spec = orbital600(s);
     spec.gyro_steps.push_back({200.0, 1, 100.0 * kRadPerArcsec});
     return spec;
-  }, "gyrostep", 120, [](const sim::ScenarioRun& r) {
-    // The step itself: the detector sees the sensor depart, each offset is opened by its
-    // sensor's departure, and both trackers refusing twice in a row restart the filter.
+  }, "gyrostep", 120, [&rewinds](const sim::ScenarioRun& r) {
+    // The step itself: the detector sees the sensor depart and the filters take it for motion;
+    // both trackers then refuse the next pair, and the filters go back to before the change, each
+    // offset opened by its sensor's departure (kalman_offset_rewinds), instead of restarting.
     const std::vector<sim::Phase> step = {{"step", Timestamp{} + Duration::from_s(200), Timestamp{} + Duration::from_s(230)}};
     const auto ev = sim::evaluate(r.data.truth, r.outputs, step, Timestamp{} + Duration::from_s(120));
     const auto& a = sim::find_phase(ev, "step").attitude_arcsec;
-    std::printf("  the 30 s from the step: RMS %6.2f %6.2f %6.2f ″, worst %6.1f %6.1f %6.1f ″, restarts forced %llu\n", a.rms[0],
-                a.rms[1], a.rms[2], a.max[0], a.max[1], a.max[2], static_cast<unsigned long long>(r.counters.tracker_outlier_forced));
-    // Measured per seed: worst 175 / 76 / 239 / 264 / 83″, RMS about the worst axis 35 / 14 / 51 /
-    // 58 / 15″; before the offsets were opened with the detector and two refusals restarted the
-    // filter, 227 / 343 / 321 / 358 / 376″ and 48 / 72 / 73.5 / 80 / 80″.
+    std::printf("  the 30 s from the step: RMS %6.2f %6.2f %6.2f ″, worst %6.1f %6.1f %6.1f ″, restarts forced %llu, rewinds %llu\n",
+                a.rms[0], a.rms[1], a.rms[2], a.max[0], a.max[1], a.max[2], static_cast<unsigned long long>(r.counters.tracker_outlier_forced),
+                static_cast<unsigned long long>(r.counters.kalman_offset_rewinds));
+    // Measured per seed: worst 162 / 76 / 239 / 264 / 83″, RMS about the worst axis 24 / 14 / 46 /
+    // 52 / 15″. With a restart instead of the rewind, 175 / 76 / 239 / 264 / 83″ and 35 / 14 /
+    // 51 / 58 / 15″; before the offsets were opened with the detector and two refusals restarted
+    // the filter, 227 / 343 / 321 / 358 / 376″ and 48 / 72 / 73.5 / 80 / 80″. The worst output
+    // comes before the first result exposed after the step reaches the filter: until then the
+    // step looks like motion.
     EXPECT_LE(std::max({a.max[0], a.max[1], a.max[2]}), 300.0) << "worst output in the 30 s from the step";
     EXPECT_LE(std::max({a.rms[0], a.rms[1], a.rms[2]}), 65.0) << "RMS over the 30 s from the step";
+    // Seeds 2 and 5 need neither: the horizon's own detector opened the offsets, and the
+    // trackers' next results were taken.
+    EXPECT_EQ(r.counters.tracker_outlier_forced, 0u) << "the refusals after the step rewound the filters, not restarted them";
+    rewinds += r.counters.kalman_offset_rewinds;
   });
+  EXPECT_EQ(rewinds, 3u) << "seeds 1, 3 and 4 rewind";
   expect_within_of_nominal(p, 1.2, "offset step (acceptance: nominal within 30 s)");
 }
 
