@@ -21,6 +21,10 @@ constexpr double kOnsetChi2 = 16.0;      // 3 dof
 constexpr double kOnsetLongChi2 = 8.0;     // ... and their 1 s mean beyond this
 constexpr double kOnsetLong_s = 1.0;
 constexpr int kAdaptFirstResults = 30;  // adapt(): the shortest mean from a start
+// A manoeuvre start is undone once the quiet model has predicted this many tracker results
+// exposed at least kFalseStartSettle after it (and every result before them).
+constexpr int kFalseStartResults = 2;
+constexpr Duration kFalseStartSettle = Duration::from_ms(500);
 // The two motion models' log-likelihood ratio per axis (a leaky sum over about
 // kModelMemoryResults tracker results) must pass this, in nats, for the output filter to change
 // model on that axis.
@@ -246,9 +250,9 @@ void KalmanEstimator::enter_manoeuvre(Step& st, double rate_var, double accel_va
   }
 }
 
-KalmanEstimator::DetectorEvent KalmanEstimator::apply_block(Step& st, const Block& b) const {
+KalmanEstimator::DetectorEvent KalmanEstimator::apply_block(Step& st, const Block& b, bool detect) const {
   DetectorEvent ahead = DetectorEvent::kNone;
-  if (change_ahead_ && st.det.ahead_applied != *change_ahead_ && b.t_end >= *change_ahead_ - kcfg_.detector_window) {
+  if (detect && change_ahead_ && st.det.ahead_applied != *change_ahead_ && b.t_end >= *change_ahead_ - kcfg_.detector_window) {
     // Seen ahead: the model changes where the motion did (the acceleration is the unknown).
     ahead = st.det.manoeuvre ? DetectorEvent::kChange : DetectorEvent::kStart;
     enter_manoeuvre(st, 0.0, kcfg_.manoeuvre_accel_sigma_rad_s2 * kcfg_.manoeuvre_accel_sigma_rad_s2, change_ahead_departure_);
@@ -273,7 +277,7 @@ KalmanEstimator::DetectorEvent KalmanEstimator::apply_block(Step& st, const Bloc
   d.sum_s += in.s_diag;
   d.head = (d.head + 1) % cap;
   d.filled = std::min(d.filled + 1, cap);
-  if (d.size < window) return ahead;
+  if (d.size < window || !detect) return ahead;
   const double stat = d.statistic();
   // A change is seen once the statistic has been above the threshold on `detect_confirm_blocks`
   // blocks in a row (within a manoeuvre, at once). Shipped: one block above 40, as before. The
@@ -450,6 +454,53 @@ bool KalmanEstimator::rewind_to_quiet(const TrackerSample& s, const TrackerSampl
   return true;
 }
 
+void KalmanEstimator::start_shadow(const Block& b) {
+  const Vec3 departure = horizon_.det.departure_rad_s;
+  auto begin = [&](const Step& before, Step& out) {
+    out = before;
+    for (int i = 0; i < 3; ++i) out.f.inflate(KalmanFilter::kBias + i, departure[i] * departure[i]);
+    apply_block(out, b, false);
+  };
+  begin(quiet_.horizon, shadow_.horizon);
+  if (companion_on_) {
+    begin(quiet_.companion, shadow_.companion);
+    begin(quiet_.chosen, shadow_.chosen);
+  }
+  shadow_.confirmed = 0;
+  shadow_.active = true;
+}
+
+bool KalmanEstimator::shadow_tracker(const TrackerSample& s) {
+  double nis = 0.0, nis_expected = 3.0;
+  if (!apply_tracker(shadow_.horizon, s, &nis, nullptr, nullptr, &nis_expected)) {
+    shadow_.active = false;  // the quiet model does not predict it: the motion did change
+    return false;
+  }
+  adapt(shadow_.horizon.det, nis, nis_expected);
+  if (companion_on_) {
+    double nis_c = 0.0, expected_c = 3.0;
+    if (apply_tracker(shadow_.companion, s, &nis_c, nullptr, nullptr, &expected_c)) adapt(shadow_.companion.det, nis_c, expected_c);
+    apply_tracker(shadow_.chosen, s, nullptr);
+  }
+  if (s.t_exposure - horizon_.det.entered_at >= kFalseStartSettle) ++shadow_.confirmed;
+  if (shadow_.confirmed < kFalseStartResults) return false;
+  // The quiet model predicted every result since the start, including results taken long
+  // enough after it for any real change of motion to show: the start was the sensors' noise.
+  horizon_ = shadow_.horizon;
+  if (companion_on_) {
+    companion_ = shadow_.companion;
+    chosen_ = shadow_.chosen;
+    sync_chosen_motion();
+  }
+  shadow_.active = false;
+  quiet_.valid = false;
+  consecutive_gated_ = 0;
+  gated_trackers_ = 0;
+  ++counters_.kalman_tracker_updates;
+  ++counters_.kalman_false_starts_undone;
+  return true;
+}
+
 void KalmanEstimator::advance_horizon(Timestamp t_target) {
   for (;;) {
     const bool has_block = blocks_size_ > 0 && blocks_[blocks_head_].t_end <= t_target;
@@ -462,6 +513,7 @@ void KalmanEstimator::advance_horizon(Timestamp t_target) {
         start(s);
         continue;
       }
+      if (shadow_.active && shadow_tracker(s)) continue;
       double nis = 0.0;
       Vec3 log_lik = Vec3::Zero(), log_lik_c = Vec3::Zero();
       Quat q_pred = quat_identity();
@@ -536,7 +588,17 @@ void KalmanEstimator::advance_horizon(Timestamp t_target) {
       case DetectorEvent::kEnd: ++counters_.kalman_manoeuvre_ends; break;
       case DetectorEvent::kNone: break;
     }
-    if (was_quiet && horizon_.det.manoeuvre) quiet_.valid = true;
+    if (was_quiet && horizon_.det.manoeuvre) {
+      quiet_.valid = true;
+      start_shadow(b);
+    } else if (shadow_.active) {
+      apply_block(shadow_.horizon, b, false);
+      if (companion_on_) {
+        apply_block(shadow_.companion, b, false);
+        apply_block(shadow_.chosen, b, false);
+      }
+    }
+    if (shadow_.active && (!horizon_.det.manoeuvre || horizon_.t - horizon_.det.entered_at > kcfg_.change_window)) shadow_.active = false;
     ++counters_.kalman_gyro_blocks;
     if (change_ahead_ && horizon_.t >= *change_ahead_) change_ahead_.reset();
   }

@@ -87,7 +87,13 @@ class KalmanEstimator final : public Estimator {
   // nis_expected, if set, gets the NIS the result should average (KalmanFilter::update_tracker).
   bool apply_tracker(Step& st, const TrackerSample& s, double* nis, Quat* q_ref_pred = nullptr, Vec3* axis_log_lik = nullptr,
                      double* nis_expected = nullptr) const;
-  DetectorEvent apply_block(Step& st, const Block& b) const;
+  // detect = false: the detector's window is kept, but nothing fires (the shadow filters).
+  DetectorEvent apply_block(Step& st, const Block& b, bool detect = true) const;
+  // From a manoeuvre start on the horizon, for kalman.change_window: the filters as they were
+  // before it, carried on with the quiet model. A tracker result: true if it undid the start
+  // (the result applied on the shadow filters, which became the filters).
+  void start_shadow(const Block& b);
+  bool shadow_tracker(const TrackerSample& s);
   void enter_manoeuvre(Step& st, double rate_var, double accel_var, const Vec3& departure) const;
   // Both trackers refused just after the filters entered a manoeuvre from quiet flight: back to
   // the filters as they were before, each offset uncertain by its sensor's departure, and the
@@ -162,6 +168,12 @@ class KalmanEstimator final : public Estimator {
     bool valid = false;
   };
   QuietSnapshot quiet_;
+  struct Shadow {
+    Step horizon, companion, chosen;
+    bool active = false;
+    int confirmed = 0;  // results predicted, exposed kFalseStartSettle or more after the start
+  };
+  Shadow shadow_;
   std::optional<TrackerSample> last_refused_;  // the newest result the horizon refused
   std::array<std::optional<TrackerSample>, 2> last_valid_{};
   std::optional<CalibrationState> restored_;

@@ -28,7 +28,7 @@ sim::ScenarioSpec motion(const std::string& m, double duration_s, std::uint64_t 
 // [0.5, 2] × 3 degrees of freedom (the acceptance's "averages within [0.5, 2] × its degrees of
 // freedom on every scenario"); each seed within [1/3, 3] × 3, a sanity bound: one seed's draw of
 // the control residual is not the model's ensemble (orbital_jitter measured 1.4–1.8 for the
-// rate per seed, 1.55 averaged).
+// rate per seed, 1.54 averaged).
 std::function<void(const sim::ScenarioRun&)> consistent(const std::string& what, const std::string& phase, double skip_s,
                                                         NeesPool& pool) {
   return [=, pooled = pool.collect(phase, skip_s)](const sim::ScenarioRun& r) {
@@ -71,7 +71,7 @@ TEST(Kalman, AttitudeControlResidual) {
   const auto p = pooled("kalman orbital_jitter", [](std::uint64_t s) { return motion("orbital_jitter", 1800, s); }, "all", 120,
                         consistent("kalman orbital_jitter", "all", 120, nees));
   nees.expect_consistent("kalman orbital_jitter");
-  // Measured 3.52 / 4.16 / 4.79″ and 2.31 / 2.49 / 2.90 ″/s, rate NEES 1.55 (the joint kind: 3.89 / 4.42 /
+  // Measured 3.50 / 4.12 / 4.76″ and 2.29 / 2.45 / 2.89 ″/s, rate NEES 1.54 (the joint kind: 3.89 / 4.42 /
   // 5.07″ and 11.5 ″/s); before the residual model (kalman.residual_terms = 0, and the motion
   // model's α matched to a NIS of 3 without the trackers' slow error) 3.75 / 4.80 / 5.96″ and
   // 2.57 / 2.98 / 3.97 ″/s. The bounds are the acceptance's: 5″ (the accuracy issue's,
@@ -129,8 +129,8 @@ TEST_F(KalmanBadInput, OutliersFlaggedValid) {
     EXPECT_GT(r.counters.kalman_tracker_gated, 15u);
     EXPECT_EQ(r.counters.kalman_resets, 1u);  // the start only: outliers restart nothing
   });
-  // The acceptance: no axis worse than 1.1× the clean case (measured: 1.33 / 1.69 / 1.87″ against
-  // 1.25 / 1.78 / 2.61″ on the same seeds).
+  // The acceptance: no axis worse than 1.1× the clean case (measured: 1.24 / 1.61 / 1.85″ against
+  // 1.17 / 1.70 / 2.58″ on the same seeds).
   for (int a = 0; a < 3; ++a) EXPECT_LE(p.attitude_arcsec[a], 1.1 * nominal_->attitude_arcsec[a]) << "axis " << a;
 }
 
@@ -162,36 +162,51 @@ TEST_F(KalmanBadInput, BothTrackersOut30Seconds) {
 }
 
 TEST_F(KalmanBadInput, GyroOffsetStep) {
-  std::uint64_t rewinds = 0;
   const auto p = pooled("kalman 30 s after a 100″/s offset step", [](std::uint64_t s) {
     auto spec = orbital600(s);
     spec.gyro_steps.push_back({200.0, 1, 100.0 * kRadPerArcsec});
     return spec;
-  }, "gyrostep", 120, [&rewinds](const sim::ScenarioRun& r) {
+  }, "gyrostep", 120, [](const sim::ScenarioRun& r) {
     // The step itself: the detector sees the sensor depart and the filters take it for motion;
-    // both trackers then refuse the next pair, and the filters go back to before the change, each
-    // offset opened by its sensor's departure (kalman_offset_rewinds), instead of restarting.
+    // shadow filters, taken from before the change with each offset opened by its sensor's
+    // departure and run on with the quiet model, predict the next results, and become the
+    // filters (kalman_false_starts_undone). Should the shadow refuse a result, two refusals from
+    // both trackers rewind the filters (kalman_offset_rewinds) instead of restarting them.
     const std::vector<sim::Phase> step = {{"step", Timestamp{} + Duration::from_s(200), Timestamp{} + Duration::from_s(230)}};
     const auto ev = sim::evaluate(r.data.truth, r.outputs, step, Timestamp{} + Duration::from_s(120));
     const auto& a = sim::find_phase(ev, "step").attitude_arcsec;
-    std::printf("  the 30 s from the step: RMS %6.2f %6.2f %6.2f ″, worst %6.1f %6.1f %6.1f ″, restarts forced %llu, rewinds %llu\n",
+    std::printf("  the 30 s from the step: RMS %6.2f %6.2f %6.2f ″, worst %6.1f %6.1f %6.1f ″, restarts forced %llu, rewinds %llu, "
+                "starts undone %llu\n",
                 a.rms[0], a.rms[1], a.rms[2], a.max[0], a.max[1], a.max[2], static_cast<unsigned long long>(r.counters.tracker_outlier_forced),
-                static_cast<unsigned long long>(r.counters.kalman_offset_rewinds));
-    // Measured per seed: worst 162 / 76 / 239 / 264 / 83″, RMS about the worst axis 24 / 14 / 46 /
-    // 52 / 15″. With a restart instead of the rewind, 175 / 76 / 239 / 264 / 83″ and 35 / 14 /
-    // 51 / 58 / 15″; before the offsets were opened with the detector and two refusals restarted
-    // the filter, 227 / 343 / 321 / 358 / 376″ and 48 / 72 / 73.5 / 80 / 80″. The worst output
-    // comes before the first result exposed after the step reaches the filter: until then the
-    // step looks like motion.
-    EXPECT_LE(std::max({a.max[0], a.max[1], a.max[2]}), 300.0) << "worst output in the 30 s from the step";
-    EXPECT_LE(std::max({a.rms[0], a.rms[1], a.rms[2]}), 65.0) << "RMS over the 30 s from the step";
-    // Seeds 2 and 5 need neither: the horizon's own detector opened the offsets, and the
-    // trackers' next results were taken.
-    EXPECT_EQ(r.counters.tracker_outlier_forced, 0u) << "the refusals after the step rewound the filters, not restarted them";
-    rewinds += r.counters.kalman_offset_rewinds;
+                static_cast<unsigned long long>(r.counters.kalman_offset_rewinds),
+                static_cast<unsigned long long>(r.counters.kalman_false_starts_undone));
+    // Measured per seed: worst 162 / 75 / 163 / 119 / 83″, RMS about the worst axis 24 / 13 /
+    // 28 / 19 / 15″. With the rewind alone (no shadow), 162 / 76 / 239 / 264 / 83″ and 24 / 14 /
+    // 46 / 52 / 15″; with a restart, 175 / 76 / 239 / 264 / 83″ and 35 / 14 / 51 / 58 / 15″;
+    // before the offsets were opened with the detector and two refusals restarted the filter,
+    // 227 / 343 / 321 / 358 / 376″ and 48 / 72 / 73.5 / 80 / 80″. The worst output comes
+    // before the first result exposed after the step reaches the filter: until then the step
+    // looks like motion.
+    EXPECT_LE(std::max({a.max[0], a.max[1], a.max[2]}), 200.0) << "worst output in the 30 s from the step";
+    EXPECT_LE(std::max({a.rms[0], a.rms[1], a.rms[2]}), 40.0) << "RMS over the 30 s from the step";
+    EXPECT_EQ(r.counters.tracker_outlier_forced, 0u) << "the step was undone or rewound, not restarted";
+    EXPECT_GE(r.counters.kalman_false_starts_undone, 1u) << "the shadow filters took over after the step";
   });
-  EXPECT_EQ(rewinds, 3u) << "seeds 1, 3 and 4 rewind";
   expect_within_of_nominal(p, 1.2, "offset step (acceptance: nominal within 30 s)");
+}
+
+// In quiet flight every manoeuvre start is the rate sensors' noise (seed 2 has one at 163.8 s);
+// the quiet model predicts the trackers' next results through it, and the shadow filters take
+// over. Without them that start cost up to 26″ for about 7 s (now up to 20″ for 2.5 s), and the
+// 600 s runs' X was 1.25″ instead of 1.17″ (compare_estimators --only gap1s, the same seeds).
+TEST_F(KalmanBadInput, FalseStartsUndone) {
+  std::uint64_t starts = 0;
+  pooled("kalman orbital 600 s, starts undone", [](std::uint64_t s) { return kalman(orbital(s, 600)); }, "all", 120,
+         [&starts](const sim::ScenarioRun& r) {
+           EXPECT_EQ(r.counters.kalman_false_starts_undone, r.counters.kalman_manoeuvre_starts);
+           starts += r.counters.kalman_manoeuvre_starts;
+         });
+  EXPECT_GE(starts, 1u) << "the seeds hold a start on noise to undo";
 }
 
 TEST_F(KalmanBadInput, TrackerTwoDead) {
