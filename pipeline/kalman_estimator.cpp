@@ -236,6 +236,12 @@ bool KalmanEstimator::apply_tracker(Step& st, const TrackerSample& s, double* ni
   return ok;
 }
 
+// The sensors' departure is motion or a step of one sensor's offset, and only the trackers can
+// tell which: each offset is made uncertain by its sensor's mean departure.
+void KalmanEstimator::open_offsets(KalmanFilter& f, const Vec3& departure_rad_s) {
+  for (int i = 0; i < 3; ++i) f.inflate(KalmanFilter::kBias + i, departure_rad_s[i] * departure_rad_s[i]);
+}
+
 void KalmanEstimator::enter_manoeuvre(Step& st, double rate_var, double accel_var, const Vec3& departure) const {
   if (!st.det.manoeuvre) {
     st.det.entered_at = st.t;
@@ -295,14 +301,14 @@ KalmanEstimator::DetectorEvent KalmanEstimator::apply_block(Step& st, const Bloc
     // waiting for the jerk noise.
     const bool was = d.manoeuvre;
     if (!was || st.t - d.inflated_at >= kcfg_.detector_window * 2) {
-      const Vec3 mean = d.sum_nu / d.size;
+      const Vec3 mean = d.window_mean();
       const double half_window_s = 0.5 * window * kcfg_.block.to_seconds();
       enter_manoeuvre(st, mean.squaredNorm(), mean.squaredNorm() / (half_window_s * half_window_s), mean);
       // The sensors' departure is motion or a step of one sensor's offset, and only the trackers
       // can tell which: each offset is uncertain by its sensor's mean departure too. With the
       // shorter restart after a change (advance_horizon), a 100 ″/s offset step on one sensor
       // went from 13.04 to 8.37″ over the run on X (5 seeds; the joint kind 8.36″).
-      for (int i = 0; i < 3; ++i) st.f.inflate(KalmanFilter::kBias + i, mean[i] * mean[i]);
+      open_offsets(st.f, mean);
       return was ? DetectorEvent::kChange : DetectorEvent::kStart;
     }
   } else if (d.manoeuvre && st.t > d.until && st.f.alpha().norm() < kcfg_.manoeuvre_end_accel_rad_s2) {
@@ -434,7 +440,7 @@ bool KalmanEstimator::rewind_to_quiet(const TrackerSample& s, const TrackerSampl
   const Vec3 departure = horizon_.det.departure_rad_s;
   auto rewound = [&](const Step& before, Step& out) {
     out = before;
-    for (int i = 0; i < 3; ++i) out.f.inflate(KalmanFilter::kBias + i, departure[i] * departure[i]);
+    open_offsets(out.f, departure);
     const bool partner_ok = partner == nullptr || apply_tracker(out, *partner, nullptr);
     return apply_tracker(out, s, nullptr) && partner_ok;
   };
@@ -446,7 +452,6 @@ bool KalmanEstimator::rewind_to_quiet(const TrackerSample& s, const TrackerSampl
     rewound(quiet_.chosen, chosen_);
     sync_chosen_motion();
   }
-  quiet_.valid = false;
   change_ahead_.reset();
   consecutive_gated_ = 0;
   gated_trackers_ = 0;
@@ -458,7 +463,7 @@ void KalmanEstimator::start_shadow(const Block& b) {
   const Vec3 departure = horizon_.det.departure_rad_s;
   auto begin = [&](const Step& before, Step& out) {
     out = before;
-    for (int i = 0; i < 3; ++i) out.f.inflate(KalmanFilter::kBias + i, departure[i] * departure[i]);
+    open_offsets(out.f, departure);
     apply_block(out, b, false);
   };
   begin(quiet_.horizon, shadow_.horizon);
@@ -493,7 +498,6 @@ bool KalmanEstimator::shadow_tracker(const TrackerSample& s) {
     sync_chosen_motion();
   }
   shadow_.active = false;
-  quiet_.valid = false;
   consecutive_gated_ = 0;
   gated_trackers_ = 0;
   ++counters_.kalman_tracker_updates;
@@ -545,8 +549,10 @@ void KalmanEstimator::advance_horizon(Timestamp t_target) {
         // If that change took the filters out of quiet flight, the refusals say it was not
         // motion: rewind_to_quiet() takes them back to before it, which keeps what they knew of
         // the attitude and the motion (a restart starts again from one pair of results). On a
-        // 100 ″/s step of one sensor's offset: 8.35 / 2.11 / 3.10 → 5.96 / 1.94 / 2.79″ over the
-        // run from 120 s (compare_estimators --only offset_step100, 5 seeds).
+        // 100 ″/s step of one sensor's offset it took the run from 120 s from 8.35 / 2.11 / 3.10
+        // to 5.96 / 1.94 / 2.79″ (compare_estimators --only offset_step100, 5 seeds); the shadow
+        // filters now take over before the trackers refuse anything, and the rewind is what is
+        // left when a refused result has dropped them.
         ++consecutive_gated_;
         gated_trackers_ |= 1u << (s.tracker - 1);
         const bool after_change = horizon_.det.manoeuvre && horizon_.t - horizon_.det.inflated_at < kcfg_.change_window;
@@ -554,7 +560,8 @@ void KalmanEstimator::advance_horizon(Timestamp t_target) {
         if (consecutive_gated_ >= refusals && gated_trackers_ == 3u) {
           const bool pair = last_refused_ && last_refused_->tracker != s.tracker &&
                             (last_refused_->t_exposure - s.t_exposure).abs() <= cfg_.fusion.pair_tolerance;
-          const bool entered_recently = horizon_.det.manoeuvre && quiet_.valid && horizon_.t - horizon_.det.entered_at < kcfg_.change_window;
+          // quiet_ holds the filters from before the block that started this manoeuvre.
+          const bool entered_recently = horizon_.det.manoeuvre && horizon_.t - horizon_.det.entered_at < kcfg_.change_window;
           if (!(entered_recently && rewind_to_quiet(s, pair ? &*last_refused_ : nullptr))) {
             ++counters_.tracker_outlier_forced;
             start(s);
@@ -568,14 +575,14 @@ void KalmanEstimator::advance_horizon(Timestamp t_target) {
     blocks_head_ = (blocks_head_ + 1) % blocks_.size();
     --blocks_size_;
     if (!started_) continue;
-    // A copy per block of quiet flight (three filters, ≈ 30 KB; no allocation), for the rewind.
+    // A copy per block of quiet flight (three filters, ≈ 30 KB; no allocation): what the shadow
+    // filters and the rewind start from if this block starts a manoeuvre.
     if (!horizon_.det.manoeuvre) {
       quiet_.horizon = horizon_;
       if (companion_on_) {
         quiet_.companion = companion_;
         quiet_.chosen = chosen_;
       }
-      quiet_.valid = false;
     }
     if (companion_on_) {
       apply_block(companion_, b);
@@ -589,7 +596,6 @@ void KalmanEstimator::advance_horizon(Timestamp t_target) {
       case DetectorEvent::kNone: break;
     }
     if (was_quiet && horizon_.det.manoeuvre) {
-      quiet_.valid = true;
       start_shadow(b);
     } else if (shadow_.active) {
       apply_block(shadow_.horizon, b, false);
@@ -628,7 +634,7 @@ void KalmanEstimator::run_pass() {
         const bool own = event == DetectorEvent::kStart || event == DetectorEvent::kChange;
         if (own && pass_.det.ahead_applied != b->t_end && (!change_ahead_ || *change_ahead_ < b->t_end) && attempt == 0) {
           change_ahead_ = b->t_end;
-          change_ahead_departure_ = pass_.det.sum_nu / pass_.det.size;
+          change_ahead_departure_ = pass_.det.window_mean();
           detected = true;
           break;
         }

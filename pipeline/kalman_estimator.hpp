@@ -63,6 +63,7 @@ class KalmanEstimator final : public Estimator {
     int adapt_results = 0;           // results the two means hold (up to adapt_updates)
     int above = 0;                   // consecutive blocks with statistic() above detect_nis
     double statistic() const;
+    Vec3 window_mean() const { return sum_nu / size; }  // per sensor; size > 0
     // The newest `n` blocks' mean innovation per sensor and its χ² against their stated spread.
     Vec3 recent_mean(int n, double& chi2) const;
   };
@@ -95,6 +96,7 @@ class KalmanEstimator final : public Estimator {
   void start_shadow(const Block& b);
   bool shadow_tracker(const TrackerSample& s);
   void enter_manoeuvre(Step& st, double rate_var, double accel_var, const Vec3& departure) const;
+  static void open_offsets(KalmanFilter& f, const Vec3& departure_rad_s);
   // Both trackers refused just after the filters entered a manoeuvre from quiet flight: back to
   // the filters as they were before, each offset uncertain by its sensor's departure, and the
   // refused results applied there. False (nothing changed) if they are refused there too.
@@ -161,15 +163,13 @@ class KalmanEstimator final : public Estimator {
   // before its own innovations could show it.
   std::optional<Timestamp> change_ahead_;
   Vec3 change_ahead_departure_ = Vec3::Zero();  // the pass's mean departure there, per sensor
-  // The three filters before the horizon's newest block of quiet flight; `valid` while the
-  // manoeuvre that block started lasts (rewind_to_quiet).
-  struct QuietSnapshot {
+  struct Filters {
     Step horizon, companion, chosen;
-    bool valid = false;
   };
-  QuietSnapshot quiet_;
-  struct Shadow {
-    Step horizon, companion, chosen;
+  // The three filters before the horizon's newest block of quiet flight: while the horizon is in
+  // a manoeuvre, before the block that started it (the shadow filters and rewind_to_quiet).
+  Filters quiet_;
+  struct Shadow : Filters {
     bool active = false;
     int confirmed = 0;  // results predicted, exposed kFalseStartSettle or more after the start
   };
