@@ -491,6 +491,43 @@ bool KalmanEstimator::shadow_tracker(const TrackerSample& s) {
   if (shadow_.confirmed < kFalseStartResults) return false;
   // The quiet model predicted every result since the start, including results taken long
   // enough after it for any real change of motion to show: the start was the sensors' noise.
+  adopt_shadow();
+  ++counters_.kalman_tracker_updates;
+  return true;
+}
+
+bool KalmanEstimator::confirm_shadow_ahead() {
+  if (!shadow_.active) return false;
+  const Timestamp settled = horizon_.det.entered_at + kFalseStartSettle;
+  int expected = shadow_.confirmed;
+  for (const auto& s : pending_)
+    if (s.t_exposure >= settled) ++expected;
+  if (expected < kFalseStartResults) return false;
+  // The shadow's horizon filter carried over the blocks and results received (pass_ is scratch
+  // until run_pass), as the horizon will carry it: every result up to the confirming ones must
+  // be predicted.
+  pass_ = shadow_.horizon;
+  int confirmed = shadow_.confirmed;
+  std::size_t bi = 0, pi = 0;
+  while (pi < pending_.size()) {
+    const Block* b = bi < blocks_size_ ? &blocks_[(blocks_head_ + bi) % blocks_.size()] : nullptr;
+    const TrackerSample& s = pending_[pi];
+    if (b != nullptr && b->t_end < s.t_exposure) {
+      apply_block(pass_, *b, false);
+      ++bi;
+      continue;
+    }
+    double nis = 0.0;
+    if (!apply_tracker(pass_, s, &nis)) return false;  // left to the horizon, which drops the shadow
+    if (s.t_exposure >= settled && ++confirmed >= kFalseStartResults) break;
+    ++pi;
+  }
+  if (confirmed < kFalseStartResults) return false;
+  adopt_shadow();
+  return true;
+}
+
+void KalmanEstimator::adopt_shadow() {
   horizon_ = shadow_.horizon;
   if (companion_on_) {
     companion_ = shadow_.companion;
@@ -500,9 +537,7 @@ bool KalmanEstimator::shadow_tracker(const TrackerSample& s) {
   shadow_.active = false;
   consecutive_gated_ = 0;
   gated_trackers_ = 0;
-  ++counters_.kalman_tracker_updates;
   ++counters_.kalman_false_starts_undone;
-  return true;
 }
 
 void KalmanEstimator::advance_horizon(Timestamp t_target) {
@@ -682,6 +717,7 @@ Mat3 KalmanEstimator::slow_attitude_cov(bool has1, bool has2) const {
 
 EstimatorOutput KalmanEstimator::output_at(Timestamp t) {
   advance_horizon(t - kcfg_.horizon);
+  confirm_shadow_ahead();
   EstimatorOutput out;
   out.t = t;
   out.sequence = sequence_++;

@@ -95,6 +95,11 @@ class KalmanEstimator final : public Estimator {
   // (the result applied on the shadow filters, which became the filters).
   void start_shadow(const Block& b);
   bool shadow_tracker(const TrackerSample& s);
+  // The shadow's confirmation looked for in the results already received, ahead of the horizon
+  // (which reaches a result kalman.horizon_s after its exposure, ≈ 0.25 s after it arrives): true
+  // if the shadow predicts them and they confirm it, and it became the filters.
+  bool confirm_shadow_ahead();
+  void adopt_shadow();
   void enter_manoeuvre(Step& st, double rate_var, double accel_var, const Vec3& departure) const;
   static void open_offsets(KalmanFilter& f, const Vec3& departure_rad_s);
   // Both trackers refused just after the filters entered a manoeuvre from quiet flight: back to
