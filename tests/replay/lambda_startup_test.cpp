@@ -22,7 +22,7 @@ struct Startup {
 
 const std::array<int, 3> checkpoints = {30, 100, 300};
 
-Startup measure(double lf_sigma_arcsec) {
+Startup measure(double lf_sigma_arcsec, const char* kind = "joint") {
   Startup out;
   std::array<Vec3, 3> sq{};
   for (auto& v : sq) v = Vec3::Zero();
@@ -37,7 +37,9 @@ Startup measure(double lf_sigma_arcsec) {
     const Mat3 st1_from_st2 = d.true_lambda.toRotationMatrix().transpose();
     const Vec3 s = d.config.tracker.sigma_rad;
     sigma1 = (s.cwiseAbs2() + st1_from_st2.cwiseAbs2() * s.cwiseAbs2()).cwiseSqrt() * kArcsecPerRad;
-    auto est = make_estimator(d.config);
+    auto config = d.config;
+    config.kind = kind;
+    auto est = make_estimator(config);
     std::size_t next = 0;
     std::vector<EstimatorOutput> outputs;
     replay(*est, d.gyro, d.trackers, d.feed, [&](const EstimatorOutput& o) {
@@ -68,11 +70,11 @@ Startup measure(double lf_sigma_arcsec) {
   for (std::size_t k = 0; k < checkpoints.size(); ++k) {
     const Vec3& rms = out.lambda_rms[k];
     const Vec3 allowed = sigma1 / std::sqrt(static_cast<double>(checkpoints[k]));
-    std::printf("N=%3d  Λ error pooled %6.2f %6.2f %6.2f ″   σ1/√N %6.2f %6.2f %6.2f ″  (slow tracker error %.1f″)\n",
-                checkpoints[k], rms[0], rms[1], rms[2], allowed[0], allowed[1], allowed[2], lf_sigma_arcsec);
+    std::printf("%s  N=%3d  Λ error pooled %6.2f %6.2f %6.2f ″   σ1/√N %6.2f %6.2f %6.2f ″  (slow tracker error %.1f″)\n",
+                kind, checkpoints[k], rms[0], rms[1], rms[2], allowed[0], allowed[1], allowed[2], lf_sigma_arcsec);
   }
-  std::printf("attitude 120–300 s %6.2f %6.2f %6.2f ″   from 300 s %6.2f %6.2f %6.2f ″ (60″ ground Λ error, slow tracker error %.1f″)\n",
-              out.att_120[0], out.att_120[1], out.att_120[2], out.att_300[0], out.att_300[1], out.att_300[2], lf_sigma_arcsec);
+  std::printf("%s  attitude 120–300 s %6.2f %6.2f %6.2f ″   from 300 s %6.2f %6.2f %6.2f ″ (60″ ground Λ error, slow tracker error %.1f″)\n",
+              kind, out.att_120[0], out.att_120[1], out.att_120[2], out.att_300[0], out.att_300[1], out.att_300[2], lf_sigma_arcsec);
   return out;
 }
 
@@ -105,6 +107,25 @@ TEST(LambdaStartup, WithTheSlowTrackerError) {
   expect_lambda_within(s, std::sqrt(2.0) * lf);
   expect_within(s.att_120, std::hypot(3.0, std::sqrt(3.0) * lf), "attitude from 120 s");
   expect_within(s.att_300, std::hypot(2.0, std::sqrt(3.0) * lf), "attitude from 300 s");
+}
+
+// The kalman kind shares the Λ estimator (its pairs come from the horizon's filter, and from a
+// filter carried to the partner's exposure when the trackers are not synchronised); its attitude
+// about tracker 1's boresight carries Λ's error the same way. The same bounds, both ways.
+// Measured: white noise only 0.99 / 1.31 / 2.46″ from 120 s and 0.85 / 1.11 / 1.59″ from 300 s;
+// with the slow error 1.30 / 1.66 / 3.43″ and 1.07 / 1.74 / 1.95″ (the joint kind 3.43″ and
+// 2.01″ on Z). Z from 120 s is mostly seed 1's draw: its Λ is 5.9″ off about Z after 100 pairs
+// (3.8″ without the slow error, against σ1/√100 = 2.0″), in both kinds.
+TEST(LambdaStartup, KalmanKindFollowsTheDataFromTheFirstPair) {
+  const auto white = measure(0.0, "kalman");
+  expect_lambda_within(white, 0.0);
+  expect_within(white.att_120, 3.0, "kalman, attitude from 120 s");
+  expect_within(white.att_300, 2.0, "kalman, attitude from 300 s");
+  const double lf = sim::ScenarioSpec{}.tracker_lf_sigma_arcsec;
+  const auto slow = measure(lf, "kalman");
+  expect_lambda_within(slow, std::sqrt(2.0) * lf);
+  expect_within(slow.att_120, std::hypot(3.0, std::sqrt(3.0) * lf), "kalman, attitude from 120 s");
+  expect_within(slow.att_300, std::hypot(2.0, std::sqrt(3.0) * lf), "kalman, attitude from 300 s");
 }
 
 namespace {
