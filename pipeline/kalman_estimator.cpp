@@ -24,6 +24,11 @@ constexpr int kAdaptFirstResults = 30;  // adapt(): the shortest mean from a sta
 // A manoeuvre start is undone once the quiet model has predicted this many tracker results
 // exposed at least kFalseStartSettle after it (and every result before them).
 constexpr int kFalseStartResults = 2;
+// The smallest share of a manoeuvre's jerk PSD an axis gets, relative to the axis along its
+// departure (enter_manoeuvre): 0.05, a jerk of 1.8 ″/s³/√Hz off that axis. Slews, 12 seeds,
+// attitude about X / Y (off the slew axis): 6.2 / 7.4″ at 1.5 °/s and 6.8 / 8.1″ at 2 °/s, against
+// 7.9 / 8.7″ and 8.3 / 9.0″ with every axis given the whole PSD; 0.02 is within 0.2″ of 0.05.
+constexpr double kJerkShareFloor = 0.05;
 constexpr Duration kFalseStartSettle = Duration::from_ms(500);
 // The two motion models' log-likelihood ratio per axis (a leaky sum over about
 // kModelMemoryResults tracker results) must pass this, in nats, for the output filter to change
@@ -157,7 +162,7 @@ void KalmanEstimator::add_lambda_pair(const Quat& q1, const Quat& q2, double ext
 KalmanProcessNoise KalmanEstimator::noise(const Detector& d) const {
   KalmanProcessNoise n;
   if (d.manoeuvre) {
-    n.jerk_psd.setConstant(kcfg_.jerk_manoeuvre_rad_s3_sqrt_hz * kcfg_.jerk_manoeuvre_rad_s3_sqrt_hz);
+    n.jerk_psd = kcfg_.jerk_manoeuvre_rad_s3_sqrt_hz * kcfg_.jerk_manoeuvre_rad_s3_sqrt_hz * d.jerk_share;
   } else {
     n.jerk_psd = 2.0 * d.accel_sigma_rad_s2.cwiseAbs2() / kcfg_.accel_tau_s;
     n.accel_tau_s = kcfg_.accel_tau_s;
@@ -250,6 +255,17 @@ void KalmanEstimator::enter_manoeuvre(Step& st, double rate_var, double accel_va
   st.det.manoeuvre = true;
   st.det.until = st.t + kcfg_.manoeuvre_hold;
   st.det.inflated_at = st.t;
+  // A slew turns about one axis: its acceleration is a·u, with u the direction of the rates'
+  // departure, so the jerk's PSD goes to each reference axis as u_i² (the diagonal of u·uᵀ),
+  // relative to the largest, with a floor for the direction's own noise and for motion that
+  // turns away from it (a new direction makes the detector fire again, and a new share).
+  // Without it every axis followed its sensor's noise through a manoeuvre as if it carried the
+  // whole acceleration.
+  const Vec3 dep_ref = ref_from_sensor_rates_ * departure;
+  if (dep_ref.squaredNorm() > 0.0) {
+    const Vec3 u2 = dep_ref.cwiseAbs2() / dep_ref.squaredNorm();
+    st.det.jerk_share = (u2 + Vec3::Constant(kJerkShareFloor)) / (u2.maxCoeff() + kJerkShareFloor);
+  }
   for (int i = 0; i < 3; ++i) {
     st.f.inflate(KalmanFilter::kOmega + i, rate_var);
     st.f.inflate(KalmanFilter::kAlpha + i, accel_var);

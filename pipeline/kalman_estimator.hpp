@@ -53,6 +53,9 @@ class KalmanEstimator final : public Estimator {
     bool manoeuvre = false;
     Timestamp entered_at;  // the newest entry from quiet flight ...
     Vec3 departure_rad_s = Vec3::Zero();  // ... and the sensors' mean departure that made it
+    // A manoeuvre's jerk per reference axis, as a share of kalman.jerk_manoeuvre's PSD: its
+    // acceleration lies along the departure that started it or last changed it (enter_manoeuvre).
+    Vec3 jerk_share = Vec3::Ones();
     Timestamp until;
     Timestamp inflated_at;  // the newest change of model (entered, or the motion changed again)
     Timestamp ahead_applied;  // the change seen ahead that this filter has applied

@@ -88,9 +88,10 @@ TEST(Kalman, SlewsToOneAndAHalfAndTwoDegreesPerSecond) {
                             EXPECT_GE(r.counters.kalman_manoeuvre_starts, 2u) << m;
                             lag.add(r);
                           });
-    lag.expect_exact(std::string("kalman ") + m);  // measured -0.42 and -0.32 ms
-    // Measured 7.9 / 9.1 / 10.0″ (1.5 °/s) and 8.3 / 9.6 / 11.2″ (2 °/s); rate 9.0 / 10.4 / 16.1
-    // and 9.2 / 10.4 / 16.7 ″/s. The bounds are the (12″, 18 ″/s; the paper's 20″ and
+    lag.expect_exact(std::string("kalman ") + m);  // measured -0.38 and -0.31 ms
+    // Measured 6.0 / 7.6 / 10.0″ (1.5 °/s) and 6.9 / 8.7 / 11.2″ (2 °/s); rate 7.2 / 8.9 / 16.1
+    // and 7.6 / 9.4 / 16.7 ″/s (X and Y 7.7 / 8.9″ and 8.1 / 9.5″ before the manoeuvre's jerk
+    // went along its departure, KalmanEstimator::enter_manoeuvre). The bounds are the (12″, 18 ″/s; the paper's 20″ and
     // 18 ″/s). Most of the slew-axis rate error is the first second after each step of
     // acceleration, before the detector (0.5 s of innovations) has seen it.
     expect_within(p.attitude_arcsec, 12.0, std::string(m) + " attitude (acceptance 12″)");
