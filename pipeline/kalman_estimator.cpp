@@ -24,12 +24,12 @@ constexpr int kAdaptFirstResults = 30;  // adapt(): the shortest mean from a sta
 // A manoeuvre start is undone once the quiet model has predicted this many tracker results
 // exposed at least kFalseStartSettle after it (and every result before them).
 constexpr int kFalseStartResults = 2;
+constexpr Duration kFalseStartSettle = Duration::from_ms(500);
 // The smallest share of a manoeuvre's jerk PSD an axis gets, relative to the axis along its
 // departure (enter_manoeuvre): 0.05, a jerk of 1.8 ″/s³/√Hz off that axis. Slews, 12 seeds,
 // attitude about X / Y (off the slew axis): 6.2 / 7.4″ at 1.5 °/s and 6.8 / 8.1″ at 2 °/s, against
 // 7.9 / 8.7″ and 8.3 / 9.0″ with every axis given the whole PSD; 0.02 is within 0.2″ of 0.05.
 constexpr double kJerkShareFloor = 0.05;
-constexpr Duration kFalseStartSettle = Duration::from_ms(500);
 // The two motion models' log-likelihood ratio per axis (a leaky sum over about
 // kModelMemoryResults tracker results) must pass this, in nats, for the output filter to change
 // model on that axis.
@@ -533,8 +533,7 @@ bool KalmanEstimator::confirm_shadow_ahead() {
       ++bi;
       continue;
     }
-    double nis = 0.0;
-    if (!apply_tracker(pass_, s, &nis)) return false;  // left to the horizon, which drops the shadow
+    if (!apply_tracker(pass_, s, nullptr)) return false;  // left to the horizon, which drops the shadow
     if (s.t_exposure >= settled && ++confirmed >= kFalseStartResults) break;
     ++pi;
   }
