@@ -503,7 +503,7 @@ bool KalmanEstimator::shadow_tracker(const TrackerSample& s) {
     if (apply_tracker(shadow_.companion, s, &nis_c, nullptr, nullptr, &expected_c)) adapt(shadow_.companion.det, nis_c, expected_c);
     apply_tracker(shadow_.chosen, s, nullptr);
   }
-  if (s.t_exposure - horizon_.det.entered_at >= kFalseStartSettle) ++shadow_.confirmed;
+  if (settles_shadow(s)) ++shadow_.confirmed;
   if (shadow_.confirmed < kFalseStartResults) return false;
   // The quiet model predicted every result since the start, including results taken long
   // enough after it for any real change of motion to show: the start was the sensors' noise.
@@ -512,34 +512,54 @@ bool KalmanEstimator::shadow_tracker(const TrackerSample& s) {
   return true;
 }
 
+template <class OnBlock, class OnResult>
+void KalmanEstimator::for_each_queued(OnBlock&& on_block, OnResult&& on_result) const {
+  std::size_t bi = 0, pi = 0;
+  for (;;) {
+    const Block* b = bi < blocks_size_ ? &blocks_[(blocks_head_ + bi) % blocks_.size()] : nullptr;
+    const TrackerSample* s = pi < pending_.size() ? &pending_[pi] : nullptr;
+    if (b == nullptr && s == nullptr) return;
+    if (s != nullptr && (b == nullptr || s->t_exposure <= b->t_end)) {
+      if (!on_result(*s)) return;
+      ++pi;
+    } else {
+      if (!on_block(*b)) return;
+      ++bi;
+    }
+  }
+}
+
 bool KalmanEstimator::confirm_shadow_ahead() {
   if (!shadow_.active) return false;
-  const Timestamp settled = horizon_.det.entered_at + kFalseStartSettle;
   int expected = shadow_.confirmed;
   for (const auto& s : pending_)
-    if (s.t_exposure >= settled) ++expected;
+    if (settles_shadow(s)) ++expected;
   if (expected < kFalseStartResults) return false;
   // The shadow's horizon filter carried over the blocks and results received (pass_ is scratch
   // until run_pass), as the horizon will carry it: every result up to the confirming ones must
-  // be predicted.
+  // be predicted. A refusal is left to the horizon, which drops the shadow.
   pass_ = shadow_.horizon;
   int confirmed = shadow_.confirmed;
-  std::size_t bi = 0, pi = 0;
-  while (pi < pending_.size()) {
-    const Block* b = bi < blocks_size_ ? &blocks_[(blocks_head_ + bi) % blocks_.size()] : nullptr;
-    const TrackerSample& s = pending_[pi];
-    if (b != nullptr && b->t_end < s.t_exposure) {
-      apply_block(pass_, *b, false);
-      ++bi;
-      continue;
-    }
-    if (!apply_tracker(pass_, s, nullptr)) return false;  // left to the horizon, which drops the shadow
-    if (s.t_exposure >= settled && ++confirmed >= kFalseStartResults) break;
-    ++pi;
-  }
-  if (confirmed < kFalseStartResults) return false;
+  std::size_t results_seen = 0;
+  bool refused = false;
+  for_each_queued(
+      [&](const Block& b) {
+        if (results_seen == pending_.size()) return false;  // no result after it to confirm
+        apply_block(pass_, b, false);
+        return true;
+      },
+      [&](const TrackerSample& s) {
+        ++results_seen;
+        refused = !apply_tracker(pass_, s, nullptr);
+        return !refused && !(settles_shadow(s) && ++confirmed >= kFalseStartResults);
+      });
+  if (refused || confirmed < kFalseStartResults) return false;
   adopt_shadow();
   return true;
+}
+
+bool KalmanEstimator::settles_shadow(const TrackerSample& s) const {
+  return s.t_exposure - horizon_.det.entered_at >= kFalseStartSettle;
 }
 
 void KalmanEstimator::adopt_shadow() {
@@ -671,26 +691,22 @@ void KalmanEstimator::run_pass() {
   for (int attempt = 0; attempt < 2; ++attempt) {
     pass_ = companion_on_ ? chosen_ : horizon_;
     bool detected = false;
-    std::size_t bi = 0, pi = 0;
-    for (;;) {
-      const Block* b = bi < blocks_size_ ? &blocks_[(blocks_head_ + bi) % blocks_.size()] : nullptr;
-      const TrackerSample* s = pi < pending_.size() ? &pending_[pi] : nullptr;
-      if (b == nullptr && s == nullptr) break;
-      if (s != nullptr && (b == nullptr || s->t_exposure <= b->t_end)) {
-        apply_tracker(pass_, *s, nullptr);
-        ++pi;
-      } else {
-        const auto event = apply_block(pass_, *b);
-        const bool own = event == DetectorEvent::kStart || event == DetectorEvent::kChange;
-        if (own && pass_.det.ahead_applied != b->t_end && (!change_ahead_ || *change_ahead_ < b->t_end) && attempt == 0) {
-          change_ahead_ = b->t_end;
-          change_ahead_departure_ = pass_.det.window_mean();
-          detected = true;
-          break;
-        }
-        ++bi;
-      }
-    }
+    for_each_queued(
+        [&](const Block& b) {
+          const auto event = apply_block(pass_, b);
+          const bool own = event == DetectorEvent::kStart || event == DetectorEvent::kChange;
+          if (own && pass_.det.ahead_applied != b.t_end && (!change_ahead_ || *change_ahead_ < b.t_end) && attempt == 0) {
+            change_ahead_ = b.t_end;
+            change_ahead_departure_ = pass_.det.window_mean();
+            detected = true;
+            return false;
+          }
+          return true;
+        },
+        [&](const TrackerSample& s) {
+          apply_tracker(pass_, s, nullptr);
+          return true;
+        });
     if (detected) continue;
     if (cur_n_ >= min_block_samples_ && last_gyro_t_ && *last_gyro_t_ > pass_.t) {
       // The block being summed, as far as it goes (once it holds half a block).

@@ -103,6 +103,13 @@ class KalmanEstimator final : public Estimator {
   // if the shadow predicts them and they confirm it, and it became the filters.
   bool confirm_shadow_ahead();
   void adopt_shadow();
+  // A result exposed kFalseStartSettle or more after the manoeuvre start: it can confirm the shadow.
+  bool settles_shadow(const TrackerSample& s) const;
+  // The blocks and results queued after the horizon, in the order advance_horizon takes them (a
+  // result first on a tie): on_block(const Block&) and on_result(const TrackerSample&) return
+  // false to stop.
+  template <class OnBlock, class OnResult>
+  void for_each_queued(OnBlock&& on_block, OnResult&& on_result) const;
   void enter_manoeuvre(Step& st, double rate_var, double accel_var, const Vec3& departure) const;
   static void open_offsets(KalmanFilter& f, const Vec3& departure_rad_s);
   // Both trackers refused just after the filters entered a manoeuvre from quiet flight: back to

@@ -91,8 +91,8 @@ TEST(Kalman, SlewsToOneAndAHalfAndTwoDegreesPerSecond) {
     lag.expect_exact(std::string("kalman ") + m);  // measured -0.38 and -0.31 ms
     // Measured 6.0 / 7.6 / 10.0″ (1.5 °/s) and 6.9 / 8.7 / 11.2″ (2 °/s); rate 7.2 / 8.9 / 16.1
     // and 7.6 / 9.4 / 16.7 ″/s (X and Y 7.7 / 8.9″ and 8.1 / 9.5″ before the manoeuvre's jerk
-    // went along its departure, KalmanEstimator::enter_manoeuvre). The bounds are the (12″, 18 ″/s; the paper's 20″ and
-    // 18 ″/s). Most of the slew-axis rate error is the first second after each step of
+    // went along its departure, KalmanEstimator::enter_manoeuvre). The bounds are the issue's
+    // (12″, 18 ″/s; the paper's 20″ and 18 ″/s). Most of the slew-axis rate error is the first second after each step of
     // acceleration, before the detector (0.5 s of innovations) has seen it.
     expect_within(p.attitude_arcsec, 12.0, std::string(m) + " attitude (acceptance 12″)");
     expect_within(p.rate_arcsec_s, 18.0, std::string(m) + " rate (acceptance 18 ″/s)");
@@ -172,7 +172,8 @@ TEST_F(KalmanBadInput, GyroOffsetStep) {
     // shadow filters, taken from before the change with each offset opened by its sensor's
     // departure and run on with the quiet model, predict the next results, and become the
     // filters (kalman_false_starts_undone). Should the shadow refuse a result, two refusals from
-    // both trackers rewind the filters (kalman_offset_rewinds) instead of restarting them.
+    // both trackers rewind the filters (kalman_offset_rewinds) if the refused pair passes on the
+    // copy from before the change, and restart them if not.
     const std::vector<sim::Phase> step = {{"step", Timestamp{} + Duration::from_s(200), Timestamp{} + Duration::from_s(230)}};
     const auto ev = sim::evaluate(r.data.truth, r.outputs, step, Timestamp{} + Duration::from_s(120));
     const auto& a = sim::find_phase(ev, "step").attitude_arcsec;
@@ -184,8 +185,8 @@ TEST_F(KalmanBadInput, GyroOffsetStep) {
     // Measured per seed: worst 136 / 75 / 162 / 118 / 83″, RMS about the worst axis 20 / 13 /
     // 25 / 17 / 15″. With the shadow confirmed only at the horizon (0.25 s after the confirming
     // results arrive), 162 / 75 / 163 / 119 / 83″ and 24 / 13 / 28 / 19 / 15″; with the rewind
-    // alone (no shadow), 162 / 76 / 239 / 264 / 83″ and 24 / 14 /
-    // 46 / 52 / 15″; with a restart, 175 / 76 / 239 / 264 / 83″ and 35 / 14 / 51 / 58 / 15″;
+    // alone (no shadow), 162 / 76 / 239 / 264 / 83″ and 24 / 14 / 46 / 52 / 15″; with a
+    // restart, 175 / 76 / 239 / 264 / 83″ and 35 / 14 / 51 / 58 / 15″;
     // before the offsets were opened with the detector and two refusals restarted the filter,
     // 227 / 343 / 321 / 358 / 376″ and 48 / 72 / 73.5 / 80 / 80″. The worst output comes
     // before the first result exposed after the step reaches the filter: until then the step

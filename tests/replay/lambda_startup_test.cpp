@@ -85,29 +85,34 @@ void expect_lambda_within(const Startup& s, double floor_arcsec) {
           << "N=" << checkpoints[k] << " axis " << a;
 }
 
+// White tracker noise only: what N pairs allow, as the acceptance states it.
+void expect_follows_the_data(const char* kind) {
+  const auto s = measure(0.0, kind);
+  expect_lambda_within(s, 0.0);
+  expect_within(s.att_120, 3.0, std::string(kind) + ", attitude from 120 s");
+  expect_within(s.att_300, 2.0, std::string(kind) + ", attitude from 300 s");
+}
+
+// The simulator's default: 1″ per axis and tracker, periods of 1–10 min, which pairs within a
+// few minutes do not average. Λ then converges to σ1/√N ⊕ √2·1″ (both trackers' slow errors).
+// The attitude about tracker 1's boresight comes from tracker 2 through Λ: it carries Λ's error
+// and tracker 2's own slow error, √3·1″ together; its bounds are the acceptance's (3″ from
+// 120 s, 2″ from 300 s) with that floor in quadrature, not the acceptance's own, which hold
+// only without the slow error.
+void expect_follows_the_data_with_the_slow_error(const char* kind) {
+  const double lf = sim::ScenarioSpec{}.tracker_lf_sigma_arcsec;
+  const auto s = measure(lf, kind);
+  expect_lambda_within(s, std::sqrt(2.0) * lf);
+  expect_within(s.att_120, std::hypot(3.0, std::sqrt(3.0) * lf), std::string(kind) + ", attitude from 120 s");
+  expect_within(s.att_300, std::hypot(2.0, std::sqrt(3.0) * lf), std::string(kind) + ", attitude from 300 s");
+}
+
 }  // namespace
 
-TEST(LambdaStartup, FollowsTheDataFromTheFirstPair) {
-  // White tracker noise only: what N pairs allow, as the acceptance states it.
-  const auto s = measure(0.0);
-  expect_lambda_within(s, 0.0);
-  expect_within(s.att_120, 3.0, "attitude from 120 s");
-  expect_within(s.att_300, 2.0, "attitude from 300 s");
-}
+TEST(LambdaStartup, FollowsTheDataFromTheFirstPair) { expect_follows_the_data("joint"); }
 
-TEST(LambdaStartup, WithTheSlowTrackerError) {
-  // The simulator's default: 1″ per axis and tracker, periods of 1–10 min, which pairs within a
-  // few minutes do not average. Λ then converges to σ1/√N ⊕ √2·1″ (both trackers' slow errors).
-  // The attitude about tracker 1's boresight comes from tracker 2 through Λ: it carries Λ's error
-  // and tracker 2's own slow error, √3·1″ together; its bounds are the acceptance's (3″ from
-  // 120 s, 2″ from 300 s) with that floor in quadrature, not the acceptance's own, which hold
-  // only without the slow error (the test above; measured here 3.44″ and 2.01″ on Z).
-  const double lf = sim::ScenarioSpec{}.tracker_lf_sigma_arcsec;
-  const auto s = measure(lf);
-  expect_lambda_within(s, std::sqrt(2.0) * lf);
-  expect_within(s.att_120, std::hypot(3.0, std::sqrt(3.0) * lf), "attitude from 120 s");
-  expect_within(s.att_300, std::hypot(2.0, std::sqrt(3.0) * lf), "attitude from 300 s");
-}
+// Measured 3.43″ and 2.01″ on Z (1.17 / 1.65 / 3.43″ from 120 s, 1.13 / 1.81 / 2.01″ from 300 s).
+TEST(LambdaStartup, WithTheSlowTrackerError) { expect_follows_the_data_with_the_slow_error("joint"); }
 
 // The kalman kind shares the Λ estimator (its pairs come from the horizon's filter, and from a
 // filter carried to the partner's exposure when the trackers are not synchronised); its attitude
@@ -117,15 +122,8 @@ TEST(LambdaStartup, WithTheSlowTrackerError) {
 // 2.01″ on Z). Z from 120 s is mostly seed 1's draw: its Λ is 5.9″ off about Z after 100 pairs
 // (3.8″ without the slow error, against σ1/√100 = 2.0″), in both kinds.
 TEST(LambdaStartup, KalmanKindFollowsTheDataFromTheFirstPair) {
-  const auto white = measure(0.0, "kalman");
-  expect_lambda_within(white, 0.0);
-  expect_within(white.att_120, 3.0, "kalman, attitude from 120 s");
-  expect_within(white.att_300, 2.0, "kalman, attitude from 300 s");
-  const double lf = sim::ScenarioSpec{}.tracker_lf_sigma_arcsec;
-  const auto slow = measure(lf, "kalman");
-  expect_lambda_within(slow, std::sqrt(2.0) * lf);
-  expect_within(slow.att_120, std::hypot(3.0, std::sqrt(3.0) * lf), "kalman, attitude from 120 s");
-  expect_within(slow.att_300, std::hypot(2.0, std::sqrt(3.0) * lf), "kalman, attitude from 300 s");
+  expect_follows_the_data("kalman");
+  expect_follows_the_data_with_the_slow_error("kalman");
 }
 
 namespace {
