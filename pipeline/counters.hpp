@@ -67,6 +67,7 @@ namespace orientd {
   X(kalman_tracker_late) /* tracker results exposed before the horizon (arrived too late) */ \
   X(kalman_offset_rewinds) /* refused after a manoeuvre start: back to before it, the offsets opened */ \
   X(kalman_false_starts_undone) /* a manoeuvre start the quiet model then predicted the trackers through */ \
+  X(kalman_step_outputs) /* outputs from the quiet model with the offsets opened, after a start it explained */ \
   X(kalman_resets) /* the filter restarted from a tracker (start, or persistent gate refusals) */ \
   X(kalman_manoeuvre_starts) \
   X(kalman_motion_changes) /* the motion changed again within a manoeuvre (model re-opened) */ \

@@ -284,6 +284,7 @@ KalmanEstimator::DetectorEvent KalmanEstimator::apply_block(Step& st, const Bloc
   st.t = std::max(st.t, b.t_end);
   const auto in = st.f.update_gyro(b.mean_rad_s, b.lag_s, block_variance(b.n, b.lost));
   Detector& d = st.det;
+  d.gyro_log_lik -= 0.5 * (in.nu.cwiseAbs2().cwiseQuotient(in.s_diag) + in.s_diag.array().log().matrix()).sum();
   const auto cap = static_cast<int>(d.nu.size());
   const int window = std::min(detector_blocks_, cap);
   if (d.size == window) {
@@ -708,19 +709,67 @@ void KalmanEstimator::run_pass() {
           return true;
         });
     if (detected) continue;
-    if (cur_n_ >= min_block_samples_ && last_gyro_t_ && *last_gyro_t_ > pass_.t) {
-      // The block being summed, as far as it goes (once it holds half a block).
-      Block partial;
-      partial.t_end = *last_gyro_t_;
-      partial.n = cur_n_;
-      partial.lost = cur_lost_;
-      partial.mean_rad_s = cur_sum_ / cur_n_;
-      const Timestamp block_start = Timestamp::from_ns(cur_index_ * kcfg_.block.ns());
-      partial.lag_s = (*last_gyro_t_ - block_start).to_seconds() - cur_t_sum_s_ / cur_n_;
-      apply_block(pass_, partial);
-    }
+    apply_partial_block(pass_, true);
     return;
   }
+}
+
+// The block being summed, as far as it goes (once it holds half a block).
+void KalmanEstimator::apply_partial_block(Step& st, bool detect) const {
+  if (cur_n_ < min_block_samples_ || !last_gyro_t_ || *last_gyro_t_ <= st.t) return;
+  Block partial;
+  partial.t_end = *last_gyro_t_;
+  partial.n = cur_n_;
+  partial.lost = cur_lost_;
+  partial.mean_rad_s = cur_sum_ / cur_n_;
+  const Timestamp block_start = Timestamp::from_ns(cur_index_ * kcfg_.block.ns());
+  partial.lag_s = (*last_gyro_t_ - block_start).to_seconds() - cur_t_sum_s_ / cur_n_;
+  apply_block(st, partial, detect);
+}
+
+// Until a tracker result exposed after it arrives (≈ 1.5 s), a departure of the rate sensors from
+// quiet flight is a manoeuvre, one sensor's offset step or their noise, and the outputs had to
+// take it for a manoeuvre: a 100 ″/s step cost up to 150″ and the rate with it, a start on noise
+// up to 20″. The step hypothesis is the shadow filters' model (quiet motion, each offset opened by
+// its sensor's departure) carried to the newest sample, from the horizon's shadow, or, while the
+// horizon has not reached the start the output pass found ahead, from the horizon's filter with
+// the offsets opened where the pass changed model. The rate sensors choose between the two: a
+// manoeuvre's acceleration keeps the innovations of a quiet model growing, so the step hypothesis
+// is out once its newest 0.2 s departs beyond χ² kOnsetChi2 (the onset term's test), or while
+// the blocks since the split are likelier under the manoeuvre model (Σ log-likelihood, diagonal
+// S). A result it does not predict rules it out too.
+bool KalmanEstimator::run_step_hypothesis() {
+  const Step* from = nullptr;
+  bool to_open = false;  // the offsets open at the first block that ends at or after open_at
+  Timestamp open_at;
+  if (shadow_.active) {
+    from = companion_on_ ? &shadow_.chosen : &shadow_.horizon;
+  } else if (change_ahead_ && !horizon_.det.manoeuvre && pass_.det.manoeuvre) {
+    from = companion_on_ ? &chosen_ : &horizon_;
+    to_open = true;
+    open_at = *change_ahead_ - kcfg_.detector_window;
+  }
+  if (from == nullptr) return false;
+  step_ = *from;
+  bool refused = false;
+  for_each_queued(
+      [&](const Block& b) {
+        if (to_open && b.t_end >= open_at) {
+          open_offsets(step_.f, change_ahead_departure_);
+          to_open = false;
+        }
+        apply_block(step_, b, false);
+        return true;
+      },
+      [&](const TrackerSample& s) {
+        refused = !apply_tracker(step_, s, nullptr);
+        return !refused;
+      });
+  if (refused || to_open) return false;
+  apply_partial_block(step_, false);
+  double recent_chi2 = 0.0;
+  step_.det.recent_mean(kOnsetBlocks, recent_chi2);
+  return recent_chi2 <= kOnsetChi2 && step_.det.gyro_log_lik > pass_.det.gyro_log_lik;
 }
 
 // What the filter's covariance leaves out of the attitude's: the trackers' slow error
@@ -761,19 +810,33 @@ EstimatorOutput KalmanEstimator::output_at(Timestamp t) {
 
   if (started_) {
     run_pass();
-    pass_.f.predict((t - pass_.t).to_seconds(), noise(pass_.det));
+    Step* st = &pass_;
+    // With the step hypothesis out, the manoeuvre's estimate is not ruled out yet: the distance
+    // between the two goes into the stated 1σ (ref axes), not into the estimate.
+    Mat3 hyp_att_cov = Mat3::Zero(), hyp_rate_cov = Mat3::Zero();
+    if (run_step_hypothesis()) {
+      st = &step_;
+      ++counters_.kalman_step_outputs;
+      pass_.f.predict((t - pass_.t).to_seconds(), noise(pass_.det));
+      step_.f.predict((t - step_.t).to_seconds(), noise(step_.det));
+      hyp_att_cov = error_rotvec(step_.f.attitude(), pass_.f.attitude()).cwiseAbs2().asDiagonal();
+      hyp_rate_cov = (pass_.f.rate() - step_.f.rate()).cwiseAbs2().asDiagonal();
+    } else {
+      pass_.f.predict((t - pass_.t).to_seconds(), noise(pass_.det));
+    }
+    Step& pass = *st;
 
     const Quat& body = cfg_.q_ref_from_body;
     const Mat3 body_from_ref = body.toRotationMatrix().transpose();
-    out.q_inertial_from_body = (pass_.f.attitude() * body).normalized();
-    out.omega_body_rad_s = body_from_ref * pass_.f.rate();
+    out.q_inertial_from_body = (pass.f.attitude() * body).normalized();
+    out.omega_body_rad_s = body_from_ref * pass.f.rate();
     // The trackers whose results are recent enough to carry the estimate.
     const Duration recent = kcfg_.horizon + cfg_.predictor.max_epoch_gap;
-    const auto& ne = pass_.newest_exposure;
+    const auto& ne = pass.newest_exposure;
     const bool has1 = ne[0] && t - *ne[0] <= recent, has2 = ne[1] && t - *ne[1] <= recent;
     out.sigma_attitude_rad =
-        diag_sqrt(body_from_ref * (pass_.f.attitude_cov() + slow_attitude_cov(has1, has2)) * body_from_ref.transpose());
-    const Mat3 rate_cov = body_from_ref * pass_.f.rate_cov() * body_from_ref.transpose() +
+        diag_sqrt(body_from_ref * (pass.f.attitude_cov() + slow_attitude_cov(has1, has2) + hyp_att_cov) * body_from_ref.transpose());
+    const Mat3 rate_cov = body_from_ref * (pass.f.rate_cov() + hyp_rate_cov) * body_from_ref.transpose() +
                           Mat3::Identity() * (kcfg_.rate_jitter_rad_s * kcfg_.rate_jitter_rad_s);
     // A manoeuvre's first half second: the motion has changed, the detector has not fired yet,
     // and the quiet model's covariance does not know. The newest 0.2 s of rate-sensor
@@ -786,8 +849,8 @@ EstimatorOutput KalmanEstimator::output_at(Timestamp t) {
     // quiet-flight outputs instead of 2.3 % (slew 2 °/s, seed 1). It changes the stated 1σ only,
     // not the estimate. Before it, 98 % of the rate NEES on a slew came from those outputs (errors up to 200 ″/s against a stated 2 ″/s).
     double onset_chi2 = 0.0, long_chi2 = 0.0;
-    const Vec3 onset_nu = pass_.det.recent_mean(kOnsetBlocks, onset_chi2);
-    pass_.det.recent_mean(onset_long_blocks_, long_chi2);
+    const Vec3 onset_nu = pass.det.recent_mean(kOnsetBlocks, onset_chi2);
+    pass.det.recent_mean(onset_long_blocks_, long_chi2);
     Mat3 onset_cov = Mat3::Zero();
     if (onset_chi2 > kOnsetChi2 && long_chi2 > kOnsetLongChi2) {
       const Vec3 onset_body = body_from_ref * (ref_from_sensor_rates_ * onset_nu);
@@ -801,9 +864,9 @@ EstimatorOutput KalmanEstimator::output_at(Timestamp t) {
     if (has2) out.flags |= kFlagTracker2Valid;
     const auto newest = std::max(ne[0].value_or(Timestamp{}), ne[1].value_or(Timestamp{}));
     out.epoch_age = t - newest;
-    if (pass_.f.sigma(KalmanFilter::kBias).maxCoeff() < 0.25 * kcfg_.offset_sigma0_rad_s) out.flags |= kFlagOffsetCalibrated;
-    if (pass_.f.sigma(KalmanFilter::kScale).maxCoeff() < 0.5 * kcfg_.scale_sigma0_rel) out.flags |= kFlagScaleCalibrated;
-    if (pass_.det.manoeuvre) out.flags |= kFlagRateChanging;
+    if (pass.f.sigma(KalmanFilter::kBias).maxCoeff() < 0.25 * kcfg_.offset_sigma0_rad_s) out.flags |= kFlagOffsetCalibrated;
+    if (pass.f.sigma(KalmanFilter::kScale).maxCoeff() < 0.5 * kcfg_.scale_sigma0_rel) out.flags |= kFlagScaleCalibrated;
+    if (pass.det.manoeuvre) out.flags |= kFlagRateChanging;
   }
   if (lambda_.in_flight()) out.flags |= kFlagLambdaInFlight;
   count_output(out, degraded, counters_);

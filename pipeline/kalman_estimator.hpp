@@ -65,6 +65,9 @@ class KalmanEstimator final : public Estimator {
     double nis_expected_mean = 3.0;  // what nis_mean should be (adapt())
     int adapt_results = 0;           // results the two means hold (up to adapt_updates)
     int above = 0;                   // consecutive blocks with statistic() above detect_nis
+    // Σ over the blocks fused of the rate-sensor innovations' log-likelihood (diagonal S), in
+    // nats: two filters split from one state compare their models on the blocks since.
+    double gyro_log_lik = 0.0;
     double statistic() const;
     Vec3 window_mean() const { return sum_nu / size; }  // per sensor; size > 0
     // The newest `n` blocks' mean innovation per sensor and its χ² against their stated spread.
@@ -117,6 +120,12 @@ class KalmanEstimator final : public Estimator {
   // refused results applied there. False (nothing changed) if they are refused there too.
   bool rewind_to_quiet(const TrackerSample& s, const TrackerSample* partner);
   void run_pass();
+  void apply_partial_block(Step& st, bool detect) const;
+  // A manoeuvre start from quiet flight, ahead of the horizon or on it, may be one sensor's
+  // offset step or noise: step_ = the quiet model with the offsets opened at the start, carried
+  // to the newest sample. True if the rate sensors favour it over the manoeuvre (the outputs
+  // then come from it; kalman_step_outputs).
+  bool run_step_hypothesis();
   KalmanProcessNoise noise(const Detector& d) const;
   Vec3 block_variance(int n, std::uint64_t lost) const;
   Mat3 tracker_covariance(int tracker, const Vec3& omega_ref) const;
@@ -170,6 +179,7 @@ class KalmanEstimator final : public Estimator {
   // The spacecraft flies with the residual it is configured with, until the data say otherwise.
   std::array<bool, 3> residual_axes_{true, true, true};
   Step pass_;  // scratch for the output pass
+  Step step_;  // scratch for the step hypothesis (run_step_hypothesis)
   int consecutive_gated_ = 0;       // tracker results refused in a row ...
   unsigned gated_trackers_ = 0;     // ... and from which trackers (bit 0: 1, bit 1: 2)
   // A change of motion the output pass detected ahead of the horizon (a manoeuvre's start, or a

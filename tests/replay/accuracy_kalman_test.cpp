@@ -182,8 +182,11 @@ TEST_F(KalmanBadInput, GyroOffsetStep) {
                 a.rms[0], a.rms[1], a.rms[2], a.max[0], a.max[1], a.max[2], static_cast<unsigned long long>(r.counters.tracker_outlier_forced),
                 static_cast<unsigned long long>(r.counters.kalman_offset_rewinds),
                 static_cast<unsigned long long>(r.counters.kalman_false_starts_undone));
-    // Measured per seed: worst 136 / 75 / 162 / 118 / 83″, RMS about the worst axis 20 / 13 /
-    // 25 / 17 / 15″. With the shadow confirmed only at the horizon (0.25 s after the confirming
+    // Measured per seed: worst 123 / 75 / 142 / 118 / 75″, RMS about the worst axis 9.7 / 7.0 /
+    // 14.2 / 11.5 / 8.9″, the outputs from the step hypothesis (the quiet model with the offsets
+    // opened, run_step_hypothesis) while the rate sensors favour it. With every output from the
+    // manoeuvre model until the shadow took over, 136 / 75 / 162 / 118 / 83″ and 20 / 13 / 25 /
+    // 17 / 15″. With the shadow confirmed only at the horizon (0.25 s after the confirming
     // results arrive), 162 / 75 / 163 / 119 / 83″ and 24 / 13 / 28 / 19 / 15″; with the rewind
     // alone (no shadow), 162 / 76 / 239 / 264 / 83″ and 24 / 14 / 46 / 52 / 15″; with a
     // restart, 175 / 76 / 239 / 264 / 83″ and 35 / 14 / 51 / 58 / 15″;
@@ -191,8 +194,9 @@ TEST_F(KalmanBadInput, GyroOffsetStep) {
     // 227 / 343 / 321 / 358 / 376″ and 48 / 72 / 73.5 / 80 / 80″. The worst output comes
     // before the first result exposed after the step reaches the filter: until then the step
     // looks like motion.
-    EXPECT_LE(std::max({a.max[0], a.max[1], a.max[2]}), 180.0) << "worst output in the 30 s from the step";
-    EXPECT_LE(std::max({a.rms[0], a.rms[1], a.rms[2]}), 30.0) << "RMS over the 30 s from the step";
+    EXPECT_LE(std::max({a.max[0], a.max[1], a.max[2]}), 150.0) << "worst output in the 30 s from the step";
+    EXPECT_LE(std::max({a.rms[0], a.rms[1], a.rms[2]}), 18.0) << "RMS over the 30 s from the step";
+    EXPECT_GE(r.counters.kalman_step_outputs, 1u) << "outputs from the step hypothesis";
     EXPECT_EQ(r.counters.tracker_outlier_forced, 0u) << "the step was undone or rewound, not restarted";
     EXPECT_GE(r.counters.kalman_false_starts_undone, 1u) << "the shadow filters took over after the step";
   });
@@ -203,9 +207,12 @@ TEST_F(KalmanBadInput, GyroOffsetStep) {
 // the quiet model predicts the trackers' next results through it, and the shadow filters take
 // over. Without them that start cost up to 26″ for about 7 s, and the 600 s runs' X was 1.25″
 // instead of 1.16″ (compare_estimators --only gap1s, the same seeds). The shadow is confirmed by
-// the results as they arrive, not when the horizon reaches them 0.25 s later: the start's
-// outputs follow the manoeuvre model for 1.2 s (up to 20″; 12 outputs flagged as a manoeuvre),
-// not 1.5 s (15 flagged). Held: every start undone, at most 13 outputs flagged per start.
+// the results as they arrive, not when the horizon reaches them 0.25 s later. Until then the
+// outputs come from the step hypothesis (the quiet model with the offsets opened) while the rate
+// sensors favour it over the manoeuvre model: 2 outputs flagged as a manoeuvre (worst 6.9″ over
+// the five runs), against 12 (up to 20″) with every output from the manoeuvre model and 15 with
+// the shadow confirmed at the horizon. Held: every start undone, at most 4 outputs flagged per
+// start.
 TEST_F(KalmanBadInput, FalseStartsUndone) {
   std::uint64_t starts = 0, manoeuvre_outputs = 0;
   pooled("kalman orbital 600 s, starts undone", [](std::uint64_t s) { return kalman(orbital(s, 600)); }, "all", 120,
@@ -218,7 +225,7 @@ TEST_F(KalmanBadInput, FalseStartsUndone) {
   std::printf("starts on noise %llu, outputs flagged as a manoeuvre %llu\n", static_cast<unsigned long long>(starts),
               static_cast<unsigned long long>(manoeuvre_outputs));
   EXPECT_GE(starts, 1u) << "the seeds hold a start on noise to undo";
-  EXPECT_LE(manoeuvre_outputs, 13u * starts) << "outputs that followed a start on noise (10 a second)";
+  EXPECT_LE(manoeuvre_outputs, 4u * starts) << "outputs that followed a start on noise (10 a second)";
 }
 
 TEST_F(KalmanBadInput, TrackerTwoDead) {
