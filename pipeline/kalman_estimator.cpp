@@ -810,21 +810,20 @@ EstimatorOutput KalmanEstimator::output_at(Timestamp t) {
 
   if (started_) {
     run_pass();
-    Step* st = &pass_;
-    // With the step hypothesis out, the manoeuvre's estimate is not ruled out yet: the distance
-    // between the two goes into the stated 1σ (ref axes), not into the estimate.
+    pass_.f.predict((t - pass_.t).to_seconds(), noise(pass_.det));
+    // The filter the output comes from: the pass, or the step hypothesis while the rate sensors
+    // favour it. The manoeuvre's estimate is not ruled out then: the distance between the two
+    // goes into the stated 1σ (ref axes), not into the estimate.
+    const Step* from = &pass_;
     Mat3 hyp_att_cov = Mat3::Zero(), hyp_rate_cov = Mat3::Zero();
     if (run_step_hypothesis()) {
-      st = &step_;
-      ++counters_.kalman_step_outputs;
-      pass_.f.predict((t - pass_.t).to_seconds(), noise(pass_.det));
       step_.f.predict((t - step_.t).to_seconds(), noise(step_.det));
       hyp_att_cov = error_rotvec(step_.f.attitude(), pass_.f.attitude()).cwiseAbs2().asDiagonal();
       hyp_rate_cov = (pass_.f.rate() - step_.f.rate()).cwiseAbs2().asDiagonal();
-    } else {
-      pass_.f.predict((t - pass_.t).to_seconds(), noise(pass_.det));
+      from = &step_;
+      ++counters_.kalman_step_outputs;
     }
-    Step& pass = *st;
+    const Step& pass = *from;
 
     const Quat& body = cfg_.q_ref_from_body;
     const Mat3 body_from_ref = body.toRotationMatrix().transpose();

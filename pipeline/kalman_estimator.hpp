@@ -120,6 +120,7 @@ class KalmanEstimator final : public Estimator {
   // refused results applied there. False (nothing changed) if they are refused there too.
   bool rewind_to_quiet(const TrackerSample& s, const TrackerSample* partner);
   void run_pass();
+  // The block still being summed, fused on st as far as it goes (once it holds half a block).
   void apply_partial_block(Step& st, bool detect) const;
   // A manoeuvre start from quiet flight, ahead of the horizon or on it, may be one sensor's
   // offset step or noise: step_ = the quiet model with the offsets opened at the start, carried
