@@ -142,7 +142,8 @@ int main(int argc, char** argv) {
   // Joint filter, on the daemon's feed rule and the simulator's default (wide) errors, 5 seeds.
   const std::vector<std::uint64_t> seeds = {1, 2, 3, 4, 5};
   md << "## Joint filter on the daemon's path (per-axis RMS from 120 s on, 5 seeds pooled)\n\n"
-        "Every run feeds the estimator by the daemon's feed rule (inputs stamped up to t_j − 3 ms; "
+        "The paper's estimator (`estimator.kind = \"joint\"`); the shipped default, the kalman kind, is in "
+        "the side-by-side table further down. Every run feeds the estimator by the daemon's feed rule (inputs stamped up to t_j − 3 ms; "
         "pipeline/feed_rule.hpp) and draws the simulator's default errors, wider than the estimator "
         "assumes (docs/estimator.md): ground Λ 20″ per axis off, rate-sensor misalignment 30″, scale 0.3 %, "
         "offsets 30 ″/s drifting, slowly varying tracker errors of 1″, delivery jitter ± 5 ms, 0.5 % of "
@@ -163,6 +164,7 @@ int main(int argc, char** argv) {
   };
   auto orbital = [](std::uint64_t seed, double dur) {
     sim::ScenarioSpec o;
+    o.base_config.kind = "joint";  // the paper's estimator; compare_estimators has both kinds
     o.motion = "orbital";
     o.duration_s = dur;
     o.seed = seed;

@@ -193,7 +193,7 @@ struct KalmanConfig {
 };
 
 struct EstimatorConfig {
-  std::string kind = "joint";                     // estimator selection ("joint" | "kalman")
+  std::string kind = "kalman";                    // estimator selection ("joint" | "kalman")
   Quat q_ref_from_body = quat_identity();          // output (body) frame in the reference frame
   GyroConfig gyro{};
   TrackerConfig tracker{};

@@ -52,6 +52,7 @@ Table2Result measure_table2(double top_deg_s, const CalibrationConfig& calibrati
   int n = 0;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     ScenarioSpec s;
+    s.base_config.kind = "joint";  // the paper's estimator
     s.motion = "accel";
     s.slew_start_s = 120;
     s.duration_s = 240;

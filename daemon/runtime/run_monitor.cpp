@@ -95,12 +95,16 @@ std::string RunMonitor::status_line(Timestamp now, bool final_line) const {
                                c.record_drops + c.missed_edges + c.gyro_read_failures + c.can_queue_full + c.can_write_errors;
   const Health h = health(now);
   auto u = [](std::uint64_t v) { return static_cast<unsigned long long>(v); };
+  // The joint kind's window M; the kalman kind has none ("predict kalman").
+  char source[32];
+  if (opt_.config.estimator.kind == "joint")
+    std::snprintf(source, sizeof source, "%s M=%d", to_string(static_cast<OutputSource>(last_.source)), last_.window);
+  else std::snprintf(source, sizeof source, "%s kalman", to_string(static_cast<OutputSource>(last_.source)));
   char b[512];
   std::snprintf(b, sizeof b,
-                "# orientd %s%6.1f s | %s M=%d | %s | gyro %llu trk %llu out %llu | late %llu lost %llu miss %llu/%llu "
+                "# orientd %s%6.1f s | %s | %s | gyro %llu trk %llu out %llu | late %llu lost %llu miss %llu/%llu "
                 "overrun %llu | send-tj p99.9 %.0f max %.0f us | %s",
-                final_line ? "final " : "", (now - t0_).to_seconds(), to_string(static_cast<OutputSource>(last_.source)),
-                last_.window, err, u(c.gyro_edges), u(c.tracker_samples), u(c.output_cycles), u(c.late_inputs), u(losses),
+                final_line ? "final " : "", (now - t0_).to_seconds(), source, err, u(c.gyro_edges), u(c.tracker_samples), u(c.output_cycles), u(c.late_inputs), u(losses),
                 u(c.deadline_misses), u(c.missed_ticks), u(c.compute_overruns), send.p999_us, send.max_us,
                 final_line ? "" : (h.ok() ? "healthy" : "UNHEALTHY: "));
   std::string line = b;
@@ -137,6 +141,7 @@ std::string RunMonitor::render_status(bool json, Timestamp now) const {
   r.healthy = why == nullptr;
   r.reason = why ? why : "";
   r.uptime_s = std::max(0.0, (now - t0_).to_seconds());
+  r.window_estimator = opt_.config.estimator.kind == "joint";
   for (int i = 0; i < 3; ++i) {
     r.sigma_attitude_arcsec[i] = r.snapshot.last.sigma_attitude_rad[i] / kRadPerArcsec;
     r.sigma_rate_arcsec_s[i] = r.snapshot.last.sigma_rate_rad_s[i] / kRadPerArcsec;

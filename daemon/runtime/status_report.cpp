@@ -91,11 +91,14 @@ std::string status_text(const StatusReport& r) {
   const bool t1 = in_epoch(r, 1), t2 = in_epoch(r, 2);
   std::string s;
   char b[512];
+  // The joint kind predicts from a window of M epochs; the kalman kind has no window to show.
+  char estimator[32] = "estimator kalman";
+  if (r.window_estimator) std::snprintf(estimator, sizeof estimator, "window M=%d", o.window);
   std::snprintf(b, sizeof b,
-                "orientd: %s%s, up %.1f s, %llu output cycles\n  output     source %s, window M=%d, newest tracker epoch %.1f s old, "
+                "orientd: %s%s, up %.1f s, %llu output cycles\n  output     source %s, %s, newest tracker epoch %.1f s old, "
                 "trackers in it: %s%s\n",
                 r.healthy ? "healthy" : r.starting ? "" : "UNHEALTHY: ", r.reason.c_str(), r.uptime_s, ull(snap.cycles), source_name(r),
-                o.window, epoch_age_s(r), t1 ? "1 " : "", t2 ? "2" : (t1 ? "" : "none"));
+                estimator, epoch_age_s(r), t1 ? "1 " : "", t2 ? "2" : (t1 ? "" : "none"));
   s += b;
   if (sa[0] > 0.0 || sr[0] > 0.0) {
     std::snprintf(b, sizeof b, "  accuracy   1 sigma (body x, y, z): attitude %.2f %.2f %.2f arcsec, rate %.2f %.2f %.2f arcsec/s\n", sa[0],

@@ -32,7 +32,7 @@ TEST(ConfigDiff, FindsAChangeOfEveryKindAndMarksWhatIsReloadable) {
   b.run.status_interval = Duration::from_ms(2500);                        // duration, reloadable
   b.sim.seed = a.sim.seed + 1;                                             // integer
   b.estimator.gyro.filter.switch_k_sigma = a.estimator.gyro.filter.switch_k_sigma + 1;  // double
-  b.estimator.kind = "kalman";                                             // enum
+  b.estimator.kind = "joint";                                              // enum
   b.can.interface = "can7";                                                // interface name
   b.estimator.gyro.sensors[0].axis_ref = Vec3(0, 1, 0);                    // unit vector
   b.can.fd = !a.can.fd;                                                    // bool
@@ -48,7 +48,7 @@ TEST(ConfigDiff, FindsAChangeOfEveryKindAndMarksWhatIsReloadable) {
     EXPECT_FALSE(c->reloadable) << key;
     EXPECT_NE(c->old_value, c->new_value) << key;
   }
-  EXPECT_EQ(find(changes, "estimator.kind")->new_value, "\"kalman\"");
+  EXPECT_EQ(find(changes, "estimator.kind")->new_value, "\"joint\"");
 }
 
 TEST(ConfigDiff, ApplyCopiesOnlyTheReloadableKeys) {

@@ -81,12 +81,13 @@ check() {
       grep -q "^# counters: [0-9]* of [0-9]* nonzero" <<< "$out" || fail "demo: no nonzero-counter summary"
       local row
       grep -q "^#   start-up " <<< "$out" || fail "demo: no start-up row in the phase table"$'\n'"$out"
-      # The README's good figures: pointing near the paper's 2" and 12 "/s (up to 3x: Lambda
-      # about tracker 1's boresight is still converging in the first minute; 3.6" seen), the
-      # manoeuvre within its 20" and 18 "/s (rate up to 25 "/s per axis: the coast's filter).
+      # The README's good figures (the kalman kind, the shipped default): pointing near the
+      # paper's 2" (up to 3x: Lambda about tracker 1's boresight is still converging in the first
+      # minute) and the rate under 1 "/s per axis (up to 3 "/s; the paper's 12 "/s is the joint
+      # kind's), the manoeuvre within its 20" and 18 "/s (rate up to 25 "/s per axis).
       row=$(grep "^#   steady pointing " <<< "$out") || fail "demo: no steady-pointing row (30-60 s)"$'\n'"$out"
       within "$(awk '{print $6, $8, $10}' <<< "$row")" 0.2 6 "demo steady attitude"
-      within "$(awk '{print $11, $13, $15}' <<< "$row")" 5 20 "demo steady rate"
+      within "$(awk '{print $11, $13, $15}' <<< "$row")" 0.1 3 "demo steady rate"
       row=$(grep "^#   manoeuvre " <<< "$out") || fail "demo: no manoeuvre row (60-140 s)"$'\n'"$out"
       within "$(awk '{print $5, $7, $9}' <<< "$row")" 1 20 "demo manoeuvre attitude"
       within "$(awk '{print $10, $12, $14}' <<< "$row")" 5 25 "demo manoeuvre rate"
@@ -98,7 +99,7 @@ check() {
     *orientd-sim*)
       grep -qE "^orientd-sim: slew 400 s seed 1 -> .* \(279984 gyro, [0-9]+ tracker rows\)" <<< "$out" || fail "orientd-sim: $out" ;;
     *" replay "*"/tmp/rec/"*)
-      grep -qE "orientd replay: 601 outputs \(predict [0-9]+, gyro [0-9]+, single 0, none 10\)" <<< "$out" ||
+      grep -qE "orientd replay: 601 outputs \(predict [0-9]+, gyro [0-9]+, single 0, none 12\)" <<< "$out" ||
         fail "replay of the 60 s recording: $out" ;;
     *" replay "*)
       grep -qE "orientd replay: 4002 outputs \(predict [0-9]+, gyro [0-9]+, single 0, none [0-9]+\)" <<< "$out" ||
@@ -107,20 +108,20 @@ check() {
       grep -q "^replay identical$" <<< "$out" || fail "replay differs from the live run: $out" ;;
     *"orientd-eval"*"/tmp/s/"*)
       grep -qE "^outputs 4002 +matched 4001 of 4001 expected" <<< "$out" || fail "eval (sim): not every output matched"$'\n'"$out"
-      within "$(rms_axes "$out" slew attitude)" 5 20 "slew attitude per axis (quickstart: 9-12.5\")"
-      within "$(rms_axes "$out" slew rate)" 10 25 "slew rate per axis (quickstart: 14-17.3 \"/s)"
+      within "$(rms_axes "$out" slew attitude)" 2 20 "slew attitude per axis (quickstart: 5.7-11.6\")"
+      within "$(rms_axes "$out" slew rate)" 3 25 "slew rate per axis (quickstart: 6.6-18.1 \"/s)"
       within "$(rms_axes "$out" after attitude)" 0.5 8 "after-slew attitude per axis"
       grep -q "^phase before .*no output with a source after --skip" <<< "$out" || fail "the skipped phase is not said to be empty"
       ! command -v gnuplot >/dev/null || [ -s "$work/tmp/s/fig.png" ] || fail "no plot written" ;;
     *"orientd-eval"*"/tmp/rec/"*)
-      # quickstart: "matched 601 of 601 expected ... no source 10"; from 30 s, the manoeuvre:
-      # attitude about 5-25" per axis, rate 12-20 "/s per axis
-      grep -qE "^outputs 601 +matched 601 of 601 expected .* no source 10 \(not in the statistics\)" <<< "$out" ||
+      # quickstart: "matched 601 of 601 expected ... no source 12"; from 30 s, the manoeuvre:
+      # attitude about 5-25" per axis, rate 5-20 "/s per axis
+      grep -qE "^outputs 601 +matched 601 of 601 expected .* no source 12 \(not in the statistics\)" <<< "$out" ||
         fail "eval (recording): $out"
       local n; n=$(awk '$1 == "phase" && $2 == "all" {sub("n=", "", $3); print $3}' <<< "$out")
       [ "$n" -ge 295 ] && [ "$n" -le 301 ] || fail "eval --skip 30 of a 60 s recording left $n outputs, not the last 30 s"
       within "$(rms_axes "$out" all attitude)" 3 25 "recording attitude during the manoeuvre"
-      within "$(rms_axes "$out" all rate)" 10 20 "recording rate during the manoeuvre" ;;
+      within "$(rms_axes "$out" all rate)" 3 20 "recording rate during the manoeuvre" ;;
     *"check-config"*)
       grep -q "config/default.toml: valid" <<< "$out" || fail "check-config: $out" ;;
     *" run "*"--record"*)

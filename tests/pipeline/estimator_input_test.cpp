@@ -16,6 +16,7 @@ bool finite(const EstimatorOutput& o) {
 
 TEST(EstimatorInput, GarbageIsCountedAndNeverPoisonsOutput) {
   sim::ScenarioSpec spec;
+  spec.base_config.kind = "joint";
   spec.duration_s = 120;
   auto d = sim::generate(spec);
   // Corrupt: NaN and non-unit quaternions, duplicates, out of order, stale, bad id, future exposure.
@@ -92,6 +93,7 @@ TEST(EstimatorInput, OutlierThePairCannotSeeIsCaughtByTheGyroVote) {
   // error of tracker 1 about Y passes the pair gate (20″ boresight noise) and lands in the fused
   // attitude. Condition (4) fails, the gyro sides with the fit, and the epoch is rejected.
   sim::ScenarioSpec spec;
+  spec.base_config.kind = "joint";
   spec.duration_s = 200;
   spec.seed = 3;
   auto d = sim::generate(spec);
@@ -128,6 +130,7 @@ TEST(EstimatorInput, SamplesThatStopHoldTheRateAndFlagTheOutput) {
   // The rate must stay near its last value (no extrapolated line fit) and the output must say
   // its gyro is degraded; before the stop it must not.
   sim::ScenarioSpec spec;
+  spec.base_config.kind = "joint";
   spec.duration_s = 104;
   spec.motion = "orbital";
   auto d = sim::generate(spec);

@@ -96,8 +96,12 @@ inline void expect_within(const Vec3& v, double bound, const std::string& what) 
   for (int a = 0; a < 3; ++a) EXPECT_LE(v[a], bound) << what << " axis " << a;
 }
 
+// The accuracy tests' scenarios run the joint kind (the paper's estimator, whose mechanisms
+// these tests check: M, window restarts, condition (4), offset steps); the shipped default is the
+// kalman kind, which accuracy_kalman_test runs on the same scenarios.
 inline sim::ScenarioSpec orbital(std::uint64_t seed, double duration_s = 1800) {
   sim::ScenarioSpec s;
+  s.base_config.kind = "joint";
   s.motion = "orbital";
   s.duration_s = duration_s;
   s.seed = seed;

@@ -9,6 +9,7 @@ using namespace orientd::accuracy;
 namespace {
 sim::ScenarioSpec slew(std::uint64_t seed, const char* motion) {
   sim::ScenarioSpec s;
+  s.base_config.kind = "joint";  // the paper's estimator (accuracy_common.hpp)
   s.motion = motion;
   s.duration_s = 400;
   s.seed = seed;

@@ -13,6 +13,7 @@ using namespace orientd;
 
 sim::ScenarioSpec golden_spec() {
   sim::ScenarioSpec s;
+  s.base_config.kind = "joint";  // the golden outputs are the paper's estimator's
   s.motion = "slew";
   s.slew_start_s = 30;
   s.duration_s = 120;
