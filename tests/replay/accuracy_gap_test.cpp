@@ -1,6 +1,9 @@
 // Rate-sensor gaps during orbital flight (from one missing sample's worth to 10 s), 5 seeds: no
 // output trusts a gyro path across the gap, the tracker prediction carries on, and every output
-// whose gyro path crosses the gap is flagged gyro-degraded.
+// whose gyro path crosses the gap is flagged gyro-degraded. The gap tests run both kinds: the
+// joint kind (the paper's) and the kalman kind (the shipped default).
+#include <map>
+
 #include "accuracy_common.hpp"
 
 using namespace orientd;
@@ -10,8 +13,9 @@ namespace {
 
 constexpr double kGapStart = 300.0;
 
-sim::ScenarioSpec with_gap(std::uint64_t seed, double length_s) {
+sim::ScenarioSpec with_gap(std::uint64_t seed, double length_s, const std::string& kind = "joint") {
   auto s = orbital(seed, 600);
+  s.base_config.kind = kind;
   if (length_s > 0) s.gyro_gaps.push_back({kGapStart, length_s});
   return s;
 }
@@ -37,42 +41,52 @@ void expect_flagged(const sim::ScenarioRun& r, double length_s) {
   EXPECT_GE(r.counters.outputs_gyro_degraded, flagged);
 }
 
-class Gaps : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    nominal_ = new Pooled(pooled("orbital 600 s (nominal for gaps)", [](std::uint64_t s) { return with_gap(s, 0); }, "all", 120));
-  }
-  static void TearDownTestSuite() { delete nominal_; }
-  static Pooled* nominal_;
-};
-Pooled* Gaps::nominal_ = nullptr;
+// The 600 s run without a gap, per kind, once per test binary.
+const Pooled& nominal(const std::string& kind) {
+  static std::map<std::string, Pooled> runs;
+  auto it = runs.find(kind);
+  if (it == runs.end())
+    it = runs.emplace(kind, pooled(kind + " orbital 600 s (nominal for gaps)", [&](std::uint64_t s) { return with_gap(s, 0, kind); },
+                                   "all", 120)).first;
+  return it->second;
+}
+
+class Gaps : public ::testing::TestWithParam<std::string> {};
 
 }  // namespace
 
-TEST_F(Gaps, ShortGapsStayNominal) {
+TEST_P(Gaps, ShortGapsStayNominal) {
+  const std::string kind = GetParam();
+  const Pooled& nom = nominal(kind);
   for (const double length : {10.0 / 700.0, 0.05, 0.2, 1.0}) {
-    const std::string what = "gap " + std::to_string(length).substr(0, 5) + " s, gap+30 s";
-    const auto p = pooled(what, [&](std::uint64_t s) { return with_gap(s, length); }, "gap+30s", 120,
+    const std::string what = kind + " gap " + std::to_string(length).substr(0, 5) + " s, gap+30 s";
+    const auto p = pooled(what, [&](std::uint64_t s) { return with_gap(s, length, kind); }, "gap+30s", 120,
                           [&](const sim::ScenarioRun& r) { expect_flagged(r, length); });
     for (int a = 0; a < 3; ++a) {
-      EXPECT_LE(p.attitude_arcsec[a], 2.0 * nominal_->attitude_arcsec[a]) << what << " axis " << a;
-      EXPECT_LE(p.rate_arcsec_s[a], 2.0 * nominal_->rate_arcsec_s[a]) << what << " axis " << a;
+      EXPECT_LE(p.attitude_arcsec[a], 2.0 * nom.attitude_arcsec[a]) << what << " axis " << a;
+      EXPECT_LE(p.rate_arcsec_s[a], 2.0 * nom.rate_arcsec_s[a]) << what << " axis " << a;
     }
   }
 }
 
-TEST_F(Gaps, TenSecondGap) {
-  const auto during = pooled("gap 10 s, gap+30 s", [](std::uint64_t s) { return with_gap(s, 10.0); }, "gap+30s", 120,
+TEST_P(Gaps, TenSecondGap) {
+  const std::string kind = GetParam();
+  const auto during = pooled(kind + " gap 10 s, gap+30 s", [&](std::uint64_t s) { return with_gap(s, 10.0, kind); }, "gap+30s", 120,
                              [](const sim::ScenarioRun& r) {
                                expect_flagged(r, 10.0);
                                EXPECT_LE(sim::find_phase(r.eval, "gap+30s").attitude_arcsec.max[3], 30.0);
                              });
-  expect_within(during.attitude_arcsec, 30.0, "during and after a 10 s gap");
-  const auto after = pooled("gap 10 s, from 30 s after", [](std::uint64_t s) { return with_gap(s, 10.0); }, "aftergap", 120);
-  for (int a = 0; a < 3; ++a) EXPECT_LE(after.attitude_arcsec[a], 2.0 * nominal_->attitude_arcsec[a]) << a;
+  expect_within(during.attitude_arcsec, 30.0, kind + ": during and after a 10 s gap");
+  const auto after = pooled(kind + " gap 10 s, from 30 s after", [&](std::uint64_t s) { return with_gap(s, 10.0, kind); }, "aftergap", 120);
+  for (int a = 0; a < 3; ++a) EXPECT_LE(after.attitude_arcsec[a], 2.0 * nominal(kind).attitude_arcsec[a]) << kind << " axis " << a;
 }
 
-TEST_F(Gaps, LostSamplesCostTheRateAndItsOneSigmaSaysSo) {
+INSTANTIATE_TEST_SUITE_P(BothKinds, Gaps, ::testing::Values(std::string("joint"), std::string("kalman")),
+                         [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
+
+// The joint kind's rate filters (the kalman kind's: accuracy_kalman_test's LostRateSensorSamples).
+TEST(GapsJoint, LostSamplesCostTheRateAndItsOneSigmaSaysSo) {
+  const Pooled& nominal_joint = nominal("joint");
   // 1 % and 5 % of the samples lost at random (about 7 and 35 gaps a second). A lost sample
   // leaves its share of the anti-persistent noise uncancelled: the rate sensors' noise model
   // alone puts a 1 s mean 17.0 and 32.1 ″/s off (11.2 with none lost; one channel, 600 s). The
@@ -93,7 +107,7 @@ TEST_F(Gaps, LostSamplesCostTheRateAndItsOneSigmaSaysSo) {
       nees.collect("all", 120)(r);
     });
     nees.expect_consistent(what);
-    for (int a = 0; a < 3; ++a) EXPECT_LE(p.attitude_arcsec[a], 1.1 * nominal_->attitude_arcsec[a]) << what << " axis " << a;
+    for (int a = 0; a < 3; ++a) EXPECT_LE(p.attitude_arcsec[a], 1.1 * nominal_joint.attitude_arcsec[a]) << what << " axis " << a;
     expect_within(p.rate_arcsec_s, lost < 0.02 ? 21.0 : 42.0, what + ": rate (noise-model floor 17.0 / 32.1 ″/s)");
   }
 }
