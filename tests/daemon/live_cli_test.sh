@@ -150,11 +150,12 @@ echo "--- 5. calibration saved, restored at the next start; a corrupt file is on
 pcfg=$work/persist.toml
 sed "s|^socket = .*|socket = \"$work/status5.sock\"|" "$src/config/default.toml" > "$pcfg"
 printf '\n[persist]\nenabled = true\npath = "%s/cal.state"\ninterval_s = 2.0\n' "$work" >> "$pcfg"
-"$orientd" run --config "$pcfg" --duration 8 --no-frames --quiet > "$work/p1.log" 2> "$work/p1.err"
+# The joint kind first (the default is the kalman kind): its state, then the kalman kind's below.
+"$orientd" run --config "$pcfg" --set estimator.kind=joint --duration 8 --no-frames --quiet > "$work/p1.log" 2> "$work/p1.err"
 grep -q "no saved calibration" "$work/p1.err" || fail "first start did not report a missing state file"
 grep -q "^orientd-state 1" "$work/cal.state" || fail "no state file written"
 grep -q "# calibration saved [1-9]" "$work/p1.log" || fail "no save reported"
-"$orientd" run --config "$pcfg" --duration 2 --no-frames --quiet > "$work/p2.log" 2> "$work/p2.err"
+"$orientd" run --config "$pcfg" --set estimator.kind=joint --duration 2 --no-frames --quiet > "$work/p2.log" 2> "$work/p2.err"
 grep -q "calibration restored from $work/cal.state" "$work/p2.err" || fail "calibration not restored: $(cat "$work/p2.err")"
 # The kalman kind restores the same state (k, b, Λ are the same quantities), saves its own, and
 # the next kalman start restores that.
