@@ -21,4 +21,6 @@ std::unique_ptr<Estimator> make_estimator(const EstimatorConfig& cfg) {
   return nullptr;
 }
 
+bool estimator_has_window(const EstimatorConfig& cfg) { return cfg.kind == "joint"; }
+
 }  // namespace orientd

@@ -1,9 +1,9 @@
 // The estimator interface: gyro and tracker samples in, "attitude and rate at t_j" out.
 //
 // Inputs are fed in time order (gyro by sample time, trackers by arrival time); output_at(t_j)
-// may use only what was fed before it. Implementations are pure: no threads, I/O or clocks. A
-// second estimator (e.g. a multiplicative Kalman filter on a delayed horizon) implements this
-// same interface and is selected by `estimator.kind` in the config.
+// may use only what was fed before it. Implementations are pure: no threads, I/O or clocks. Two
+// kinds implement it, selected by `estimator.kind` in the config: the paper's joint estimator
+// ("joint") and a multiplicative Kalman filter on a delayed horizon ("kalman", the default).
 #pragma once
 
 #include <memory>
@@ -33,5 +33,10 @@ class Estimator {
 
 // Builds the estimator named by cfg.kind; nullptr for an unknown kind (the loader rejects those).
 std::unique_ptr<Estimator> make_estimator(const EstimatorConfig& cfg);
+
+// Whether cfg.kind fits a window of M tracker results (the joint kind), so that an output's
+// `window` means something to report; the kalman kind has none. The one place that knows which
+// kinds do, for what reports M (the status line and `orientd status`).
+bool estimator_has_window(const EstimatorConfig& cfg);
 
 }  // namespace orientd

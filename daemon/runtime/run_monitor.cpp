@@ -8,6 +8,7 @@
 #include "daemon/services/can_housekeeping.hpp"
 #include "daemon/services/can_inputs.hpp"
 #include "io/csv.hpp"
+#include "pipeline/estimator.hpp"
 
 namespace orientd {
 
@@ -97,7 +98,7 @@ std::string RunMonitor::status_line(Timestamp now, bool final_line) const {
   auto u = [](std::uint64_t v) { return static_cast<unsigned long long>(v); };
   // The joint kind's window M; the kalman kind has none ("predict kalman").
   char source[32];
-  if (opt_.config.estimator.kind == "joint")
+  if (estimator_has_window(opt_.config.estimator))
     std::snprintf(source, sizeof source, "%s M=%d", to_string(static_cast<OutputSource>(last_.source)), last_.window);
   else std::snprintf(source, sizeof source, "%s kalman", to_string(static_cast<OutputSource>(last_.source)));
   char b[512];
@@ -141,7 +142,7 @@ std::string RunMonitor::render_status(bool json, Timestamp now) const {
   r.healthy = why == nullptr;
   r.reason = why ? why : "";
   r.uptime_s = std::max(0.0, (now - t0_).to_seconds());
-  r.window_estimator = opt_.config.estimator.kind == "joint";
+  r.window_estimator = estimator_has_window(opt_.config.estimator);
   for (int i = 0; i < 3; ++i) {
     r.sigma_attitude_arcsec[i] = r.snapshot.last.sigma_attitude_rad[i] / kRadPerArcsec;
     r.sigma_rate_arcsec_s[i] = r.snapshot.last.sigma_rate_rad_s[i] / kRadPerArcsec;

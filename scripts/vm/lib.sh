@@ -2,6 +2,17 @@
 # names, Debian's kernel and the guest's own tools (downloaded and unpacked, never installed on
 # the host), and the QEMU command line. Debian packages only.
 
+# vm_retry COMMAND...: COMMAND up to three times, 20 s apart, for what fetches from the network
+# mirror (a fetch can fail for a moment; a CI run failed once on one). Returns its last status.
+vm_retry() {
+  local try
+  for try in 1 2 3; do
+    "$@" && return 0
+    [ "$try" = 3 ] || { echo "vm: try $try of 3 failed: $*" >&2; sleep 20; }
+  done
+  return 1
+}
+
 # vm_arch ARCH: sets vm_arch, vm_pkg_arch (the apt suffix), vm_triplet, vm_console.
 vm_arch() {
   vm_arch=$1
@@ -24,7 +35,7 @@ vm_kernel() {
   vm_vmlinuz=$vm_kpkg/boot/vmlinuz-$vm_kver
   if [ ! -f "$vm_vmlinuz" ]; then
     rm -rf "$kdir"; mkdir -p "$kdir"
-    (cd "$kdir" && apt-get download -qq "linux-image-$vm_kver$vm_pkg_arch" 2>/dev/null) ||
+    (cd "$kdir" && vm_retry apt-get download -qq "linux-image-$vm_kver$vm_pkg_arch" 2>/dev/null) ||
       { echo "vm: apt-get download linux-image-$vm_kver$vm_pkg_arch failed" >&2; return 1; }
     dpkg-deb -x "$kdir"/linux-image-"$vm_kver"_*.deb "$vm_kpkg"
   fi
@@ -38,7 +49,7 @@ vm_tools() {
   vm_tools=$1/tools-$vm_arch
   [ ! -x "$vm_tools/bin/busybox" ] || return 0
   mkdir -p "$vm_tools/debs"
-  (cd "$vm_tools/debs" && apt-get download -qq "busybox-static$vm_pkg_arch" "can-utils$vm_pkg_arch" "util-linux$vm_pkg_arch" 2>/dev/null) ||
+  (cd "$vm_tools/debs" && vm_retry apt-get download -qq "busybox-static$vm_pkg_arch" "can-utils$vm_pkg_arch" "util-linux$vm_pkg_arch" 2>/dev/null) ||
     { echo "vm: apt-get download of the $vm_arch busybox-static, can-utils, util-linux failed" >&2; return 1; }
   local d
   for d in "$vm_tools"/debs/*.deb; do dpkg-deb -x "$d" "$vm_tools"; done

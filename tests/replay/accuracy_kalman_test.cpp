@@ -43,6 +43,27 @@ std::function<void(const sim::ScenarioRun&)> consistent(const std::string& what,
   };
 }
 
+// The first output flagged rate-changing (kFlagRateChanging: the manoeuvre model in use) at or
+// after each change of the slew's angular acceleration (the starts and ends of its accel and
+// decel phases), as seconds after the change; -1 when none came within `window_s`.
+std::vector<double> flag_delays_s(const sim::ScenarioRun& r, double window_s) {
+  std::vector<double> delays;
+  for (const auto& ph : r.data.phases) {
+    if (ph.name != "accel" && ph.name != "decel") continue;
+    for (const Timestamp change : {ph.start, ph.end}) {
+      double d = -1.0;
+      for (const auto& o : r.outputs) {
+        const double after_s = (o.t - change).to_seconds();
+        if (after_s < 0.0 || after_s > window_s || !(o.flags & kFlagRateChanging)) continue;
+        d = after_s;
+        break;
+      }
+      delays.push_back(d);
+    }
+  }
+  return delays;
+}
+
 }  // namespace
 
 TEST(Kalman, OrbitalThirtyMinutesAndTrackersHalfASecondApart) {
@@ -87,6 +108,23 @@ TEST(Kalman, SlewsToOneAndAHalfAndTwoDegreesPerSecond) {
                           [&](const sim::ScenarioRun& r) {
                             EXPECT_GE(r.counters.kalman_manoeuvre_starts, 2u) << m;
                             lag.add(r);
+                            // The flag's other side (FalseStartsUndone bounds it from above): each
+                            // change of acceleration is flagged within the detector's time (measured
+                            // 0.4-0.7 s after each onset, and still flagged at each ramp's end), and
+                            // the flag clears after the slew (measured 2.9-3.8 s after its end).
+                            const auto delays = flag_delays_s(r, 1.0);
+                            ASSERT_EQ(delays.size(), 4u) << m;
+                            double last_s = 0.0;
+                            for (const auto& o : r.outputs)
+                              if (o.flags & kFlagRateChanging) last_s = o.t.to_seconds();
+                            double end_s = 0.0;
+                            for (const auto& ph : r.data.phases)
+                              if (ph.name == "slew") end_s = ph.end.to_seconds();
+                            std::printf("  %s: first output flagged rate-changing after each change of acceleration: %.1f %.1f %.1f %.1f s; "
+                                        "the last %.1f s after the slew\n",
+                                        m, delays[0], delays[1], delays[2], delays[3], last_s - end_s);
+                            for (const double d : delays) EXPECT_GE(d, 0.0) << m << ": a change of acceleration not flagged within 1 s";
+                            EXPECT_LE(last_s - end_s, 6.0) << m << ": the flag still set 6 s after the slew";
                           });
     lag.expect_exact(std::string("kalman ") + m);  // measured -0.38 and -0.31 ms
     // Measured 6.0 / 7.6 / 10.0″ (1.5 °/s) and 6.9 / 8.7 / 11.2″ (2 °/s); rate 7.2 / 8.9 / 16.1

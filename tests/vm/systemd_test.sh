@@ -78,11 +78,17 @@ run_in_root() {  # ROOT LOG: the root's /vm-setup.sh, by chroot (amd64) or proot
 }
 cache=$src/build/vm/rootfs-bookworm-$arch
 if [ ! -f "$cache/.vm-root-complete" ]; then
-  rm -rf "$cache"
   foreign=()
   [ "$arch" = amd64 ] || foreign=(--foreign "--arch=$arch")
-  debootstrap "${foreign[@]}" --variant=minbase "--include=$include" bookworm "$cache" "$mirror" \
-    > "$work/debootstrap.log" 2>&1 || fail "debootstrap (log: $work/debootstrap.log)"
+  # debootstrap fetches from the network mirror, and a fetch can fail for a moment (stop 34's CI
+  # run failed here once; the same command passed here in 47 s after): vm_retry tries three
+  # times, each from an empty root, and the log's tail is printed when all three failed.
+  debootstrap_once() {
+    rm -rf "$cache"
+    debootstrap "${foreign[@]}" --variant=minbase "--include=$include" bookworm "$cache" "$mirror" \
+      > "$work/debootstrap.log" 2>&1 || { grep -E '^(E|W):' "$work/debootstrap.log" | tail -n 3 >&2; return 1; }
+  }
+  vm_retry debootstrap_once || { tail -n 20 "$work/debootstrap.log" >&2; fail "debootstrap, three tries (log: $work/debootstrap.log)"; }
   if [ "$arch" != amd64 ]; then
     # The second stage under proot, dpkg without an fsync per file (force-unsafe-io: the root is
     # a cache, rebuilt from scratch if this is cut off). Under system emulation (a TCG guest
