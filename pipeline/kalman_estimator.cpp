@@ -738,7 +738,7 @@ void KalmanEstimator::apply_partial_block(Step& st, bool detect) const {
 // is out once its newest 0.2 s departs beyond χ² kOnsetChi2 (the onset term's test), or while
 // the blocks since the split are likelier under the manoeuvre model (Σ log-likelihood, diagonal
 // S). A result it does not predict rules it out too.
-bool KalmanEstimator::run_step_hypothesis() {
+KalmanEstimator::StepHypothesis KalmanEstimator::run_step_hypothesis() {
   const Step* from = nullptr;
   bool to_open = false;  // the offsets open at the first block that ends at or after open_at
   Timestamp open_at;
@@ -749,7 +749,7 @@ bool KalmanEstimator::run_step_hypothesis() {
     to_open = true;
     open_at = *change_ahead_ - kcfg_.detector_window;
   }
-  if (from == nullptr) return false;
+  if (from == nullptr) return StepHypothesis::kNone;
   step_ = *from;
   bool refused = false;
   for_each_queued(
@@ -765,11 +765,12 @@ bool KalmanEstimator::run_step_hypothesis() {
         refused = !apply_tracker(step_, s, nullptr);
         return !refused;
       });
-  if (refused || to_open) return false;
+  if (refused || to_open) return StepHypothesis::kNone;
   apply_partial_block(step_, false);
   double recent_chi2 = 0.0;
   step_.det.recent_mean(kOnsetBlocks, recent_chi2);
-  return recent_chi2 <= kOnsetChi2 && step_.det.gyro_log_lik > pass_.det.gyro_log_lik;
+  const bool favoured = recent_chi2 <= kOnsetChi2 && step_.det.gyro_log_lik > pass_.det.gyro_log_lik;
+  return favoured ? StepHypothesis::kFavoured : StepHypothesis::kAlive;
 }
 
 // What the filter's covariance leaves out of the attitude's: the trackers' slow error
@@ -812,16 +813,20 @@ EstimatorOutput KalmanEstimator::output_at(Timestamp t) {
     run_pass();
     pass_.f.predict((t - pass_.t).to_seconds(), noise(pass_.det));
     // The filter the output comes from: the pass, or the step hypothesis while the rate sensors
-    // favour it. The manoeuvre's estimate is not ruled out then: the distance between the two
-    // goes into the stated 1σ (ref axes), not into the estimate.
+    // favour it. Whichever is chosen, the other is not ruled out while the step hypothesis
+    // predicts every result: the distance between the two goes into the stated 1σ (ref axes),
+    // not into the estimate. Both ways: with the manoeuvre chosen and the distance left out, the
+    // offset step's worst outputs (75–142″, 2 s after the step) stated 9–16″.
     const Step* from = &pass_;
     Mat3 hyp_att_cov = Mat3::Zero(), hyp_rate_cov = Mat3::Zero();
-    if (run_step_hypothesis()) {
+    if (const StepHypothesis h = run_step_hypothesis(); h != StepHypothesis::kNone) {
       step_.f.predict((t - step_.t).to_seconds(), noise(step_.det));
       hyp_att_cov = error_rotvec(step_.f.attitude(), pass_.f.attitude()).cwiseAbs2().asDiagonal();
       hyp_rate_cov = (pass_.f.rate() - step_.f.rate()).cwiseAbs2().asDiagonal();
-      from = &step_;
-      ++counters_.kalman_step_outputs;
+      if (h == StepHypothesis::kFavoured) {
+        from = &step_;
+        ++counters_.kalman_step_outputs;
+      }
     }
     const Step& pass = *from;
 

@@ -124,9 +124,11 @@ class KalmanEstimator final : public Estimator {
   void apply_partial_block(Step& st, bool detect) const;
   // A manoeuvre start from quiet flight, ahead of the horizon or on it, may be one sensor's
   // offset step or noise: step_ = the quiet model with the offsets opened at the start, carried
-  // to the newest sample. True if the rate sensors favour it over the manoeuvre (the outputs
-  // then come from it; kalman_step_outputs).
-  bool run_step_hypothesis();
+  // to the newest sample. kAlive: it predicts every result since, so it is not ruled out (its
+  // distance from the manoeuvre's estimate goes into the stated 1σ); kFavoured: the rate sensors
+  // favour it too (the outputs then come from it; kalman_step_outputs).
+  enum class StepHypothesis { kNone, kAlive, kFavoured };
+  StepHypothesis run_step_hypothesis();
   KalmanProcessNoise noise(const Detector& d) const;
   Vec3 block_variance(int n, std::uint64_t lost) const;
   Mat3 tracker_covariance(int tracker, const Vec3& omega_ref) const;

@@ -232,6 +232,29 @@ TEST_F(KalmanBadInput, GyroOffsetStep) {
     // 227 / 343 / 321 / 358 / 376″ and 48 / 72 / 73.5 / 80 / 80″. The worst output comes
     // before the first result exposed after the step reaches the filter: until then the step
     // looks like motion.
+    // The stated 1σ over the same 30 s: until the shadow takes over, both hypotheses are alive and
+    // their distance is in it whichever the output comes from. Measured per seed: the worst
+    // output at 1.0 / 1.0 / 1.0 / 1.0 / 0.7 σ of its own stated 1σ, and 0 / 28 / 0 / 0 / 0 of the
+    // 900 axis values beyond 3σ (seed 2: about 5″ against 1.5″, 8–12 s after the step, as the
+    // offset settles). With the distance stated only when the step hypothesis was chosen, the
+    // worst outputs (from the manoeuvre model) stated 9–16″: 8.8 / 8.5 / 9.1 / 8.3 / 1.1 σ.
+    const Timestamp step_t = Timestamp{} + Duration::from_s(200), step_end = step_t + Duration::from_s(30);
+    double worst_err = 0.0, worst_sigmas = 0.0;
+    std::size_t beyond3 = 0, values = 0, ti = 0;
+    for (const auto& o : r.outputs) {
+      while (ti < r.data.truth.size() && r.data.truth[ti].t < o.t) ++ti;
+      if (ti == r.data.truth.size() || r.data.truth[ti].t != o.t || o.t < step_t || o.t >= step_end) continue;
+      const Vec3 e = error_rotvec(r.data.truth[ti].q_inertial_from_body, o.q_inertial_from_body);
+      for (int k = 0; k < 3; ++k) {
+        const double sigmas = std::fabs(e[k]) / o.sigma_attitude_rad[k];
+        ++values;
+        beyond3 += sigmas > 3.0;
+        if (std::fabs(e[k]) > worst_err) worst_err = std::fabs(e[k]), worst_sigmas = sigmas;
+      }
+    }
+    std::printf("  the worst output at %.1f σ of its stated 1σ; beyond 3σ %zu of %zu\n", worst_sigmas, beyond3, values);
+    EXPECT_LE(worst_sigmas, 3.0) << "the worst output in the 30 s from the step, against its own stated 1σ";
+    EXPECT_LE(beyond3, values / 20) << "axis values beyond 3σ in the 30 s from the step";
     EXPECT_LE(std::max({a.max[0], a.max[1], a.max[2]}), 150.0) << "worst output in the 30 s from the step";
     EXPECT_LE(std::max({a.rms[0], a.rms[1], a.rms[2]}), 18.0) << "RMS over the 30 s from the step";
     EXPECT_GE(r.counters.kalman_step_outputs, 1u) << "outputs from the step hypothesis";
