@@ -813,16 +813,23 @@ EstimatorOutput KalmanEstimator::output_at(Timestamp t) {
     run_pass();
     pass_.f.predict((t - pass_.t).to_seconds(), noise(pass_.det));
     // The filter the output comes from: the pass, or the step hypothesis while the rate sensors
-    // favour it. Whichever is chosen, the other is not ruled out while the step hypothesis
-    // predicts every result: the distance between the two goes into the stated 1σ (ref axes),
-    // not into the estimate. Both ways: with the manoeuvre chosen and the distance left out, the
-    // offset step's worst outputs (75–142″, 2 s after the step) stated 9–16″.
+    // favour it. While the step hypothesis predicts every result, neither is ruled out, and the
+    // output's error about the one chosen is a mixture: P_chosen + p_other·d dᵀ, d the distance
+    // between the two estimates and p_other the probability of the one not chosen, from their
+    // rate-sensor log-likelihoods since the split (equal prior odds). That goes into the stated
+    // 1σ (ref axes, per axis), not into the estimate. Measured (accuracy_kalman_test): with the
+    // distance only for outputs from the hypothesis, the offset step's worst outputs (from the
+    // manoeuvre model) stated 9–16″ with errors of 75–142″; with the whole distance whichever
+    // was chosen, each real slew onset stated up to 690″ for 1.5 s with errors of 20–50″.
     const Step* from = &pass_;
     Mat3 hyp_att_cov = Mat3::Zero(), hyp_rate_cov = Mat3::Zero();
     if (const StepHypothesis h = run_step_hypothesis(); h != StepHypothesis::kNone) {
       step_.f.predict((t - step_.t).to_seconds(), noise(step_.det));
-      hyp_att_cov = error_rotvec(step_.f.attitude(), pass_.f.attitude()).cwiseAbs2().asDiagonal();
-      hyp_rate_cov = (pass_.f.rate() - step_.f.rate()).cwiseAbs2().asDiagonal();
+      const double ll_step_over_manoeuvre = std::clamp(step_.det.gyro_log_lik - pass_.det.gyro_log_lik, -50.0, 50.0);
+      const double p_step = 1.0 / (1.0 + std::exp(-ll_step_over_manoeuvre));
+      const double p_other = h == StepHypothesis::kFavoured ? 1.0 - p_step : p_step;
+      hyp_att_cov = p_other * error_rotvec(step_.f.attitude(), pass_.f.attitude()).cwiseAbs2().asDiagonal();
+      hyp_rate_cov = p_other * (pass_.f.rate() - step_.f.rate()).cwiseAbs2().asDiagonal();
       if (h == StepHypothesis::kFavoured) {
         from = &step_;
         ++counters_.kalman_step_outputs;

@@ -125,8 +125,9 @@ class KalmanEstimator final : public Estimator {
   // A manoeuvre start from quiet flight, ahead of the horizon or on it, may be one sensor's
   // offset step or noise: step_ = the quiet model with the offsets opened at the start, carried
   // to the newest sample. kAlive: it predicts every result since, so it is not ruled out (its
-  // distance from the manoeuvre's estimate goes into the stated 1σ); kFavoured: the rate sensors
-  // favour it too (the outputs then come from it; kalman_step_outputs).
+  // distance from the manoeuvre's estimate, weighted by its probability, goes into the stated
+  // 1σ); kFavoured: the rate sensors favour it too (the outputs then come from it, and the
+  // manoeuvre's distance goes in weighted by the manoeuvre's probability; kalman_step_outputs).
   enum class StepHypothesis { kNone, kAlive, kFavoured };
   StepHypothesis run_step_hypothesis();
   KalmanProcessNoise noise(const Detector& d) const;

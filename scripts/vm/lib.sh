@@ -33,11 +33,13 @@ vm_kernel() {
   kdir=$work/kernel-$vm_kver
   vm_kpkg=$kdir/pkg
   vm_vmlinuz=$vm_kpkg/boot/vmlinuz-$vm_kver
-  if [ ! -f "$vm_vmlinuz" ]; then
+  # The stamp is written last: an unpack cut off (a full disk did it once) is redone.
+  if [ ! -f "$kdir/.unpacked" ]; then
     rm -rf "$kdir"; mkdir -p "$kdir"
     (cd "$kdir" && vm_retry apt-get download -qq "linux-image-$vm_kver$vm_pkg_arch" 2>/dev/null) ||
       { echo "vm: apt-get download linux-image-$vm_kver$vm_pkg_arch failed" >&2; return 1; }
-    dpkg-deb -x "$kdir"/linux-image-"$vm_kver"_*.deb "$vm_kpkg"
+    dpkg-deb -x "$kdir"/linux-image-"$vm_kver"_*.deb "$vm_kpkg" || { echo "vm: unpacking linux-image-$vm_kver failed" >&2; return 1; }
+    touch "$kdir/.unpacked"
   fi
 }
 
@@ -47,12 +49,13 @@ vm_tools() {
   vm_tools=/
   [ "$vm_arch" != amd64 ] || return 0
   vm_tools=$1/tools-$vm_arch
-  [ ! -x "$vm_tools/bin/busybox" ] || return 0
-  mkdir -p "$vm_tools/debs"
+  [ ! -f "$vm_tools/.unpacked" ] || return 0
+  rm -rf "$vm_tools"; mkdir -p "$vm_tools/debs"
   (cd "$vm_tools/debs" && vm_retry apt-get download -qq "busybox-static$vm_pkg_arch" "can-utils$vm_pkg_arch" "util-linux$vm_pkg_arch" 2>/dev/null) ||
     { echo "vm: apt-get download of the $vm_arch busybox-static, can-utils, util-linux failed" >&2; return 1; }
   local d
-  for d in "$vm_tools"/debs/*.deb; do dpkg-deb -x "$d" "$vm_tools"; done
+  for d in "$vm_tools"/debs/*.deb; do dpkg-deb -x "$d" "$vm_tools" || { echo "vm: unpacking $d failed" >&2; return 1; }; done
+  touch "$vm_tools/.unpacked"
 }
 
 # vm_qemu TIMEOUT_S MEM_MB INITRD KERNEL_ARGS [QEMU_ARGS...]: vm_vmlinuz with INITRD on one CPU

@@ -125,6 +125,19 @@ TEST(Kalman, SlewsToOneAndAHalfAndTwoDegreesPerSecond) {
                                         m, delays[0], delays[1], delays[2], delays[3], last_s - end_s);
                             for (const double d : delays) EXPECT_GE(d, 0.0) << m << ": a change of acceleration not flagged within 1 s";
                             EXPECT_LE(last_s - end_s, 6.0) << m << ": the flag still set 6 s after the slew";
+                            // The stated attitude 1σ says how far off an output may be, not more: at
+                            // a real onset the step hypothesis is alive until a result refutes it,
+                            // and with its whole distance in the 1σ (not weighted by its
+                            // probability) the largest axis 1σ over the slew was 470–510″ (1.5 °/s)
+                            // and 650–710″ (2 °/s), with errors of 20–50″. Measured with the
+                            // weight: 18.5–57.6″ (with the distance only for outputs from the
+                            // hypothesis, 18.5–55.8″).
+                            double max_sigma = 0.0;
+                            for (const auto& o : r.outputs)
+                              if (o.t >= Timestamp{} + Duration::from_s(120) && o.t.to_seconds() <= end_s)
+                                max_sigma = std::max(max_sigma, o.sigma_attitude_rad.maxCoeff() / kRadPerArcsec);
+                            std::printf("  %s: the largest stated attitude 1σ over the slew %.1f″\n", m, max_sigma);
+                            EXPECT_LE(max_sigma, 100.0) << m << ": stated attitude 1σ over the slew";
                           });
     lag.expect_exact(std::string("kalman ") + m);  // measured -0.38 and -0.31 ms
     // Measured 6.0 / 7.6 / 10.0″ (1.5 °/s) and 6.9 / 8.7 / 11.2″ (2 °/s); rate 7.2 / 8.9 / 16.1
@@ -232,12 +245,14 @@ TEST_F(KalmanBadInput, GyroOffsetStep) {
     // 227 / 343 / 321 / 358 / 376″ and 48 / 72 / 73.5 / 80 / 80″. The worst output comes
     // before the first result exposed after the step reaches the filter: until then the step
     // looks like motion.
-    // The stated 1σ over the same 30 s: until the shadow takes over, both hypotheses are alive and
-    // their distance is in it whichever the output comes from. Measured per seed: the worst
-    // output at 1.0 / 1.0 / 1.0 / 1.0 / 0.7 σ of its own stated 1σ, and 0 / 28 / 0 / 0 / 0 of the
-    // 900 axis values beyond 3σ (seed 2: about 5″ against 1.5″, 8–12 s after the step, as the
-    // offset settles). With the distance stated only when the step hypothesis was chosen, the
-    // worst outputs (from the manoeuvre model) stated 9–16″: 8.8 / 8.5 / 9.1 / 8.3 / 1.1 σ.
+    // The stated 1σ over the same 30 s: until the shadow takes over, both hypotheses are alive,
+    // and the distance between them is in it, weighted by the probability of the one the output
+    // does not come from (KalmanEstimator::output_at). Measured per seed: the worst output at
+    // 1.0 / 3.2 / 1.0 / 1.0 / 0.7 σ of its own stated 1σ, and 0 / 29 / 1 / 1 / 2 of the 900 axis
+    // values beyond 3σ (seed 2: about 5″ against 1.5″, 8–12 s after the step, as the offset
+    // settles). With the distance only for outputs from the step hypothesis, the worst outputs
+    // (from the manoeuvre model) stated 9–16″: 8.8 / 8.5 / 9.1 / 8.3 / 1.1 σ. Bounds: 4σ for
+    // the worst (the largest of 900 normal values is about 3.3σ), 5 % beyond 3σ.
     const Timestamp step_t = Timestamp{} + Duration::from_s(200), step_end = step_t + Duration::from_s(30);
     double worst_err = 0.0, worst_sigmas = 0.0;
     std::size_t beyond3 = 0, values = 0, ti = 0;
@@ -253,7 +268,7 @@ TEST_F(KalmanBadInput, GyroOffsetStep) {
       }
     }
     std::printf("  the worst output at %.1f σ of its stated 1σ; beyond 3σ %zu of %zu\n", worst_sigmas, beyond3, values);
-    EXPECT_LE(worst_sigmas, 3.0) << "the worst output in the 30 s from the step, against its own stated 1σ";
+    EXPECT_LE(worst_sigmas, 4.0) << "the worst output in the 30 s from the step, against its own stated 1σ";
     EXPECT_LE(beyond3, values / 20) << "axis values beyond 3σ in the 30 s from the step";
     EXPECT_LE(std::max({a.max[0], a.max[1], a.max[2]}), 150.0) << "worst output in the 30 s from the step";
     EXPECT_LE(std::max({a.rms[0], a.rms[1], a.rms[2]}), 18.0) << "RMS over the 30 s from the step";
