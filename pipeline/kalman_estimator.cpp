@@ -820,7 +820,7 @@ EstimatorOutput KalmanEstimator::output_at(Timestamp t) {
     // 1σ (ref axes, per axis), not into the estimate. Measured (accuracy_kalman_test): with the
     // distance only for outputs from the hypothesis, the offset step's worst outputs (from the
     // manoeuvre model) stated 9–16″ with errors of 75–142″; with the whole distance whichever
-    // was chosen, each real slew onset stated up to 690″ for 1.5 s with errors of 20–50″.
+    // was chosen, each real slew onset stated 470–710″ (largest axis) for 1.5 s, errors 20–50″.
     const Step* from = &pass_;
     Mat3 hyp_att_cov = Mat3::Zero(), hyp_rate_cov = Mat3::Zero();
     if (const StepHypothesis h = run_step_hypothesis(); h != StepHypothesis::kNone) {

@@ -6,27 +6,6 @@
 
 namespace orientd::sim {
 
-namespace {
-
-// Calls f(truth row, output) for the outputs with a source in the phase from skip_until on.
-template <class F>
-void for_each_matched(const std::vector<io::TruthSample>& truth, const std::vector<EstimatorOutput>& outputs,
-                      const std::vector<Phase>& phases, const std::string& phase, Timestamp skip_until, F&& f) {
-  Timestamp start = Timestamp::from_ns(std::numeric_limits<std::int64_t>::min());
-  Timestamp end = Timestamp::from_ns(std::numeric_limits<std::int64_t>::max());
-  for (const auto& p : phases)
-    if (p.name == phase) start = p.start, end = p.end;
-  std::size_t ti = 0;
-  for (const auto& o : outputs) {
-    while (ti < truth.size() && truth[ti].t < o.t) ++ti;
-    if (ti == truth.size()) break;
-    if (truth[ti].t != o.t || o.source == OutputSource::kNone || o.t < skip_until || o.t < start || o.t >= end) continue;
-    f(truth[ti], o);
-  }
-}
-
-}  // namespace
-
 Lag effective_lag(const std::vector<io::TruthSample>& truth, const std::vector<EstimatorOutput>& outputs,
                   const std::vector<Phase>& phases, const std::string& phase, Timestamp skip_until) {
   // Sums for the least squares and its residual in closed form: Σ|e + ω·τ|² = Σ|e|² + 2τ Σ e·ω + τ² Σ|ω|².

@@ -96,11 +96,11 @@ std::string RunMonitor::status_line(Timestamp now, bool final_line) const {
                                c.record_drops + c.missed_edges + c.gyro_read_failures + c.can_queue_full + c.can_write_errors;
   const Health h = health(now);
   auto u = [](std::uint64_t v) { return static_cast<unsigned long long>(v); };
-  // The joint kind's window M; the kalman kind has none ("predict kalman").
+  // The joint kind's window M; a kind without one is named instead ("predict kalman").
   char source[32];
-  if (estimator_has_window(opt_.config.estimator))
-    std::snprintf(source, sizeof source, "%s M=%d", to_string(static_cast<OutputSource>(last_.source)), last_.window);
-  else std::snprintf(source, sizeof source, "%s kalman", to_string(static_cast<OutputSource>(last_.source)));
+  const char* src_name = to_string(static_cast<OutputSource>(last_.source));
+  if (estimator_has_window(opt_.config.estimator)) std::snprintf(source, sizeof source, "%s M=%d", src_name, last_.window);
+  else std::snprintf(source, sizeof source, "%s %s", src_name, opt_.config.estimator.kind.c_str());
   char b[512];
   std::snprintf(b, sizeof b,
                 "# orientd %s%6.1f s | %s | %s | gyro %llu trk %llu out %llu | late %llu lost %llu miss %llu/%llu "
@@ -143,6 +143,7 @@ std::string RunMonitor::render_status(bool json, Timestamp now) const {
   r.reason = why ? why : "";
   r.uptime_s = std::max(0.0, (now - t0_).to_seconds());
   r.window_estimator = estimator_has_window(opt_.config.estimator);
+  r.estimator_kind = opt_.config.estimator.kind;
   for (int i = 0; i < 3; ++i) {
     r.sigma_attitude_arcsec[i] = r.snapshot.last.sigma_attitude_rad[i] / kRadPerArcsec;
     r.sigma_rate_arcsec_s[i] = r.snapshot.last.sigma_rate_rad_s[i] / kRadPerArcsec;

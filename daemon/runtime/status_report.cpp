@@ -91,9 +91,10 @@ std::string status_text(const StatusReport& r) {
   const bool t1 = in_epoch(r, 1), t2 = in_epoch(r, 2);
   std::string s;
   char b[512];
-  // The joint kind predicts from a window of M epochs; the kalman kind has no window to show.
-  char estimator[32] = "estimator kalman";
+  // The joint kind predicts from a window of M epochs; a kind without one (kalman) is named.
+  char estimator[48];
   if (r.window_estimator) std::snprintf(estimator, sizeof estimator, "window M=%d", o.window);
+  else std::snprintf(estimator, sizeof estimator, "estimator %s", r.estimator_kind.c_str());
   std::snprintf(b, sizeof b,
                 "orientd: %s%s, up %.1f s, %llu output cycles\n  output     source %s, %s, newest tracker epoch %.1f s old, "
                 "trackers in it: %s%s\n",

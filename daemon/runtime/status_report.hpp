@@ -17,7 +17,8 @@ struct StatusReport {
   bool starting = false;      // before the first output cycle: not yet judged
   std::string reason;         // why not healthy ("starting" while starting), "" when healthy
   double uptime_s = 0;
-  bool window_estimator = true;  // the joint kind (its window M is shown); false: the kalman kind
+  bool window_estimator = true;  // the kind has a window M (the joint kind), shown; else its name is
+  std::string estimator_kind;    // estimator.kind
   EstimatorSnapshot snapshot{};  // counters, calibration, Λ, the newest output, cycles, mode
   RuntimeCounterValues counters{};
   double sigma_attitude_arcsec[3] = {0, 0, 0};  // the estimator's own 1σ of the newest output

@@ -109,6 +109,8 @@ done
 grep -q "^# orientd" "$work/term.log" || { kill -9 $pid; fail "daemon never reported status"; }
 stop_within_1s $pid TERM "during operation"
 grep -q "^# orientd final .*stopped by SIGTERM" "$work/term.log" || fail "no final status line"
+# The shipped kind has no window M: the status line names it where the joint kind shows M.
+grep -qE "^# orientd .* s \| (none|predict|gyro|single) kalman \|" "$work/term.log" || fail "status line does not name the kalman kind"
 echo "exit 0 in $ms ms: $(grep '^# orientd final' "$work/term.log")"
 
 echo "--- 3b. SIGTERM and SIGINT during start-up (a 2 h run takes tens of seconds to simulate)"
@@ -130,7 +132,7 @@ pid=$!
 for _ in $(seq 600); do [ -S "$work/status.sock" ] && break; sleep 0.1; done
 sleep 4
 "$orientd" status --socket "$work/status.sock" > "$work/status.txt" || { kill -9 $pid; fail "orientd status failed"; }
-for want in "orientd: healthy" "sensor 1" "lambda" "send - t_j" "gyro_edges" "cond4_fail"; do
+for want in "orientd: healthy" "estimator kalman" "sensor 1" "lambda" "send - t_j" "gyro_edges" "cond4_fail"; do
   grep -q "$want" "$work/status.txt" || { kill -9 $pid; fail "status text lacks '$want'"; }
 done
 "$orientd" status --socket "$work/status.sock" --json > "$work/status.json"

@@ -3,6 +3,8 @@
 // input, rate-sensor gaps, and the consistency of the uncertainty it states with every output.
 // Bounds are the figures measured here with a margin of 10–20 %; where one is looser than the
 // acceptance of the issue that asked for this estimator, the comment at it says so and why.
+#include <algorithm>
+
 #include "accuracy_common.hpp"
 #include "sim/consistency.hpp"
 
@@ -195,18 +197,14 @@ TEST_F(KalmanBadInput, BothTrackersOut30Seconds) {
     spec.dropout_length_s = 30;
     return spec;
   }, "recover", 120, [](const sim::ScenarioRun& r) {
-    const sim::Phase* drop = nullptr;
-    for (const auto& ph : r.data.phases)
-      if (ph.name == "dropout") drop = &ph;
-    ASSERT_NE(drop, nullptr);
-    std::size_t n = 0, outside = 0, ti = 0;
-    for (const auto& o : r.outputs) {
-      while (ti < r.data.truth.size() && r.data.truth[ti].t < o.t) ++ti;
-      if (ti == r.data.truth.size() || r.data.truth[ti].t != o.t || o.t < drop->start || o.t >= drop->end) continue;
-      const Vec3 e = error_rotvec(r.data.truth[ti].q_inertial_from_body, o.q_inertial_from_body);
+    ASSERT_TRUE(std::any_of(r.data.phases.begin(), r.data.phases.end(), [](const sim::Phase& ph) { return ph.name == "dropout"; }));
+    std::size_t n = 0, outside = 0;
+    sim::for_each_matched(r.data.truth, r.outputs, r.data.phases, "dropout", Timestamp{}, [&](const io::TruthSample& tr, const EstimatorOutput& o) {
+      const Vec3 e = error_rotvec(tr.q_inertial_from_body, o.q_inertial_from_body);
       for (int a = 0; a < 3; ++a) outside += std::fabs(e[a]) > 3.0 * o.sigma_attitude_rad[a];
       n += 3;
-    }
+    });
+    std::printf("  the dropout: %zu of %zu axis values beyond 3σ\n", outside, n);
     EXPECT_GT(n, 800u);
     EXPECT_LE(outside, n / 100) << "errors beyond 3 sigma during the dropout";
   });
@@ -253,20 +251,17 @@ TEST_F(KalmanBadInput, GyroOffsetStep) {
     // settles). With the distance only for outputs from the step hypothesis, the worst outputs
     // (from the manoeuvre model) stated 9–16″: 8.8 / 8.5 / 9.1 / 8.3 / 1.1 σ. Bounds: 4σ for
     // the worst (the largest of 900 normal values is about 3.3σ), 5 % beyond 3σ.
-    const Timestamp step_t = Timestamp{} + Duration::from_s(200), step_end = step_t + Duration::from_s(30);
     double worst_err = 0.0, worst_sigmas = 0.0;
-    std::size_t beyond3 = 0, values = 0, ti = 0;
-    for (const auto& o : r.outputs) {
-      while (ti < r.data.truth.size() && r.data.truth[ti].t < o.t) ++ti;
-      if (ti == r.data.truth.size() || r.data.truth[ti].t != o.t || o.t < step_t || o.t >= step_end) continue;
-      const Vec3 e = error_rotvec(r.data.truth[ti].q_inertial_from_body, o.q_inertial_from_body);
+    std::size_t beyond3 = 0, values = 0;
+    sim::for_each_matched(r.data.truth, r.outputs, step, "step", Timestamp{}, [&](const io::TruthSample& tr, const EstimatorOutput& o) {
+      const Vec3 e = error_rotvec(tr.q_inertial_from_body, o.q_inertial_from_body);
       for (int k = 0; k < 3; ++k) {
         const double sigmas = std::fabs(e[k]) / o.sigma_attitude_rad[k];
         ++values;
         beyond3 += sigmas > 3.0;
         if (std::fabs(e[k]) > worst_err) worst_err = std::fabs(e[k]), worst_sigmas = sigmas;
       }
-    }
+    });
     std::printf("  the worst output at %.1f σ of its stated 1σ; beyond 3σ %zu of %zu\n", worst_sigmas, beyond3, values);
     EXPECT_LE(worst_sigmas, 4.0) << "the worst output in the 30 s from the step, against its own stated 1σ";
     EXPECT_LE(beyond3, values / 20) << "axis values beyond 3σ in the 30 s from the step";
