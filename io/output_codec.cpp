@@ -1,6 +1,7 @@
 #include "io/output_codec.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "io/bit_field.hpp"
 #include "io/block_set.hpp"
@@ -61,9 +62,13 @@ std::optional<DecodedOutput> decode_output(std::span<const CanFrame> frames, con
   const std::uint64_t source = get_bits(b[4].data(), 28, 4);
   if (source > 3 || get_bits(b[5].data(), 54, 2) != 0) return std::nullopt;
   DecodedOutput d;
+  // The time tag is 56 bits of µs; in ns it must fit an int64 (up to 2^63 ns, 292 years): a
+  // larger field is not a time this codec writes, and multiplying it would overflow.
+  const std::uint64_t t_us = get_bits(b[0].data(), 0, 56);
+  if (t_us > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max() / 1000)) return std::nullopt;
   d.counter = counter;
   EstimatorOutput& o = d.output;
-  o.t = Timestamp::from_ns(static_cast<std::int64_t>(get_bits(b[0].data(), 0, 56)) * 1000);
+  o.t = Timestamp::from_ns(static_cast<std::int64_t>(t_us) * 1000);
   auto sq = [&](std::size_t blk, unsigned start) { return static_cast<double>(sign_extend(get_bits(b[blk].data(), start, 28), 28)); };
   o.q_inertial_from_body = Quat(sq(1, 0) * kOutputQuatLsb, sq(1, 28) * kOutputQuatLsb, sq(2, 0) * kOutputQuatLsb,
                                 sq(2, 28) * kOutputQuatLsb);
