@@ -179,9 +179,7 @@ int main(int argc, char** argv) {
         auto s = sc.make(seed);
         if (tracker_lf >= 0.0) s.tracker_lf_sigma_arcsec = tracker_lf;
         if (gyro_lost >= 0.0) s.gyro_missing_probability = gyro_lost;
-        s.noise.white_sigma_rad_s *= gyro_noise_scale;
-        s.noise.fd_sigma_rad_s *= gyro_noise_scale;
-        s.noise.gm_sigma_rad_s *= gyro_noise_scale;
+        s.noise = sim::scaled(s.noise, gyro_noise_scale);
         s.tracker_sigma_arcsec *= tracker_noise_scale;
         s.base_config.kind = k;
         s.base_config.predictor.shortest_window = shortest_window;

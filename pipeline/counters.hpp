@@ -61,6 +61,7 @@ namespace orientd {
   X(kalman_gyro_blocks) /* rate-sensor block means fused at the horizon */ \
   X(kalman_gyro_late) /* blocks that closed after the horizon had passed them */ \
   X(kalman_gyro_short) /* blocks with under half their samples (a gap's edges), not fused */ \
+  X(kalman_rate_noise_raised) /* seconds with a rate sensor's noise taken above the configured model (measured in flight) */ \
   X(kalman_tracker_updates) /* tracker results applied at the horizon */ \
   X(kalman_tracker_gated) /* tracker results refused by the chi-square gate */ \
   X(kalman_model_switches) /* the outputs changed motion model (with and without the control residual) */ \
@@ -69,6 +70,7 @@ namespace orientd {
   X(kalman_false_starts_undone) /* a manoeuvre start the quiet model then predicted the trackers through */ \
   X(kalman_step_outputs) /* outputs from the quiet model with the offsets opened, after a start it explained */ \
   X(kalman_resets) /* the filter restarted from a tracker (start, or persistent gate refusals) */ \
+  X(kalman_output_filter_resets) /* the output filter taken again from the horizon's, after refusing results it took */ \
   X(kalman_manoeuvre_starts) \
   X(kalman_motion_changes) /* the motion changed again within a manoeuvre (model re-opened) */ \
   X(kalman_manoeuvre_ends)

@@ -346,13 +346,12 @@ void JointEstimator::process_epoch(const Epoch& e) {
 // Per body axis: the reference-frame variances through the mounting (diagonal part).
 void JointEstimator::state_sigma(EstimatorOutput& out, const RateEstimate& rate, bool rate_uncertain) const {
   if (out.source == OutputSource::kNone) return;  // no estimate: nothing stated
-  constexpr double kMeanOverLsq = 11.61 / 28.62, kMaLsqOverLsq = 18.15 / 28.62;
   const double lsq = cfg_.gyro.filter.lsq_sigma_rad_s;
-  Vec3 rate_sigma_ref = Vec3::Constant(lsq * kMeanOverLsq);
+  Vec3 rate_sigma_ref = Vec3::Constant(lsq * kMeanOverLsqAt1s);
   if (rate_uncertain) rate_sigma_ref = Vec3::Constant(lsq);
   else
     for (int a = 0; a < 3; ++a)
-      if (rate.changing_axes & (1u << a)) rate_sigma_ref[a] = lsq * kMaLsqOverLsq;
+      if (rate.changing_axes & (1u << a)) rate_sigma_ref[a] = lsq * kMaLsqOverLsqAt1s;
   // Samples lost in the window leave their share of the noise uncancelled (RateFilterBank).
   for (int a = 0; a < 3; ++a) rate_sigma_ref[a] = std::sqrt(rate_sigma_ref[a] * rate_sigma_ref[a] + rate.lost_var_chosen(a));
   Vec3 att_var_ref = Vec3::Zero();

@@ -35,6 +35,17 @@ constexpr double kJerkShareFloor = 0.05;
 // model on that axis.
 constexpr double kModelSwitchNats = 2.0;
 constexpr double kModelMemoryResults = 1000.0;
+// learn_rate_noise(): the running mean holds up to 300 terms (one per second: 5 min) and moves
+// the model from 20 terms on, once it is beyond 1 at 2σ of its own spread, by at most 2 % a
+// second; each term capped at 9 times the mean so far (χ²(1) at 3σ: the mean of a right model
+// then comes out 0.5 % low); at most 5× the configured noise.
+constexpr int kRateNoiseTerms = 1000;
+constexpr int kRateNoiseMinTerms = 20;
+constexpr double kRateNoiseTermCorrelation = 1.94;  // 1 + 2·(4/9 + 1/36)
+constexpr double kRateNoiseSigmas = 3.0;
+constexpr double kRateNoiseCap = 9.0;
+constexpr double kRateNoiseMaxScale2 = 25.0;
+constexpr double kRateNoiseStep = 1.02;  // the most the scale moves per term
 
 }  // namespace
 
@@ -187,7 +198,72 @@ Vec3 KalmanEstimator::block_variance(int n, std::uint64_t lost) const {
   const double span_s = static_cast<double>(n) / cfg_.gyro.nominal_rate_hz;
   const double nd = static_cast<double>(n);
   const double sample2 = kcfg_.rate_noise_sample_rad_s * kcfg_.rate_noise_sample_rad_s;
-  return Vec3::Constant(kcfg_.rate_noise_1s_rad_s * kcfg_.rate_noise_1s_rad_s / span_s + static_cast<double>(lost) * sample2 / (nd * nd));
+  return rate_noise_.scale2 *
+         (kcfg_.rate_noise_1s_rad_s * kcfg_.rate_noise_1s_rad_s / span_s + static_cast<double>(lost) * sample2 / (nd * nd));
+}
+
+// The configured noise model is a datasheet's or a ground test's; a sensor in flight can be
+// noisier (another unit, temperature, ageing). Told the noise is smaller than it is, the filter
+// follows the noise and its detector takes the noise for manoeuvres: with the sensors' noise 1.5
+// times the model, orbital flight went from 1.30 / 1.55 / 2.75″ to 17.5 / 17.2 / 12.2″, with 434
+// manoeuvre starts in 30 min (compare_estimators --gyro-noise-scale 1.5, seed 1). So the noise is
+// measured in flight, from the sensors alone: the Hadamard variance at 1 s, the mean square of
+// the second difference of consecutive 1 s means over 6 (IEEE Std 952's statistic for rate
+// sensors; white noise at 1 s gives the variance of a 1 s mean, and a constant or linearly
+// changing rate gives nothing, so offsets, their drift, orbital motion and a slew at constant
+// acceleration do not count). 1 s is the scale the model is fitted at (shorter means are
+// anti-persistent: block_variance). Its running mean against the model's scales the block
+// variance once it says, at 2σ of its own spread, that the sensor is noisier than configured:
+// a right model stays as configured. Only quiet flight counts (three seconds in a row with the
+// horizon's filter out of a manoeuvre, none with a lost sample): a slew's changes of
+// acceleration make second differences of hundreds of ″/s. Each term is capped at 9 times the
+// mean so far, so an onset in the second before the detector fires counts little. It only ever raises the noise over the configured figure: a quieter sensor is not a
+// danger. Independent of the filters' state, so a model that is far off cannot keep itself off.
+void KalmanEstimator::learn_rate_noise(const Block& b) {
+  RateNoise& r = rate_noise_;
+  const bool contiguous = r.last_t_end && b.t_end - *r.last_t_end == kcfg_.block;
+  r.last_t_end = b.t_end;
+  if (b.lost > 0 || !contiguous) {
+    // Start again: a lost sample breaks the noise's cancellation (block_variance), a missing
+    // block the grid.
+    r.sum.setZero();
+    r.n = r.blocks = r.means = 0;
+    if (b.lost > 0) return;
+  }
+  r.sum += b.mean_rad_s * b.n;
+  r.n += b.n;
+  if (++r.blocks < onset_long_blocks_) return;
+  const Vec3 mean = r.sum / r.n;
+  const double var_unit = cfg_.gyro.nominal_rate_hz / r.n;  // (1 s) / span
+  r.sum.setZero();
+  r.n = r.blocks = 0;
+  if (r.means == 2) {
+    const Vec3 d2 = mean - 2.0 * r.mean[0] + r.mean[1];
+    const double sigma_1s = cfg_.gyro.filter.lsq_sigma_rad_s * kMeanOverLsqAt1s;
+    const double var_d2 = (var_unit + 4.0 * r.var_unit[0] + r.var_unit[1]) * sigma_1s * sigma_1s;
+    r.terms = std::min(r.terms + 1, kRateNoiseTerms);
+    const double w = 1.0 / r.terms;
+    // Consecutive terms share two of their three means (their squares correlate by 4/9 and
+    // 1/36): the mean of N terms spreads as √(2·1.94/N), not √(2/N).
+    const double spread = std::sqrt(2.0 * kRateNoiseTermCorrelation * w);
+    for (int i = 0; i < 3; ++i) {
+      const double z = std::min(d2[i] * d2[i] / var_d2, kRateNoiseCap * r.ratio[i]);
+      r.ratio[i] += w * (z - r.ratio[i]);
+      const double ratio = std::min(r.ratio[i], kRateNoiseMaxScale2);
+      // Moved towards it by at most 2 % a second: a jump (on one sensor, or early, on a mean of a
+      // few dozen terms) threw the output filter off the trackers for 10-15 s at a time in the
+      // first minutes of orbital_jitter (1.5× noise, seed 1: 13.4 / 31.7 / 7.7″).
+      const bool noisier = r.terms >= kRateNoiseMinTerms && ratio * (1.0 - kRateNoiseSigmas * spread) > 1.0;
+      const double target = noisier ? ratio : 1.0;
+      r.scale2[i] *= std::clamp(target / r.scale2[i], 1.0 / kRateNoiseStep, kRateNoiseStep);
+    }
+    if (r.scale2.maxCoeff() > 1.0) ++counters_.kalman_rate_noise_raised;
+  }
+  r.mean[1] = r.mean[0];
+  r.var_unit[1] = r.var_unit[0];
+  r.mean[0] = mean;
+  r.var_unit[0] = var_unit;
+  r.means = std::min(r.means + 1, 2);
 }
 
 Mat3 KalmanEstimator::tracker_covariance(int tracker, const Vec3& omega_ref) const {
@@ -370,16 +446,7 @@ void KalmanEstimator::start(const TrackerSample& s) {
   horizon_.t = s.t_exposure;
   horizon_.newest_exposure = {};
   horizon_.newest_exposure[s.tracker - 1] = s.t_exposure;
-  if (companion_on_) {
-    companion_ = horizon_;
-    companion_.f.set_residual(residual_model_);
-    companion_.f.reset_residual();
-    companion_.det.accel_sigma_rad_s2 = companion_accel_sigma;
-    // The output filter: the companion, without the residual on the axes the data refuse it.
-    chosen_ = companion_;
-    for (int a = 0; a < 3; ++a) chosen_.f.set_residual_axis(a, residual_axes_[a]);
-    sync_chosen_motion();
-  }
+  if (companion_on_) reseed_companion(companion_accel_sigma);
   started_ = true;
   consecutive_gated_ = 0;
   gated_trackers_ = 0;
@@ -426,6 +493,19 @@ void KalmanEstimator::adapt(Detector& d, double nis, double nis_expected) const 
 
 // The output filter's quiet α per axis: the companion's where it carries the residual, the quiet
 // filter's elsewhere (it does not match its own).
+void KalmanEstimator::reseed_companion(std::optional<Vec3> accel_sigma_rad_s2) {
+  const Vec3 accel_sigma = accel_sigma_rad_s2.value_or(companion_.det.accel_sigma_rad_s2);
+  companion_ = horizon_;
+  companion_.f.set_residual(residual_model_);
+  companion_.f.reset_residual();
+  companion_.det.accel_sigma_rad_s2 = accel_sigma;
+  // The output filter: the companion, without the residual on the axes the data refuse it.
+  chosen_ = companion_;
+  for (int a = 0; a < 3; ++a) chosen_.f.set_residual_axis(a, residual_axes_[a]);
+  sync_chosen_motion();
+  companion_refusals_ = 0;
+}
+
 void KalmanEstimator::sync_chosen_motion() {
   for (int a = 0; a < 3; ++a)
     chosen_.det.accel_sigma_rad_s2[a] = residual_axes_[a] ? companion_.det.accel_sigma_rad_s2[a] : horizon_.det.accel_sigma_rad_s2[a];
@@ -592,15 +672,30 @@ void KalmanEstimator::advance_horizon(Timestamp t_target) {
       double nis = 0.0;
       Vec3 log_lik = Vec3::Zero(), log_lik_c = Vec3::Zero();
       Quat q_pred = quat_identity();
+      bool companion_ok = true, chosen_ok = true;
       if (companion_on_) {
         double nis_c = 0.0, expected_c = 3.0;
-        if (apply_tracker(companion_, s, &nis_c, nullptr, &log_lik_c, &expected_c) && !companion_.det.manoeuvre)
-          adapt(companion_.det, nis_c, expected_c);
-        apply_tracker(chosen_, s, nullptr);
+        companion_ok = apply_tracker(companion_, s, &nis_c, nullptr, &log_lik_c, &expected_c);
+        if (companion_ok && !companion_.det.manoeuvre) adapt(companion_.det, nis_c, expected_c);
+        chosen_ok = apply_tracker(chosen_, s, nullptr);
       }
       double nis_expected = 3.0;
       const bool ok = apply_tracker(horizon_, s, &nis, &q_pred, &log_lik, &nis_expected);
       if (companion_on_) compare_models(log_lik_c - log_lik);
+      if (companion_on_ && ok) {
+        // The horizon's filter took the result and the companion or the output filter did not:
+        // those two have gone astray on their own (the residual's terms took up what the rate
+        // sensors' noise made, a shadow adopted late), and only the horizon restarts on refusals.
+        // Left alone, the output filter refused every result for the rest of a run and drifted
+        // on the rate sensors, 42° after 30 min (orbital_jitter, the sensors' noise 2×, seed 5),
+        // while the horizon's filter was fine. After restart_after_refusals such results in a
+        // row both are taken again from the horizon's filter.
+        companion_refusals_ = companion_ok && chosen_ok ? 0 : companion_refusals_ + 1;
+        if (companion_refusals_ >= kcfg_.restart_after_refusals) {
+          reseed_companion();
+          ++counters_.kalman_output_filter_resets;
+        }
+      }
       if (ok) {
         ++counters_.kalman_tracker_updates;
         propagated_pair(s, q_pred);
@@ -645,6 +740,7 @@ void KalmanEstimator::advance_horizon(Timestamp t_target) {
     const Block b = blocks_[blocks_head_];
     blocks_head_ = (blocks_head_ + 1) % blocks_.size();
     --blocks_size_;
+    learn_rate_noise(b);
     if (!started_) continue;
     // A copy per block of quiet flight (three filters, ≈ 30 KB; no allocation): what the shadow
     // filters and the rewind start from if this block starts a manoeuvre.

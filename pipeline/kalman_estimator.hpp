@@ -89,6 +89,9 @@ class KalmanEstimator final : public Estimator {
   void adapt(Detector& d, double tracker_nis, double nis_expected) const;
   void compare_models(const Vec3& log_lik_diff);
   void sync_chosen_motion();
+  // companion_ and chosen_ taken from horizon_ (the residual's terms from zero), with the
+  // companion's quiet α RMS given, or kept.
+  void reseed_companion(std::optional<Vec3> accel_sigma_rad_s2 = std::nullopt);
   // One event on a Step; the horizon counts, the output pass does not.
   // q_ref_pred, if set, gets the attitude predicted to the exposure (before the update).
   // nis_expected, if set, gets the NIS the result should average (KalmanFilter::update_tracker).
@@ -132,6 +135,8 @@ class KalmanEstimator final : public Estimator {
   StepHypothesis run_step_hypothesis();
   KalmanProcessNoise noise(const Detector& d) const;
   Vec3 block_variance(int n, std::uint64_t lost) const;
+  // The rate sensors' noise as flown, against the configured model (rate_noise_).
+  void learn_rate_noise(const Block& b);
   Mat3 tracker_covariance(int tracker, const Vec3& omega_ref) const;
   // has1, has2: the trackers with recent results.
   Mat3 slow_attitude_cov(bool has1, bool has2) const;
@@ -153,6 +158,22 @@ class KalmanEstimator final : public Estimator {
   int onset_long_blocks_ = 20;  // the onset term's 1 s of blocks
   Mat3 ref_from_sensor_rates_ = Mat3::Identity();  // body rate (ref axes) from the three sensors' rates
   int min_block_samples_ = 1;  // half a block's nominal count: shorter means are not fused
+  // The rate sensors' noise as flown (learn_rate_noise()): the newest 1 s means of consecutive
+  // blocks without a lost sample, their Hadamard terms' running mean against the configured
+  // model, and the factor the block variance is scaled by (1 until the data show a sensor
+  // clearly noisier than configured).
+  struct RateNoise {
+    Vec3 sum = Vec3::Zero();  // Σ block mean · n over the second being summed
+    int n = 0, blocks = 0;
+    std::optional<Timestamp> last_t_end;  // the newest block taken
+    std::array<Vec3, 2> mean{};           // the two seconds before it: [0] the newer
+    std::array<double, 2> var_unit{};     // their variance per unit of the model's 1 s variance
+    int means = 0;                        // of them held (0-2)
+    Vec3 ratio = Vec3::Ones();            // the running mean, a variance ratio to the model
+    int terms = 0;                        // in it (up to kRateNoiseTerms)
+    Vec3 scale2 = Vec3::Ones();           // what block_variance() multiplies by
+  };
+  RateNoise rate_noise_;
 
   // Rate-sensor input and the block being summed.
   std::optional<Timestamp> last_gyro_t_;
@@ -184,6 +205,7 @@ class KalmanEstimator final : public Estimator {
   std::array<bool, 3> residual_axes_{true, true, true};
   Step pass_;  // scratch for the output pass
   Step step_;  // scratch for the step hypothesis (run_step_hypothesis)
+  int companion_refusals_ = 0;      // results in a row the horizon took and companion_ or chosen_ refused
   int consecutive_gated_ = 0;       // tracker results refused in a row ...
   unsigned gated_trackers_ = 0;     // ... and from which trackers (bit 0: 1, bit 1: 2)
   // A change of motion the output pass detected ahead of the horizon (a manoeuvre's start, or a

@@ -30,6 +30,12 @@ struct RateSample {
   std::uint32_t lost_before = 0;  // samples lost between the previous one and this (missed edges)
 };
 
+// Table 1 at T = 1 s, at rest: a 1 s mean of the rate sensors is off by 11.61 ″/s where the LSQ
+// filter is off by 28.62 ″/s and the line fit on averages by 18.15 ″/s. Scaled by the configured
+// σ(lsq), the figures the configuration implies for the sensors flown.
+inline constexpr double kMeanOverLsqAt1s = 11.61 / 28.62;
+inline constexpr double kMaLsqOverLsqAt1s = 18.15 / 28.62;
+
 struct RateFilterConfig {
   Duration window = Duration::from_ms(1000);     // T
   Duration ma_window = Duration::from_ms(100);   // stage 1 of filter (c)

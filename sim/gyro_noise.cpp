@@ -20,6 +20,13 @@ GyroNoiseParams default_gyro_noise() {
   return p;
 }
 
+GyroNoiseParams scaled(GyroNoiseParams p, double factor) {
+  p.white_sigma_rad_s *= factor;
+  p.fd_sigma_rad_s *= factor;
+  p.gm_sigma_rad_s *= factor;
+  return p;
+}
+
 std::vector<double> fractional_difference_taps(double d, int taps) {
   std::vector<double> pi(static_cast<std::size_t>(taps > 0 ? taps : 0));
   if (pi.empty()) return pi;

@@ -30,6 +30,10 @@ struct GyroNoiseParams {
 // The fitted default (values in rad/s); see the header comment.
 GyroNoiseParams default_gyro_noise();
 
+// Every part of the noise times `factor` (the same spectrum, `factor` times the RMS): a sensor
+// noisier than the one an estimator is configured for.
+GyroNoiseParams scaled(GyroNoiseParams p, double factor);
+
 // Coefficients of the truncated fractional difference (1 − B)^d, π_0 = 1.
 std::vector<double> fractional_difference_taps(double d, int taps);
 

@@ -103,6 +103,30 @@ TEST(Kalman, AttitudeControlResidual) {
   expect_within(p.rate_arcsec_s, 3.0, "rate (acceptance 3 ″/s)");
 }
 
+// The rate sensors twice as noisy as configured, with the attitude-control residual: the filter
+// takes the noise into its model within minutes (learn_rate_noise), and an output filter that
+// strays from the horizon's is taken again from it. Before both, the shipped kind flew this at
+// 2784 / 4233 / 1863″ (seed 5 drifted 42° on the rate sensors: its output filter refused every
+// result from 90 s on while the horizon's filter took them); with the noise learned but no
+// re-take, seed 5 still drifted (151 000″). Measured 3.96 / 4.73 / 5.51″ and 3.10 / 3.15 /
+// 3.69 ″/s (the joint kind 5.92 / 6.38 / 6.62″, 30.7 ″/s); bounds 20 % above. Outputs with no
+// tracker in them are the gaps' (under 1 %).
+TEST(Kalman, RateSensorsTwiceAsNoisyWithTheControlResidual) {
+  std::uint64_t resets = 0;
+  const auto p = pooled("kalman orbital_jitter, rate sensors 2x noisier", [](std::uint64_t s) {
+    auto spec = motion("orbital_jitter", 1800, s);
+    spec.noise = sim::scaled(spec.noise, 2.0);
+    return spec;
+  }, "all", 120, [&](const sim::ScenarioRun& r) {
+    EXPECT_LE(r.counters.outputs_gyro, r.counters.outputs / 100) << "outputs from the rate sensors alone";
+    EXPECT_GE(r.counters.kalman_rate_noise_raised, 1000u) << "seconds with the noise taken above the model";
+    resets += r.counters.kalman_output_filter_resets;
+  });
+  EXPECT_GE(resets, 1u) << "the seeds hold an output filter that strayed";
+  for (int a = 0; a < 3; ++a) EXPECT_LE(p.attitude_arcsec[a], Vec3(4.8, 5.7, 6.6)[a]) << "attitude axis " << a;
+  expect_within(p.rate_arcsec_s, 4.5, "rate");
+}
+
 TEST(Kalman, SlewsToOneAndAHalfAndTwoDegreesPerSecond) {
   for (const char* m : {"slew", "slew2"}) {
     LagPool lag;
@@ -289,6 +313,8 @@ TEST_F(KalmanBadInput, FalseStartsUndone) {
   pooled("kalman orbital 600 s, starts undone", [](std::uint64_t s) { return kalman(orbital(s, 600)); }, "all", 120,
          [&](const sim::ScenarioRun& r) {
            EXPECT_EQ(r.counters.kalman_false_starts_undone, r.counters.kalman_manoeuvre_starts);
+           // The rate sensors are as noisy as configured: the model stays as configured.
+           EXPECT_EQ(r.counters.kalman_rate_noise_raised, 0u);
            starts += r.counters.kalman_manoeuvre_starts;
            for (const auto& o : r.outputs)
              if (o.flags & kFlagRateChanging) ++manoeuvre_outputs;
@@ -297,6 +323,26 @@ TEST_F(KalmanBadInput, FalseStartsUndone) {
               static_cast<unsigned long long>(manoeuvre_outputs));
   EXPECT_GE(starts, 1u) << "the seeds hold a start on noise to undo";
   EXPECT_LE(manoeuvre_outputs, 4u * starts) << "outputs that followed a start on noise (10 a second)";
+}
+
+// Rate sensors noisier than configured (every part of the simulated noise 1.5×, the estimator
+// told the configured figures): the filter measures the noise in flight and takes it into its
+// model (KalmanEstimator::learn_rate_noise). Told nothing, it took the noise for manoeuvres:
+// 16-17″ per axis in orbital flight (434 starts in 30 min, seed 1). From 300 s (the noise is
+// taken in within about 3 min) within 1.5× nominal; the rate within 2 ″/s (the sensors' noise
+// is larger; nominal 0.6 ″/s). Measured 1.13 / 1.75 / 1.98″ and 0.92 / 0.76 / 1.43 ″/s.
+TEST_F(KalmanBadInput, RateSensorsNoisierThanConfigured) {
+  const auto p = pooled("kalman rate sensors 1.5x noisier, from 300 s", [](std::uint64_t s) {
+    auto spec = orbital600(s);
+    spec.noise = sim::scaled(spec.noise, 1.5);
+    return spec;
+  }, "all", 300, [](const sim::ScenarioRun& r) {
+    EXPECT_GE(r.counters.kalman_rate_noise_raised, 200u) << "seconds with the noise taken above the model";
+  });
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_LE(p.attitude_arcsec[a], 1.5 * nominal_->attitude_arcsec[a]) << "axis " << a;
+    EXPECT_LE(p.rate_arcsec_s[a], 2.0) << "axis " << a;
+  }
 }
 
 TEST_F(KalmanBadInput, TrackerTwoDead) {
