@@ -2,6 +2,8 @@
 // every kind of damaged set.
 #include <gtest/gtest.h>
 
+#include "io/bit_field.hpp"
+#include "io/block_set.hpp"
 #include "io/can_frame.hpp"
 #include "io/crc16.hpp"
 #include "io/output_codec.hpp"
@@ -123,6 +125,32 @@ TEST(OutputCodec, RejectsDamagedSets) {
   auto wrong_id = good;
   wrong_id[0].id = 0x17F;
   EXPECT_FALSE(decode_output(wrong_id, cfg));
+}
+
+// A set that is whole (its CRC right) but whose 56-bit time tag, in µs, does not fit an int64 in
+// ns: not a time this codec writes, so it is refused rather than multiplied (can_fuzz found the
+// signed overflow; tests/fuzz/corpus/can/output-time-overflow). The largest tag that fits still
+// decodes.
+TEST(OutputCodec, RejectsATimeTagBeyondTheTimeline) {
+  const OutputCodecConfig cfg{0x180, false};
+  const OutputFrames fr = encode_output(sample_output(), 9, cfg);
+  std::vector<CanFrame> good(fr.frames.begin(), fr.frames.end());
+  Blocks<6> b{};
+  std::uint8_t counter = 0;
+  ASSERT_TRUE(unframe_block_set(std::span<const CanFrame>(good), cfg.base_id, cfg.fd, b, counter));
+  auto with_tag = [&](std::uint64_t t_us) {
+    Blocks<6> blocks = b;
+    put_bits(blocks[0].data(), 0, 56, t_us);
+    std::vector<CanFrame> frames(7);
+    frame_block_set(blocks, counter, cfg.base_id, cfg.fd, frames.data());
+    return decode_output(frames, cfg);
+  };
+  const std::uint64_t last_us = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max() / 1000);
+  const auto last = with_tag(last_us);
+  ASSERT_TRUE(last);
+  EXPECT_EQ(last->output.t.ns(), static_cast<std::int64_t>(last_us) * 1000);
+  EXPECT_FALSE(with_tag(last_us + 1));
+  EXPECT_FALSE(with_tag((std::uint64_t{1} << 56) - 1));
 }
 
 TEST(OutputCodec, NonFiniteAndOutOfRangeValuesSaturateInsteadOfTrapping) {
