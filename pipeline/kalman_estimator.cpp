@@ -35,9 +35,9 @@ constexpr double kJerkShareFloor = 0.05;
 // model on that axis.
 constexpr double kModelSwitchNats = 2.0;
 constexpr double kModelMemoryResults = 1000.0;
-// learn_rate_noise(): the running mean holds up to 300 terms (one per second: 5 min) and moves
-// the model from 20 terms on, once it is beyond 1 at 2σ of its own spread, by at most 2 % a
-// second; each term capped at 9 times the mean so far (χ²(1) at 3σ: the mean of a right model
+// learn_rate_noise(): the running mean holds up to 1000 terms (one per second: about 17 min) and
+// moves the model from 20 terms on, once it is beyond 1 at 3σ of its own spread, by at most 2 %
+// a second; each term capped at 9 times the mean so far (χ²(1) at 3σ: the mean of a right model
 // then comes out 0.5 % low); at most 5× the configured noise.
 constexpr int kRateNoiseTerms = 1000;
 constexpr int kRateNoiseMinTerms = 20;
@@ -212,13 +212,16 @@ Vec3 KalmanEstimator::block_variance(int n, std::uint64_t lost) const {
 // sensors; white noise at 1 s gives the variance of a 1 s mean, and a constant or linearly
 // changing rate gives nothing, so offsets, their drift, orbital motion and a slew at constant
 // acceleration do not count). 1 s is the scale the model is fitted at (shorter means are
-// anti-persistent: block_variance). Its running mean against the model's scales the block
-// variance once it says, at 2σ of its own spread, that the sensor is noisier than configured:
-// a right model stays as configured. Only quiet flight counts (three seconds in a row with the
-// horizon's filter out of a manoeuvre, none with a lost sample): a slew's changes of
-// acceleration make second differences of hundreds of ″/s. Each term is capped at 9 times the
-// mean so far, so an onset in the second before the detector fires counts little. It only ever raises the noise over the configured figure: a quieter sensor is not a
-// danger. Independent of the filters' state, so a model that is far off cannot keep itself off.
+// anti-persistent: block_variance). The reference is Table 1's 1 s figure for the configured
+// σ(lsq), not kalman.rate_noise_1s (a white fit chosen for the filter: against it the statistic
+// reads 1.5 on sensors as configured). Its running mean scales the block variance once it says,
+// at 3σ of its own spread, that the sensor is noisier than configured: a right model stays as
+// configured (measured 0.96-1.01 of it on the simulated sensors). Seconds with a lost sample are
+// not taken. Each term is capped at 9 times the mean so far: a slew's changes of acceleration
+// make second differences of hundreds of ″/s, and count as no more. It only ever raises the
+// noise over the configured figure: a quieter sensor is not a danger. It reads the sensors
+// alone, not the filters' innovations, so a model far off cannot keep itself off (a detector in
+// a manoeuvre on noise most of the time does not stop it).
 void KalmanEstimator::learn_rate_noise(const Block& b) {
   RateNoise& r = rate_noise_;
   const bool contiguous = r.last_t_end && b.t_end - *r.last_t_end == kcfg_.block;
@@ -491,8 +494,6 @@ void KalmanEstimator::adapt(Detector& d, double nis, double nis_expected) const 
   d.accel_sigma_rad_s2 = (d.accel_sigma_rad_s2 * (step * step)).cwiseMax(kcfg_.accel_sigma_min_rad_s2).cwiseMin(kcfg_.accel_sigma_max_rad_s2);
 }
 
-// The output filter's quiet α per axis: the companion's where it carries the residual, the quiet
-// filter's elsewhere (it does not match its own).
 void KalmanEstimator::reseed_companion(std::optional<Vec3> accel_sigma_rad_s2) {
   const Vec3 accel_sigma = accel_sigma_rad_s2.value_or(companion_.det.accel_sigma_rad_s2);
   companion_ = horizon_;
@@ -506,6 +507,8 @@ void KalmanEstimator::reseed_companion(std::optional<Vec3> accel_sigma_rad_s2) {
   companion_refusals_ = 0;
 }
 
+// The output filter's quiet α per axis: the companion's where it carries the residual, the quiet
+// filter's elsewhere (it does not match its own).
 void KalmanEstimator::sync_chosen_motion() {
   for (int a = 0; a < 3; ++a)
     chosen_.det.accel_sigma_rad_s2[a] = residual_axes_[a] ? companion_.det.accel_sigma_rad_s2[a] : horizon_.det.accel_sigma_rad_s2[a];
