@@ -35,17 +35,23 @@ constexpr double kJerkShareFloor = 0.05;
 // model on that axis.
 constexpr double kModelSwitchNats = 2.0;
 constexpr double kModelMemoryResults = 1000.0;
-// learn_rate_noise(): the running mean holds up to 1000 terms (one per second: about 17 min) and
-// moves the model from 20 terms on, once it is beyond 1 at 3σ of its own spread, by at most 2 %
-// a second; each term capped at 9 times the mean so far (χ²(1) at 3σ: the mean of a right model
-// then comes out 0.5 % low); at most 5× the configured noise.
-constexpr int kRateNoiseTerms = 1000;
-constexpr int kRateNoiseMinTerms = 20;
-constexpr double kRateNoiseTermCorrelation = 1.94;  // 1 + 2·(4/9 + 1/36)
+// learn_rate_noise(): the running mean holds the terms of up to 1000 s (one a block: about
+// 17 min) and moves the model from 20 s of them on, once it is beyond 1 at 3σ of its own
+// spread, towards the mean plus 2σ, by at most 2 % a second; each term capped at 9 times the
+// mean so far (χ²(1) at 3σ: the mean of a right model then comes out 0.5 % low); at most 5×
+// the configured noise.
+constexpr int kRateNoiseTerms_s = 1000;
+constexpr int kRateNoiseMinTerms_s = 20;
+// The mean of N s of overlapping terms (one a block, each over three 1 s means) spreads as
+// √(2·0.78/N): the integral of the squared autocorrelation of the second difference's (1, −2, 1)
+// kernel, in seconds, for white noise. Non-overlapping terms, one a second, gave √(2·1.94/N): the
+// overlapping ones learn 2.5 times faster from the same data.
+constexpr double kRateNoiseTermCorrelation_s = 0.78;
 constexpr double kRateNoiseSigmas = 3.0;
+constexpr double kRateNoiseMargin = 2.0;
 constexpr double kRateNoiseCap = 9.0;
 constexpr double kRateNoiseMaxScale2 = 25.0;
-constexpr double kRateNoiseStep = 1.02;  // the most the scale moves per term
+constexpr double kRateNoiseStep_s = 1.02;  // the most the scale moves in a second
 
 }  // namespace
 
@@ -55,6 +61,7 @@ KalmanEstimator::KalmanEstimator(const EstimatorConfig& cfg)
   min_block_samples_ = std::max(1, static_cast<int>(std::ceil(0.5 * block_s * cfg.gyro.nominal_rate_hz)));
   detector_blocks_ = std::clamp(static_cast<int>(std::lround(kcfg_.detector_window.to_seconds() / block_s)), 2, 64);
   onset_long_blocks_ = std::clamp(static_cast<int>(std::lround(kOnsetLong_s / block_s)), 2, 64);
+  rate_noise_step_ = std::pow(kRateNoiseStep_s, 1.0 / onset_long_blocks_);
   const auto capacity = static_cast<std::size_t>(std::ceil((kcfg_.horizon.to_seconds() + 2.0) / block_s)) + 8;
   blocks_.resize(capacity);
   pending_.reserve(64);
@@ -173,7 +180,13 @@ void KalmanEstimator::add_lambda_pair(const Quat& q1, const Quat& q2, double ext
 KalmanProcessNoise KalmanEstimator::noise(const Detector& d) const {
   KalmanProcessNoise n;
   if (d.manoeuvre) {
-    n.jerk_psd = kcfg_.jerk_manoeuvre_rad_s3_sqrt_hz * kcfg_.jerk_manoeuvre_rad_s3_sqrt_hz * d.jerk_share;
+    // With the rate sensors' noise raised over the configured model (learn_rate_noise()), the
+    // jerk's PSD is raised alike, so the manoeuvre model keeps the bandwidth it was tuned for: a
+    // slew's ramps are steps of acceleration the jerk noise only stands for, and a lower gain
+    // lags them (sensors 1.5× the model, slew to 2 °/s, 5 seeds: Z 19.99 → 16.28″, rate Z
+    // 30.1 → 26.3 ″/s; quiet flight does not use it).
+    n.jerk_psd = kcfg_.jerk_manoeuvre_rad_s3_sqrt_hz * kcfg_.jerk_manoeuvre_rad_s3_sqrt_hz * rate_noise_.scale2.mean() *
+                 d.jerk_share;
   } else {
     n.jerk_psd = 2.0 * d.accel_sigma_rad_s2.cwiseAbs2() / kcfg_.accel_tau_s;
     n.accel_tau_s = kcfg_.accel_tau_s;
@@ -216,8 +229,9 @@ Vec3 KalmanEstimator::block_variance(int n, std::uint64_t lost) const {
 // σ(lsq), not kalman.rate_noise_1s (a white fit chosen for the filter: against it the statistic
 // reads 1.5 on sensors as configured). Its running mean scales the block variance once it says,
 // at 3σ of its own spread, that the sensor is noisier than configured: a right model stays as
-// configured (measured 0.96-1.01 of it on the simulated sensors). Seconds with a lost sample are
-// not taken. Each term is capped at 9 times the mean so far: a slew's changes of acceleration
+// configured (measured 0.96-1.01 of it on the simulated sensors). A term is taken at every block,
+// from the three seconds ending there (overlapping terms: 2.5 times the information of one term
+// a second). A lost sample starts the three seconds again. Each term is capped at 9 times the mean so far: a slew's changes of acceleration
 // make second differences of hundreds of ″/s, and count as no more. It only ever raises the
 // noise over the configured figure: a quieter sensor is not a danger. It reads the sensors
 // alone, not the filters' innovations, so a model far off cannot keep itself off (a detector in
@@ -229,44 +243,62 @@ void KalmanEstimator::learn_rate_noise(const Block& b) {
   if (b.lost > 0 || !contiguous) {
     // Start again: a lost sample breaks the noise's cancellation (block_variance), a missing
     // block the grid.
-    r.sum.setZero();
-    r.n = r.blocks = r.means = 0;
+    r.win_sum.fill(Vec3::Zero());
+    r.win_n.fill(0);
+    r.filled = 0;
     if (b.lost > 0) return;
   }
-  r.sum += b.mean_rad_s * b.n;
-  r.n += b.n;
-  if (++r.blocks < onset_long_blocks_) return;
-  const Vec3 mean = r.sum / r.n;
-  const double var_unit = cfg_.gyro.nominal_rate_hz / r.n;  // (1 s) / span
-  r.sum.setZero();
-  r.n = r.blocks = 0;
-  if (r.means == 2) {
-    const Vec3 d2 = mean - 2.0 * r.mean[0] + r.mean[1];
-    const double sigma_1s = cfg_.gyro.filter.lsq_sigma_rad_s * kMeanOverLsqAt1s;
-    const double var_d2 = (var_unit + 4.0 * r.var_unit[0] + r.var_unit[1]) * sigma_1s * sigma_1s;
-    r.terms = std::min(r.terms + 1, kRateNoiseTerms);
-    const double w = 1.0 / r.terms;
-    // Consecutive terms share two of their three means (their squares correlate by 4/9 and
-    // 1/36): the mean of N terms spreads as √(2·1.94/N), not √(2/N).
-    const double spread = std::sqrt(2.0 * kRateNoiseTermCorrelation * w);
-    for (int i = 0; i < 3; ++i) {
-      const double z = std::min(d2[i] * d2[i] / var_d2, kRateNoiseCap * r.ratio[i]);
-      r.ratio[i] += w * (z - r.ratio[i]);
-      const double ratio = std::min(r.ratio[i], kRateNoiseMaxScale2);
-      // Moved towards it by at most 2 % a second: a jump (on one sensor, or early, on a mean of a
-      // few dozen terms) threw the output filter off the trackers for 10-15 s at a time in the
-      // first minutes of orbital_jitter (1.5× noise, seed 1: 13.4 / 31.7 / 7.7″).
-      const bool noisier = r.terms >= kRateNoiseMinTerms && ratio * (1.0 - kRateNoiseSigmas * spread) > 1.0;
-      const double target = noisier ? ratio : 1.0;
-      r.scale2[i] *= std::clamp(target / r.scale2[i], 1.0 / kRateNoiseStep, kRateNoiseStep);
+  // The block joins the newest second; the block a second older moves to the second before, and
+  // so on: three consecutive 1 s sums, ending at this block.
+  const int w = onset_long_blocks_;
+  const int cap = 3 * w + 1;
+  auto at = [&](int back) { return (r.head + cap - back) % cap; };
+  r.block_sum[r.head] = b.mean_rad_s * b.n;
+  r.block_n[r.head] = b.n;
+  r.head = (r.head + 1) % cap;
+  ++r.filled;
+  r.win_sum[0] += b.mean_rad_s * b.n;
+  r.win_n[0] += b.n;
+  for (int k = 1; k <= 3; ++k) {
+    if (r.filled <= k * w) break;
+    const int i = at(k * w + 1);
+    r.win_sum[k - 1] -= r.block_sum[i];
+    r.win_n[k - 1] -= r.block_n[i];
+    if (k < 3) {
+      r.win_sum[k] += r.block_sum[i];
+      r.win_n[k] += r.block_n[i];
     }
-    if (r.scale2.maxCoeff() > 1.0) ++counters_.kalman_rate_noise_raised;
   }
-  r.mean[1] = r.mean[0];
-  r.var_unit[1] = r.var_unit[0];
-  r.mean[0] = mean;
-  r.var_unit[0] = var_unit;
-  r.means = std::min(r.means + 1, 2);
+  if (r.filled < 3 * w) return;
+  Vec3 mean[3];
+  double var_unit[3];  // each second's variance per unit of the model's 1 s variance
+  for (int k = 0; k < 3; ++k) {
+    mean[k] = r.win_sum[k] / r.win_n[k];
+    var_unit[k] = cfg_.gyro.nominal_rate_hz / r.win_n[k];  // (1 s) / span
+  }
+  const Vec3 d2 = mean[0] - 2.0 * mean[1] + mean[2];
+  const double sigma_1s = cfg_.gyro.filter.lsq_sigma_rad_s * kMeanOverLsqAt1s;
+  const double var_d2 = (var_unit[0] + 4.0 * var_unit[1] + var_unit[2]) * sigma_1s * sigma_1s;
+  r.terms = std::min(r.terms + 1, kRateNoiseTerms_s * w);
+  const double terms_s = static_cast<double>(r.terms) / w;
+  const double spread = std::sqrt(2.0 * kRateNoiseTermCorrelation_s / terms_s);
+  for (int i = 0; i < 3; ++i) {
+    const double z = std::min(d2[i] * d2[i] / var_d2, kRateNoiseCap * r.ratio[i]);
+    r.ratio[i] += (z - r.ratio[i]) / r.terms;
+    const double ratio = std::min(r.ratio[i], kRateNoiseMaxScale2);
+    // Towards the mean plus 2σ of its spread: told a little more noise than there is, the filter
+    // loses nothing measurable (sensors 1.2× the model: orbital flight the same to 0.01″ told
+    // 1.44 or 1.6 times the variance), told a little less, its detector starts on noise (one
+    // term a second took in 0.92-0.98 of it, and the detector started on noise 9 times in the
+    // 5 × 23 min after, against 2 as configured). Moved by at most 2 % a
+    // second: a jump (on one sensor, or early, on a mean of a few dozen terms) threw the output
+    // filter off the trackers for 10-15 s at a time in the first minutes of orbital_jitter (1.5×
+    // noise, seed 1: 13.4 / 31.7 / 7.7″).
+    const bool noisier = terms_s >= kRateNoiseMinTerms_s && ratio * (1.0 - kRateNoiseSigmas * spread) > 1.0;
+    const double target = noisier ? std::min(ratio * (1.0 + kRateNoiseMargin * spread), kRateNoiseMaxScale2) : 1.0;
+    r.scale2[i] *= std::clamp(target / r.scale2[i], 1.0 / rate_noise_step_, rate_noise_step_);
+  }
+  if (r.scale2.maxCoeff() > 1.0 && r.filled % w == 0) ++counters_.kalman_rate_noise_raised;  // once a second
 }
 
 Mat3 KalmanEstimator::tracker_covariance(int tracker, const Vec3& omega_ref) const {
@@ -504,7 +536,7 @@ void KalmanEstimator::reseed_companion(std::optional<Vec3> accel_sigma_rad_s2) {
   chosen_ = companion_;
   for (int a = 0; a < 3; ++a) chosen_.f.set_residual_axis(a, residual_axes_[a]);
   sync_chosen_motion();
-  companion_refusals_ = 0;
+  companion_refusals_ = {};
 }
 
 // The output filter's quiet α per axis: the companion's where it carries the residual, the quiet
@@ -692,9 +724,14 @@ void KalmanEstimator::advance_horizon(Timestamp t_target) {
         // Left alone, the output filter refused every result for the rest of a run and drifted
         // on the rate sensors, 42° after 30 min (orbital_jitter, the sensors' noise 2×, seed 5),
         // while the horizon's filter was fine. After restart_after_refusals such results in a
-        // row both are taken again from the horizon's filter.
-        companion_refusals_ = companion_ok && chosen_ok ? 0 : companion_refusals_ + 1;
-        if (companion_refusals_ >= kcfg_.restart_after_refusals) {
+        // row both are taken again from the horizon's filter. Counted per tracker: with one
+        // tracker refused and the other taken, the output filter is off on the axes only the
+        // refused one sees well (orbital_jitter, 2×, seed 3: tracker 1 refused for 165 s, the
+        // attitude about tracker 2's boresight 20-44″ off with a stated 1σ of 3″), and the
+        // other's results, which it takes, do not say so.
+        int& refusals = companion_refusals_[s.tracker - 1];
+        refusals = companion_ok && chosen_ok ? 0 : refusals + 1;
+        if (refusals >= kcfg_.restart_after_refusals) {
           reseed_companion();
           ++counters_.kalman_output_filter_resets;
         }

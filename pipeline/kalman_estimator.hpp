@@ -158,22 +158,25 @@ class KalmanEstimator final : public Estimator {
   int onset_long_blocks_ = 20;  // the onset term's 1 s of blocks
   Mat3 ref_from_sensor_rates_ = Mat3::Identity();  // body rate (ref axes) from the three sensors' rates
   int min_block_samples_ = 1;  // half a block's nominal count: shorter means are not fused
-  // The rate sensors' noise as flown (learn_rate_noise()): the newest 1 s means of consecutive
-  // blocks without a lost sample, their Hadamard terms' running mean against the configured
-  // model, and the factor the block variance is scaled by (1 until the data show a sensor
-  // clearly noisier than configured).
+  // The rate sensors' noise as flown (learn_rate_noise()): the newest three seconds of blocks
+  // without a lost sample, their three 1 s sums, the Hadamard terms' running mean against the
+  // configured model, and the factor the block variance is scaled by (1 until the data show a
+  // sensor clearly noisier than configured).
   struct RateNoise {
-    Vec3 sum = Vec3::Zero();  // Σ block mean · n over the second being summed
-    int n = 0, blocks = 0;
-    std::optional<Timestamp> last_t_end;  // the newest block taken
-    std::array<Vec3, 2> mean{};           // the two seconds before it: [0] the newer
-    std::array<double, 2> var_unit{};     // their variance per unit of the model's 1 s variance
-    int means = 0;                        // of them held (0-2)
-    Vec3 ratio = Vec3::Ones();            // the running mean, a variance ratio to the model
-    int terms = 0;                        // in it (up to kRateNoiseTerms)
-    Vec3 scale2 = Vec3::Ones();           // what block_variance() multiplies by
+    static constexpr int kRing = 3 * 64 + 1;  // three 1 s windows of blocks, and the one leaving
+    std::array<Vec3, kRing> block_sum{};      // Σ sample rate per block (block mean · n)
+    std::array<int, kRing> block_n{};
+    int head = 0;                             // where the next block goes
+    int filled = 0;                           // blocks since the last break
+    std::array<Vec3, 3> win_sum{};            // the three seconds' sums: [0] the newest
+    std::array<int, 3> win_n{};
+    std::optional<Timestamp> last_t_end;      // the newest block taken
+    Vec3 ratio = Vec3::Ones();                // the running mean, a variance ratio to the model
+    int terms = 0;                            // in it, one a block (up to kRateNoiseTerms s of them)
+    Vec3 scale2 = Vec3::Ones();               // what block_variance() multiplies by
   };
   RateNoise rate_noise_;
+  double rate_noise_step_ = 1.0;  // the most the scale moves in a block (2 % a second)
 
   // Rate-sensor input and the block being summed.
   std::optional<Timestamp> last_gyro_t_;
@@ -205,7 +208,8 @@ class KalmanEstimator final : public Estimator {
   std::array<bool, 3> residual_axes_{true, true, true};
   Step pass_;  // scratch for the output pass
   Step step_;  // scratch for the step hypothesis (run_step_hypothesis)
-  int companion_refusals_ = 0;      // results in a row the horizon took and companion_ or chosen_ refused
+  // Each tracker's results in a row the horizon took and companion_ or chosen_ refused.
+  std::array<int, 2> companion_refusals_{};
   int consecutive_gated_ = 0;       // tracker results refused in a row ...
   unsigned gated_trackers_ = 0;     // ... and from which trackers (bit 0: 1, bit 1: 2)
   // A change of motion the output pass detected ahead of the horizon (a manoeuvre's start, or a

@@ -108,9 +108,13 @@ TEST(Kalman, AttitudeControlResidual) {
 // strays from the horizon's is taken again from it. Before both, the shipped kind flew this at
 // 2784 / 4233 / 1863″ (seed 5 drifted 42° on the rate sensors: its output filter refused every
 // result from 90 s on while the horizon's filter took them); with the noise learned but no
-// re-take, seed 5 still drifted (151 000″). Measured 3.96 / 4.73 / 5.51″ and 3.10 / 3.15 /
-// 3.69 ″/s (the joint kind 5.92 / 6.38 / 6.62″, 30.7 ″/s); bounds 20 % above. Outputs with no
-// tracker in them are the gaps' (under 1 %).
+// re-take, seed 5 still drifted (151 000″). With the re-take counted over both trackers, seed 3's
+// output filter refused tracker 1 for 165 s while it took tracker 2 (1825 outputs from one
+// tracker, 9.25″ about Y on that seed): it is counted per tracker. Measured 3.59 / 4.25 / 4.91″
+// and 2.37 / 2.53 / 3.03 ″/s (the joint kind 5.92 / 6.38 / 6.62″, 30.7 ″/s; the first version,
+// one noise term a second and the count over both trackers, 3.96 / 4.73 / 5.51″); bounds 20 %
+// above. Outputs with no tracker in them are the gaps' (under 1 %), from one tracker the lost
+// results' (under 2 %).
 TEST(Kalman, RateSensorsTwiceAsNoisyWithTheControlResidual) {
   std::uint64_t resets = 0;
   const auto p = pooled("kalman orbital_jitter, rate sensors 2x noisier", [](std::uint64_t s) {
@@ -119,12 +123,13 @@ TEST(Kalman, RateSensorsTwiceAsNoisyWithTheControlResidual) {
     return spec;
   }, "all", 120, [&](const sim::ScenarioRun& r) {
     EXPECT_LE(r.counters.outputs_gyro, r.counters.outputs / 100) << "outputs from the rate sensors alone";
+    EXPECT_LE(r.counters.outputs_single, r.counters.outputs / 50) << "outputs from one tracker";
     EXPECT_GE(r.counters.kalman_rate_noise_raised, 1000u) << "seconds with the noise taken above the model";
     resets += r.counters.kalman_output_filter_resets;
   });
   EXPECT_GE(resets, 1u) << "the seeds hold an output filter that strayed";
-  for (int a = 0; a < 3; ++a) EXPECT_LE(p.attitude_arcsec[a], Vec3(4.8, 5.7, 6.6)[a]) << "attitude axis " << a;
-  expect_within(p.rate_arcsec_s, 4.5, "rate");
+  for (int a = 0; a < 3; ++a) EXPECT_LE(p.attitude_arcsec[a], Vec3(4.3, 5.1, 5.9)[a]) << "attitude axis " << a;
+  expect_within(p.rate_arcsec_s, 3.6, "rate");
 }
 
 TEST(Kalman, SlewsToOneAndAHalfAndTwoDegreesPerSecond) {
@@ -325,23 +330,47 @@ TEST_F(KalmanBadInput, FalseStartsUndone) {
   EXPECT_LE(manoeuvre_outputs, 4u * starts) << "outputs that followed a start on noise (10 a second)";
 }
 
+// Orbital 600 s with every part of the rate sensors' simulated noise `factor` times what the
+// estimator is told, pooled from 300 s; each seed's noise taken above the model for at least
+// `raised_s` seconds.
+Pooled noisier_from_300s(double factor, std::uint64_t raised_s) {
+  char what[64];
+  std::snprintf(what, sizeof what, "kalman rate sensors %.1fx noisier, from 300 s", factor);
+  return pooled(what, [&](std::uint64_t s) {
+    auto spec = orbital600(s);
+    spec.noise = sim::scaled(spec.noise, factor);
+    return spec;
+  }, "all", 300, [&](const sim::ScenarioRun& r) {
+    EXPECT_GE(r.counters.kalman_rate_noise_raised, raised_s) << "seconds with the noise taken above the model";
+  });
+}
+
 // Rate sensors noisier than configured (every part of the simulated noise 1.5×, the estimator
 // told the configured figures): the filter measures the noise in flight and takes it into its
 // model (KalmanEstimator::learn_rate_noise). Told nothing, it took the noise for manoeuvres:
 // 16-17″ per axis in orbital flight (434 starts in 30 min, seed 1). From 300 s (the noise is
 // taken in within about 3 min) within 1.5× nominal; the rate within 2 ″/s (the sensors' noise
-// is larger; nominal 0.6 ″/s). Measured 1.13 / 1.75 / 1.98″ and 0.92 / 0.76 / 1.43 ″/s.
+// is larger; nominal 0.6 ″/s). Measured 1.07 / 1.74 / 1.94″ and 0.55 / 0.52 / 0.62 ″/s (one term
+// a second, 88f5336: 1.13 / 1.75 / 1.98″ and 0.92 / 0.76 / 1.43 ″/s).
 TEST_F(KalmanBadInput, RateSensorsNoisierThanConfigured) {
-  const auto p = pooled("kalman rate sensors 1.5x noisier, from 300 s", [](std::uint64_t s) {
-    auto spec = orbital600(s);
-    spec.noise = sim::scaled(spec.noise, 1.5);
-    return spec;
-  }, "all", 300, [](const sim::ScenarioRun& r) {
-    EXPECT_GE(r.counters.kalman_rate_noise_raised, 200u) << "seconds with the noise taken above the model";
-  });
+  const auto p = noisier_from_300s(1.5, 200);
   for (int a = 0; a < 3; ++a) {
     EXPECT_LE(p.attitude_arcsec[a], 1.5 * nominal_->attitude_arcsec[a]) << "axis " << a;
     EXPECT_LE(p.rate_arcsec_s[a], 2.0) << "axis " << a;
+  }
+}
+
+// A little noisier (1.2×, a variance 1.44× the model's) is the hard case: enough for the
+// detector to start on noise, too little to show on a few minutes of data. The noise is measured
+// on overlapping terms (one a block), so it is taken in after about 3 min, not 6: from 300 s
+// within 1.15× nominal, the rate within 1.0 ″/s (issue 12's bound). Measured 1.07 / 1.74 /
+// 1.94″ and 0.55 / 0.52 / 0.62 ″/s; with one term a second (88f5336) 2.30 / 1.99 / 2.51″ and
+// 2.89 / 1.80 / 2.45 ″/s.
+TEST_F(KalmanBadInput, RateSensorsALittleNoisierThanConfigured) {
+  const auto p = noisier_from_300s(1.2, 300);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_LE(p.attitude_arcsec[a], 1.15 * nominal_->attitude_arcsec[a]) << "axis " << a;
+    EXPECT_LE(p.rate_arcsec_s[a], 1.0) << "axis " << a;
   }
 }
 
