@@ -183,8 +183,8 @@ KalmanProcessNoise KalmanEstimator::noise(const Detector& d) const {
     // With the rate sensors' noise raised over the configured model (learn_rate_noise()), the
     // jerk's PSD is raised alike, so the manoeuvre model keeps the bandwidth it was tuned for: a
     // slew's ramps are steps of acceleration the jerk noise only stands for, and a lower gain
-    // lags them (sensors 1.5× the model, slew to 2 °/s, 5 seeds: Z 19.99 → 16.28″, rate Z
-    // 30.1 → 26.3 ″/s; quiet flight does not use it).
+    // lags them (sensors 1.5× the model, slew to 2 °/s, 5 seeds, against a build without it:
+    // Z 19.99 → 16.28″, rate Z 30.1 → 26.3 ″/s; quiet flight does not use it).
     n.jerk_psd = kcfg_.jerk_manoeuvre_rad_s3_sqrt_hz * kcfg_.jerk_manoeuvre_rad_s3_sqrt_hz * rate_noise_.scale2.mean() *
                  d.jerk_share;
   } else {
@@ -238,6 +238,10 @@ Vec3 KalmanEstimator::block_variance(int n, std::uint64_t lost) const {
 // a manoeuvre on noise most of the time does not stop it).
 void KalmanEstimator::learn_rate_noise(const Block& b) {
   RateNoise& r = rate_noise_;
+  // Counted on every block, before the ring's early returns: for 3 s after each lost sample the
+  // ring refills, and the scale it set still applies (counted only at full rings, orbital flight
+  // lost about 150 of its 1800 s: 1.5×, seed 1, 1593 → 1745).
+  if (r.scale2.maxCoeff() > 1.0 && ++r.raised_blocks % onset_long_blocks_ == 0) ++counters_.kalman_rate_noise_raised;
   const bool contiguous = r.last_t_end && b.t_end - *r.last_t_end == kcfg_.block;
   r.last_t_end = b.t_end;
   if (b.lost > 0 || !contiguous) {
@@ -288,7 +292,7 @@ void KalmanEstimator::learn_rate_noise(const Block& b) {
     const double ratio = std::min(r.ratio[i], kRateNoiseMaxScale2);
     // Towards the mean plus 2σ of its spread: told a little more noise than there is, the filter
     // loses nothing measurable (sensors 1.2× the model: orbital flight the same to 0.01″ told
-    // 1.44 or 1.6 times the variance), told a little less, its detector starts on noise (one
+    // 1.44 or 1.6 times the variance, a test build holding the scale fixed), told a little less, its detector starts on noise (one
     // term a second took in 0.92-0.98 of it, and the detector started on noise 9 times in the
     // 5 × 23 min after, against 2 as configured). Moved by at most 2 % a
     // second: a jump (on one sensor, or early, on a mean of a few dozen terms) threw the output
@@ -298,7 +302,6 @@ void KalmanEstimator::learn_rate_noise(const Block& b) {
     const double target = noisier ? std::min(ratio * (1.0 + kRateNoiseMargin * spread), kRateNoiseMaxScale2) : 1.0;
     r.scale2[i] *= std::clamp(target / r.scale2[i], 1.0 / rate_noise_step_, rate_noise_step_);
   }
-  if (r.scale2.maxCoeff() > 1.0 && r.filled % w == 0) ++counters_.kalman_rate_noise_raised;  // once a second
 }
 
 Mat3 KalmanEstimator::tracker_covariance(int tracker, const Vec3& omega_ref) const {

@@ -172,7 +172,8 @@ class KalmanEstimator final : public Estimator {
     std::array<int, 3> win_n{};
     std::optional<Timestamp> last_t_end;      // the newest block taken
     Vec3 ratio = Vec3::Ones();                // the running mean, a variance ratio to the model
-    int terms = 0;                            // in it, one a block (up to kRateNoiseTerms s of them)
+    int terms = 0;                            // in it, one a block (up to kRateNoiseTerms_s of them)
+    std::uint64_t raised_blocks = 0;          // blocks with the scale above 1 (the counter, in seconds)
     Vec3 scale2 = Vec3::Ones();               // what block_variance() multiplies by
   };
   RateNoise rate_noise_;
