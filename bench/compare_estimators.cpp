@@ -149,6 +149,10 @@ int main(int argc, char** argv) {
   app.add_option("--dump", dump, "write each output's error and 1 sigma (t, err xyz ″, sigma xyz ″, rate err xyz ″/s, sigma) of the last run here");
   app.add_option("--docs", docs, "also write DIR/results-kalman.md (the side-by-side table; appended to results.md by reproduce)");
   app.add_flag("--counters", show_counters, "print the estimator's non-zero counters after each run");
+  bool restart = false;
+  app.add_flag("--restart", restart,
+               "each seed run twice: the figures are the second run's, started from the state the first ended with (calibration, "
+               "Lambda, the rate sensors' measured noise), as the daemon restores its state file");
   CLI11_PARSE(app, argc, argv);
   std::vector<std::uint64_t> seed_list;
   for (int k = 1; k <= seeds; ++k) seed_list.push_back(static_cast<std::uint64_t>(k));
@@ -198,6 +202,10 @@ int main(int argc, char** argv) {
         c.rate_noise_1s_rad_s = rate_noise * kRadPerArcsec;
         c.accel_noise_rad_s2_sqrt_hz = accel_noise * kRadPerArcsec;
         c.gm_sigma_rad_s = gm * kRadPerArcsec;
+        if (restart) {
+          const auto first = sim::run_scenario(s, sc.skip_s);
+          s.restored = sim::RestoredState{first.calibration_end, first.lambda_end};
+        }
         return s;
       }, sc.phase, sc.skip_s, [&](const sim::ScenarioRun& r) {
         const auto c = sim::consistency(r.data.truth, r.outputs, r.data.phases, sc.phase, Timestamp{} + Duration::from_seconds(sc.skip_s));
@@ -235,7 +243,9 @@ int main(int argc, char** argv) {
         for (int i = 0; i < 3; ++i) std::printf(" %.5f", r.calibration_end.params.scale_per_rad_s[i] / r.data.true_scale_per_rad_s[i] - 1.0);
         std::printf("  ground: ");
         for (int i = 0; i < 3; ++i) std::printf(" %.5f", r.data.config.gyro.sensors[i].scale_per_rad_s / r.data.true_scale_per_rad_s[i] - 1.0);
-        std::printf("\n");
+        const auto& n = r.calibration_end.rate_noise;
+        std::printf("\n  rate-sensor noise measured: %.3f %.3f %.3f x the model's variance over %.0f s\n", n.variance_ratio[0],
+                    n.variance_ratio[1], n.variance_ratio[2], n.measured_s);
       });
       const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / seeds;
       std::printf("%-20s %-7s %6.2f %6.2f %6.2f  %6.2f %6.2f %6.2f %9.2f %6.2f %6.2f %8.3f ± %.3f\n", sc.name.c_str(), k.c_str(),

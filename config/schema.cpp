@@ -324,7 +324,7 @@ const std::vector<KeySpec>& key_specs() {
       {"can.housekeeping_base_id", Kind::kInt, "-", 0, 0x7F6, 1, "CAN ID of the first housekeeping frame (classic: 9 IDs from it)",
        FIELD(can.housekeeping_base_id)},
 
-      {"persist.enabled", Kind::kBool, "-", 0, 1, 1, "save calibrated k, b and Lambda, and restore them at start-up",
+      {"persist.enabled", Kind::kBool, "-", 0, 1, 1, "save calibrated k, b, Lambda and the rate sensors' measured noise, and restore them at start-up",
        FIELD(persist.enabled)},
       {"persist.path", Kind::kPath, "-", 0, 0, 1, "the state file (written atomically)", FIELD(persist.path)},
       reloadable({"persist.interval_s", Kind::kDuration, "s", 1.0, 86400.0, 1, "save interval (also saved at shutdown)",

@@ -22,8 +22,11 @@ bool calibration_valid(const CalibrationState& s) {
   for (int i = 0; i < 3; ++i) {
     const double k = s.params.scale_per_rad_s[i];
     if (!std::isfinite(k) || !(k > 0.0) || !std::isfinite(s.params.offset[i])) return false;
+    const double r = s.rate_noise.variance_ratio[i];
+    if (!(r > 0.0 && r <= kMaxRateNoiseRatio)) return false;  // NaN fails both
   }
-  return true;
+  const double m = s.rate_noise.measured_s;
+  return m >= 0.0 && std::isfinite(m);
 }
 
 bool Calibration::import_state(const CalibrationState& s) {

@@ -21,14 +21,30 @@
 
 namespace orientd {
 
+// The rate sensors' noise as measured in flight (the kalman kind's learn_rate_noise), against
+// the configured model: per sensor the mean Hadamard variance at 1 s over the model's, and the
+// seconds of data behind that mean. Not a calibration against the ground values but a property
+// of the units flown, kept across restarts so that each start does not learn it again (until it
+// is learned, a detector told too little noise starts manoeuvres on noise). measured_s = 0 (the
+// default, and what the joint kind reports unless it was given one) says nothing was measured.
+struct RateNoiseState {
+  std::array<double, 3> variance_ratio{1.0, 1.0, 1.0};
+  double measured_s = 0.0;
+};
+// The largest variance ratio a state may carry: far beyond any unit that still works (the
+// kalman kind takes at most 25), small enough that a corrupted value is refused.
+inline constexpr double kMaxRateNoiseRatio = 100.0;
+
 // Exportable / importable calibration (persisted across restarts by the daemon).
 struct CalibrationState {
   SensorParams params{};
   std::array<std::uint32_t, 3> offset_updates{};
   std::array<std::uint32_t, 3> scale_updates{};
+  RateNoiseState rate_noise{};
 };
 
-// Every k finite and positive and every b finite: what a restored or commanded state must be.
+// Every k finite and positive and every b finite; the noise ratios finite in (0, 100] and the
+// seconds behind them finite and not negative: what a restored or commanded state must be.
 bool calibration_valid(const CalibrationState& s);
 
 // One tracker epoch as calibration sees it.

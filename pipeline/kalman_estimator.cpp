@@ -284,24 +284,43 @@ void KalmanEstimator::learn_rate_noise(const Block& b) {
   const double sigma_1s = cfg_.gyro.filter.lsq_sigma_rad_s * kMeanOverLsqAt1s;
   const double var_d2 = (var_unit[0] + 4.0 * var_unit[1] + var_unit[2]) * sigma_1s * sigma_1s;
   r.terms = std::min(r.terms + 1, kRateNoiseTerms_s * w);
-  const double terms_s = static_cast<double>(r.terms) / w;
-  const double spread = std::sqrt(2.0 * kRateNoiseTermCorrelation_s / terms_s);
   for (int i = 0; i < 3; ++i) {
     const double z = std::min(d2[i] * d2[i] / var_d2, kRateNoiseCap * r.ratio[i]);
     r.ratio[i] += (z - r.ratio[i]) / r.terms;
-    const double ratio = std::min(r.ratio[i], kRateNoiseMaxScale2);
-    // Towards the mean plus 2σ of its spread: told a little more noise than there is, the filter
-    // loses nothing measurable (sensors 1.2× the model: orbital flight the same to 0.01″ told
-    // 1.44 or 1.6 times the variance, a test build holding the scale fixed), told a little less, its detector starts on noise (one
-    // term a second took in 0.92-0.98 of it, and the detector started on noise 9 times in the
-    // 5 × 23 min after, against 2 as configured). Moved by at most 2 % a
-    // second: a jump (on one sensor, or early, on a mean of a few dozen terms) threw the output
-    // filter off the trackers for 10-15 s at a time in the first minutes of orbital_jitter (1.5×
-    // noise, seed 1: 13.4 / 31.7 / 7.7″).
-    const bool noisier = terms_s >= kRateNoiseMinTerms_s && ratio * (1.0 - kRateNoiseSigmas * spread) > 1.0;
-    const double target = noisier ? std::min(ratio * (1.0 + kRateNoiseMargin * spread), kRateNoiseMaxScale2) : 1.0;
-    r.scale2[i] *= std::clamp(target / r.scale2[i], 1.0 / rate_noise_step_, rate_noise_step_);
+    // Moved by at most 2 % a second: a jump (on one sensor, or early, on a mean of a few dozen
+    // terms) threw the output filter off the trackers for 10-15 s at a time in the first minutes
+    // of orbital_jitter (1.5× noise, seed 1: 13.4 / 31.7 / 7.7″).
+    r.scale2[i] *= std::clamp(rate_noise_target(i) / r.scale2[i], 1.0 / rate_noise_step_, rate_noise_step_);
   }
+}
+
+// Towards the mean plus 2σ of its spread once the mean says at 3σ that the sensor is noisier
+// than configured, else the configured model: told a little more noise than there is, the filter
+// loses nothing measurable (sensors 1.2× the model: orbital flight the same to 0.01″ told 1.44 or
+// 1.6 times the variance, a test build holding the scale fixed), told a little less, its detector
+// starts on noise (one term a second took in 0.92-0.98 of it, and the detector started on noise
+// 9 times in the 5 × 23 min after, against 2 as configured).
+double KalmanEstimator::rate_noise_target(int i) const {
+  const RateNoise& r = rate_noise_;
+  const double terms_s = static_cast<double>(r.terms) / onset_long_blocks_;
+  if (terms_s < kRateNoiseMinTerms_s) return 1.0;
+  const double spread = std::sqrt(2.0 * kRateNoiseTermCorrelation_s / terms_s);
+  const double ratio = std::min(r.ratio[i], kRateNoiseMaxScale2);
+  if (ratio * (1.0 - kRateNoiseSigmas * spread) <= 1.0) return 1.0;
+  return std::min(ratio * (1.0 + kRateNoiseMargin * spread), kRateNoiseMaxScale2);
+}
+
+// A measurement carried over from an earlier run (the daemon's state file): its mean and the
+// seconds behind it (at most the running mean's 1000 s), as if this run had measured them. Before
+// the start the model takes it at once, so the first minutes fly on the noise as it is; in flight
+// it is approached at 2 % a second like a measurement of this run's.
+void KalmanEstimator::restore_rate_noise(const RateNoiseState& s) {
+  RateNoise& r = rate_noise_;
+  const double blocks = std::min(s.measured_s, static_cast<double>(kRateNoiseTerms_s)) * onset_long_blocks_;
+  r.terms = static_cast<int>(std::lround(blocks));
+  for (int i = 0; i < 3; ++i) r.ratio[i] = s.variance_ratio[i];
+  if (!started_)
+    for (int i = 0; i < 3; ++i) r.scale2[i] = rate_noise_target(i);
 }
 
 Mat3 KalmanEstimator::tracker_covariance(int tracker, const Vec3& omega_ref) const {
@@ -1029,7 +1048,14 @@ EstimatorOutput KalmanEstimator::output_at(Timestamp t) {
 CalibrationState KalmanEstimator::calibration() const {
   CalibrationState c;
   c.params = ground_;
-  if (!started_) return restored_ ? *restored_ : c;
+  for (int i = 0; i < 3; ++i) c.rate_noise.variance_ratio[i] = rate_noise_.ratio[i];
+  c.rate_noise.measured_s = static_cast<double>(rate_noise_.terms) / onset_long_blocks_;
+  if (!started_) {
+    if (!restored_) return c;
+    CalibrationState r = *restored_;
+    r.rate_noise = c.rate_noise;
+    return r;
+  }
   for (int i = 0; i < 3; ++i) {
     const double k_g = ground_.scale_per_rad_s[i];
     c.params.scale_per_rad_s[i] = k_g * (1.0 + horizon_.f.scale()[i]);
@@ -1053,10 +1079,13 @@ void KalmanEstimator::set_calibration(const CalibrationState& s) {
   }
 }
 
+// A state that measured no noise (the ground values of a reset command, the joint kind's)
+// leaves this run's measurement alone: the noise is the units', not a calibration to undo.
 bool KalmanEstimator::import_calibration(const CalibrationState& s) {
   if (!calibration_valid(s)) return false;
   restored_ = s;
   if (started_) set_calibration(s);
+  if (s.rate_noise.measured_s > 0.0) restore_rate_noise(s.rate_noise);
   return true;
 }
 

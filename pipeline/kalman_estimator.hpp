@@ -137,6 +137,8 @@ class KalmanEstimator final : public Estimator {
   Vec3 block_variance(int n, std::uint64_t lost) const;
   // The rate sensors' noise as flown, against the configured model (rate_noise_).
   void learn_rate_noise(const Block& b);
+  double rate_noise_target(int sensor) const;
+  void restore_rate_noise(const RateNoiseState& s);
   Mat3 tracker_covariance(int tracker, const Vec3& omega_ref) const;
   // has1, has2: the trackers with recent results.
   Mat3 slow_attitude_cov(bool has1, bool has2) const;

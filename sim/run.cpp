@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <stdexcept>
 
 #include "pipeline/replay.hpp"
 
@@ -12,12 +13,15 @@ ScenarioRun run_scenario(const ScenarioSpec& spec, double skip_s,
   ScenarioRun r;
   r.data = generate(spec);
   auto est = make_estimator(r.data.config);
+  if (spec.restored && !(est->import_calibration(spec.restored->calibration) && est->set_lambda(spec.restored->lambda)))
+    throw std::invalid_argument("run_scenario: the estimator refused the restored state");
   replay(*est, r.data.gyro, r.data.trackers, r.data.feed, [&](const EstimatorOutput& o) {
     r.outputs.push_back(o);
     if (on_output) on_output(o, *est);
   });
   r.counters = est->counters();
   r.calibration_end = est->calibration();
+  r.lambda_end = est->lambda();
   r.eval = evaluate(r.data.truth, r.outputs, r.data.phases, Timestamp{} + Duration::from_seconds(skip_s));
   return r;
 }

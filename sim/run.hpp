@@ -16,9 +16,11 @@ struct ScenarioRun {
   EvalResult eval;
   EstimatorCounters counters{};
   CalibrationState calibration_end{};
+  Quat lambda_end = quat_identity();
 };
 
-// Outputs before skip_s are left out of the statistics (start-up). on_output, if set, sees each
+// Outputs before skip_s are left out of the statistics (start-up). The estimator first takes
+// spec.restored if set (std::invalid_argument if it refuses it). on_output, if set, sees each
 // output with the estimator right after it was produced (e.g. to read its calibration then).
 ScenarioRun run_scenario(const ScenarioSpec& spec, double skip_s,
                          const std::function<void(const EstimatorOutput&, const Estimator&)>& on_output = {});

@@ -19,9 +19,14 @@ RunEstimator make_run_estimator(const OrientdConfig& cfg, const EstimatorConfig&
   switch (load_state(path, est_cfg, st, why)) {
     case StateLoad::kLoaded:
       if (r.estimator->import_calibration(st.calibration) && r.estimator->set_lambda(st.lambda)) {
-        std::fprintf(stderr, "orientd: calibration restored from %s (%u/%u/%u offset and %u/%u/%u scale updates)\n", path.c_str(),
+        const auto& n = st.calibration.rate_noise;
+        char noise[128] = "";
+        if (n.measured_s > 0.0)
+          std::snprintf(noise, sizeof noise, "; rate-sensor noise %.2f/%.2f/%.2fx the model's variance, over %.0f s", n.variance_ratio[0],
+                        n.variance_ratio[1], n.variance_ratio[2], n.measured_s);
+        std::fprintf(stderr, "orientd: calibration restored from %s (%u/%u/%u offset and %u/%u/%u scale updates%s)\n", path.c_str(),
                      st.calibration.offset_updates[0], st.calibration.offset_updates[1], st.calibration.offset_updates[2],
-                     st.calibration.scale_updates[0], st.calibration.scale_updates[1], st.calibration.scale_updates[2]);
+                     st.calibration.scale_updates[0], st.calibration.scale_updates[1], st.calibration.scale_updates[2], noise);
       } else {
         r.estimator = make_estimator(est_cfg);
         std::fprintf(stderr, "orientd: warning: the estimator refused the saved calibration; starting from the ground values\n");

@@ -58,10 +58,15 @@ std::string status_json(const StatusReport& r) {
   s += "],\n \"calibration\": {";
   const auto& cal = snap.calibration;
   for (int i = 0; i < 3; ++i) {
-    std::snprintf(b, sizeof b, "%s\"sensor%d\": {\"scale_per_rad_s\": %.9g, \"offset\": %.9g, \"offset_updates\": %u, \"scale_updates\": %u}",
-                  i ? ", " : "", i + 1, cal.params.scale_per_rad_s[i], cal.params.offset[i], cal.offset_updates[i], cal.scale_updates[i]);
+    std::snprintf(b, sizeof b,
+                  "%s\"sensor%d\": {\"scale_per_rad_s\": %.9g, \"offset\": %.9g, \"offset_updates\": %u, \"scale_updates\": %u, "
+                  "\"noise_variance_ratio\": %.4g}",
+                  i ? ", " : "", i + 1, cal.params.scale_per_rad_s[i], cal.params.offset[i], cal.offset_updates[i], cal.scale_updates[i],
+                  cal.rate_noise.variance_ratio[i]);
     s += b;
   }
+  std::snprintf(b, sizeof b, ", \"noise_measured_s\": %.0f", cal.rate_noise.measured_s);
+  s += b;
   std::snprintf(b, sizeof b, "},\n \"lambda\": [%.12f, %.12f, %.12f, %.12f],\n \"runtime_counters\": {", snap.lambda[0], snap.lambda[1],
                 snap.lambda[2], snap.lambda[3]);
   s += b;
@@ -116,9 +121,14 @@ std::string status_text(const StatusReport& r) {
   s += "\n";
   const auto& cal = snap.calibration;
   for (int i = 0; i < 3; ++i) {
-    std::snprintf(b, sizeof b, "  sensor %d   k %.6f unit/(deg/s), b %.4f unit (%u offset, %u scale updates)\n", i + 1,
+    std::snprintf(b, sizeof b, "  sensor %d   k %.6f unit/(deg/s), b %.4f unit (%u offset, %u scale updates)", i + 1,
                   cal.params.scale_per_rad_s[i] * kRadPerDeg, cal.params.offset[i], cal.offset_updates[i], cal.scale_updates[i]);
     s += b;
+    if (cal.rate_noise.measured_s > 0.0) {
+      std::snprintf(b, sizeof b, ", noise %.2fx the model's variance over %.0f s", cal.rate_noise.variance_ratio[i], cal.rate_noise.measured_s);
+      s += b;
+    }
+    s += "\n";
   }
   std::snprintf(b, sizeof b, "  lambda     [%.9f, %.9f, %.9f, %.9f]\n  latency\n", snap.lambda[0], snap.lambda[1], snap.lambda[2], snap.lambda[3]);
   s += b;

@@ -68,7 +68,7 @@ std::string encode_state(const PersistentState& st, std::uint32_t ground) {
   const auto& c = st.calibration;
   char g[16];
   std::snprintf(g, sizeof g, "%08x", ground);
-  std::string s = "orientd-state 1\nground " + std::string(g) + "\n";
+  std::string s = "orientd-state 2\nground " + std::string(g) + "\n";
   s += "k " + num(p.scale_per_rad_s[0]) + " " + num(p.scale_per_rad_s[1]) + " " + num(p.scale_per_rad_s[2]) + "\n";
   s += "b " + num(p.offset[0]) + " " + num(p.offset[1]) + " " + num(p.offset[2]) + "\n";
   s += "offset_updates " + std::to_string(c.offset_updates[0]) + " " + std::to_string(c.offset_updates[1]) + " " +
@@ -77,6 +77,9 @@ std::string encode_state(const PersistentState& st, std::uint32_t ground) {
        std::to_string(c.scale_updates[2]) + "\n";
   const Quat& l = st.lambda;
   s += "lambda " + num(l.w()) + " " + num(l.x()) + " " + num(l.y()) + " " + num(l.z()) + "\n";
+  const auto& n = c.rate_noise;
+  s += "rate_noise " + num(n.variance_ratio[0]) + " " + num(n.variance_ratio[1]) + " " + num(n.variance_ratio[2]) + " " +
+       num(n.measured_s) + "\n";
   char crc[32];
   std::snprintf(crc, sizeof crc, "crc32 %08x\n", crc32_ieee(s));
   return s + crc;
@@ -101,11 +104,13 @@ Status decode_state(std::string_view text, const EstimatorConfig& cfg, Persisten
   std::string magic;
   int version = 0;
   if (!(in >> magic >> version) || magic != "orientd-state") return Status::failure("not an orientd state file");
-  if (version != 1) return Status::failure("state format version " + std::to_string(version) + " (this build reads 1)");
+  if (version != 1 && version != 2)
+    return Status::failure("state format version " + std::to_string(version) + " (this build reads 1 and 2)");
   PersistentState s;
   std::string key;
   unsigned ground = 0;
-  bool have[6] = {};
+  bool have[7] = {};
+  have[6] = version == 1;  // version 1 has no rate_noise line: nothing measured
   auto& p = s.calibration.params;
   while (in >> key) {
     bool ok = true;
@@ -123,6 +128,9 @@ Status decode_state(std::string_view text, const EstimatorConfig& cfg, Persisten
       ok = static_cast<bool>(in >> q[0] >> q[1] >> q[2] >> q[3]);
       s.lambda = quat_wxyz(q[0], q[1], q[2], q[3]);
       have[5] = ok;
+    } else if (key == "rate_noise" && version >= 2) {
+      auto& n = s.calibration.rate_noise;
+      ok = static_cast<bool>(in >> n.variance_ratio[0] >> n.variance_ratio[1] >> n.variance_ratio[2] >> n.measured_s), have[6] = ok;
     } else
       return Status::failure("unknown key '" + key + "'");
     if (!ok) return Status::failure("malformed value of '" + key + "'");
@@ -140,6 +148,13 @@ Status decode_state(std::string_view text, const EstimatorConfig& cfg, Persisten
     if (std::fabs(b - g.offset) > g.scale_per_rad_s * kRadPerDeg)
       return Status::failure("offset of sensor " + std::to_string(i + 1) + " more than 1 deg/s from ground");
   }
+  for (int i = 0; i < 3; ++i) {
+    const double r = s.calibration.rate_noise.variance_ratio[i];
+    if (!(r > 0.0 && r <= kMaxRateNoiseRatio))
+      return Status::failure("noise ratio of sensor " + std::to_string(i + 1) + " not in (0, 100]");
+  }
+  if (!(s.calibration.rate_noise.measured_s >= 0.0) || !std::isfinite(s.calibration.rate_noise.measured_s))
+    return Status::failure("seconds behind the noise ratios not a finite figure >= 0");
   if (!is_unit_quaternion(s.lambda, 1e-9)) return Status::failure("Lambda is not a unit quaternion");
   if (angle_between(s.lambda, cfg.fusion.lambda_ground) > kRadPerDeg) return Status::failure("Lambda more than 1 deg from ground");
   out = s;

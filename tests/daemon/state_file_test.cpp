@@ -9,7 +9,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -33,10 +35,19 @@ PersistentState sample_state(std::uint32_t n) {
   }
   s.calibration.offset_updates = {n, n + 1, n + 2};
   s.calibration.scale_updates = {3, 2, 1};
+  s.calibration.rate_noise.variance_ratio = {1.4375, 0.96875, 2.25};
+  s.calibration.rate_noise.measured_s = 612.5;
   s.lambda = (cfg.fusion.lambda_ground * exp_rotvec(Vec3(1e-5, -2e-5, 3e-6))).normalized();
   return s;
 }
 
+// `text` with its checksum line made right again after an edit.
+std::string with_crc(const std::string& text) {
+  const auto crc_at = text.rfind("crc32 ");
+  char line[32];
+  std::snprintf(line, sizeof line, "crc32 %08x\n", crc32_ieee(text.substr(0, crc_at)));
+  return text.substr(0, crc_at) + line;
+}
 
 }  // namespace
 
@@ -54,6 +65,53 @@ TEST(StateFile, RoundTripsExactly) {
   EXPECT_EQ(back.calibration.offset_updates, s.calibration.offset_updates);
   EXPECT_EQ(back.calibration.scale_updates, s.calibration.scale_updates);
   EXPECT_EQ(back.lambda.coeffs(), s.lambda.coeffs());
+  EXPECT_EQ(back.calibration.rate_noise.variance_ratio, s.calibration.rate_noise.variance_ratio);
+  EXPECT_EQ(back.calibration.rate_noise.measured_s, s.calibration.rate_noise.measured_s);
+}
+
+// A state saved by the version before the rate sensors' noise was kept (format 1, no rate_noise
+// line) survives the upgrade, as "no noise measured"; format 2 without the line is damaged.
+TEST(StateFile, ReadsVersionOneAsNoNoiseMeasured) {
+  const EstimatorConfig cfg;
+  const std::string v2 = encode_state(sample_state(3), ground_fingerprint(cfg));
+  std::string v1 = v2;
+  v1.replace(v1.find("state 2"), 7, "state 1");
+  v1.erase(v1.find("rate_noise "), v1.find('\n', v1.find("rate_noise ")) - v1.find("rate_noise ") + 1);
+  PersistentState back;
+  const Status decoded = decode_state(with_crc(v1), cfg, back);
+  ASSERT_TRUE(decoded.ok()) << decoded.message();
+  EXPECT_EQ(back.calibration.params.offset, sample_state(3).calibration.params.offset);
+  EXPECT_EQ(back.calibration.rate_noise.measured_s, 0.0);
+  EXPECT_EQ(back.calibration.rate_noise.variance_ratio, (std::array<double, 3>{1.0, 1.0, 1.0}));
+  std::string v2_without = v1;
+  v2_without.replace(v2_without.find("state 1"), 7, "state 2");
+  EXPECT_EQ(decode_state(with_crc(v2_without), cfg, back).message(), "a key is missing");
+  // And a version-1 file with the new line is not one version 1 ever wrote.
+  EXPECT_FALSE(decode_state(with_crc(v2.substr(0, v2.find("state 2")) + "state 1" + v2.substr(v2.find("state 2") + 7)), cfg, back).ok());
+}
+
+// The noise figures are checked like the calibration's: a ratio that is not a positive figure up
+// to 100, or seconds that are negative, refuse the file with the reason; "nan" and "inf" are not
+// figures the reader parses at all.
+TEST(StateFile, RejectsImplausibleNoiseFigures) {
+  const EstimatorConfig cfg;
+  PersistentState out;
+  auto decode_with = [&](double ratio, double seconds) {
+    PersistentState s = sample_state(1);
+    s.calibration.rate_noise.variance_ratio[1] = ratio;
+    s.calibration.rate_noise.measured_s = seconds;
+    return decode_state(encode_state(s, ground_fingerprint(cfg)), cfg, out);
+  };
+  for (const double bad : {0.0, -1.0, 101.0}) {
+    const std::string err = decode_with(bad, 10.0).message();
+    EXPECT_NE(err.find("noise ratio of sensor 2"), std::string::npos) << bad << ": " << err;
+  }
+  EXPECT_NE(decode_with(1.0, -1.0).message().find("seconds behind"), std::string::npos);
+  for (const double bad : {std::nan(""), HUGE_VAL}) {
+    EXPECT_EQ(decode_with(bad, 10.0).message(), "malformed value of 'rate_noise'") << bad;
+    EXPECT_EQ(decode_with(1.0, bad).message(), "malformed value of 'rate_noise'") << bad;
+  }
+  EXPECT_TRUE(decode_with(100.0, 0.0).ok());
 }
 
 TEST(StateFile, RejectsDamagedAndForeignFilesWithAReason) {
@@ -79,14 +137,10 @@ TEST(StateFile, RejectsDamagedAndForeignFilesWithAReason) {
   far.calibration.params.scale_per_rad_s[2] *= 1.5;
   err = decode_state(encode_state(far, ground_fingerprint(cfg)), cfg, out).message();
   EXPECT_NE(err.find("10 %"), std::string::npos) << err;
-  std::string v2 = good;
-  v2.replace(v2.find("state 1"), 7, "state 2");
-  const auto crc_at = v2.rfind("crc32 ");
-  char line[32];
-  std::snprintf(line, sizeof line, "crc32 %08x\n", crc32_ieee(v2.substr(0, crc_at)));
-  v2 = v2.substr(0, crc_at) + line;
-  err = decode_state(v2, cfg, out).message();
-  EXPECT_NE(err.find("version 2"), std::string::npos) << err;
+  std::string v3 = good;
+  v3.replace(v3.find("state 2"), 7, "state 3");
+  err = decode_state(with_crc(v3), cfg, out).message();
+  EXPECT_NE(err.find("version 3"), std::string::npos) << err;
   for (const char* garbage : {"", "\x7f" "ELF\x02\x01", "crc32 00000000\n", "orientd-state 1\ncrc32 zzzz\n"})
     EXPECT_FALSE(decode_state(garbage, cfg, out).ok());
 }
@@ -201,14 +255,14 @@ TEST(StateFilePaths, RejectedFileIsKeptAsideAndOversizeIsRejectedUnread) {
   PersistentState out;
   std::string err;
   const std::string path = d + "/cal.state";
-  { std::ofstream(path) << "orientd-state 2\nfrom a newer version\n"; }
+  { std::ofstream(path) << "orientd-state 3\nfrom a newer version\n"; }
   ASSERT_EQ(load_state(path, cfg, out, err), StateLoad::kRejected);
   const Status set_aside = set_aside_rejected(path);
   ASSERT_TRUE(set_aside.ok()) << set_aside.message();
   const std::string aside = rejected_path(path);
   ASSERT_EQ(aside, path + ".rejected");
   EXPECT_FALSE(std::filesystem::exists(path));
-  EXPECT_EQ(first_line(aside), "orientd-state 2");
+  EXPECT_EQ(first_line(aside), "orientd-state 3");
 
   { std::ofstream(path) << std::string(static_cast<std::size_t>(kMaxStateBytes) + 1, 'x'); }
   EXPECT_EQ(load_state(path, cfg, out, err), StateLoad::kRejected);

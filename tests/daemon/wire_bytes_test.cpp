@@ -139,14 +139,17 @@ TEST(WireBytes, StateFile) {
     s.calibration.scale_updates[i] = 3u * static_cast<unsigned>(i);
   }
   s.lambda = quat_wxyz(0.5, 0.5, -0.5, 0.5);
-  EXPECT_EQ(encode_state(s, 0xDEADBEEFu), "orientd-state 1\n"
+  s.calibration.rate_noise.variance_ratio = {1.5, 1.0, 0.75};
+  s.calibration.rate_noise.measured_s = 1000.0;
+  EXPECT_EQ(encode_state(s, 0xDEADBEEFu), "orientd-state 2\n"
             "ground deadbeef\n"
             "k 1000 1000.125 1000.25\n"
             "b -0.5 -0.4375 -0.375\n"
             "offset_updates 10 11 12\n"
             "scale_updates 0 3 6\n"
             "lambda 0.5 0.5 -0.5 0.5\n"
-            "crc32 8f58d128\n");
+            "rate_noise 1.5 1 0.75 1000\n"
+            "crc32 531ce428\n");
 }
 
 }  // namespace

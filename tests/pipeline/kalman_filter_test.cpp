@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "pipeline/joint_estimator.hpp"
 #include "pipeline/kalman_estimator.hpp"
 #include "pipeline/kalman_filter.hpp"
 
@@ -209,6 +210,56 @@ TEST(KalmanEstimator, ImportedCalibrationIsReportedAndAnInvalidOneRefused) {
   CalibrationState bad = c;
   bad.params.scale_per_rad_s[0] = -1.0;
   EXPECT_FALSE(e.import_calibration(bad));
+}
+
+// The rate sensors' noise measured in flight goes out with the calibration (the daemon's state
+// file) and comes back in: restored before the start, the model flies on it from the first block
+// and the measurement goes on from it; a state that measured nothing (the ground values of a
+// reset command) leaves the measurement alone; implausible figures are refused; the joint kind,
+// which does not measure it, carries an imported one through, so a state survives a change of kind.
+TEST(KalmanEstimator, MeasuredRateNoiseIsExportedAndRestored) {
+  const auto cfg = kalman_config();
+  KalmanEstimator fresh(cfg);
+  EXPECT_EQ(fresh.calibration().rate_noise.measured_s, 0.0);
+  CalibrationState c = fresh.calibration();
+  c.rate_noise.variance_ratio = {1.44, 1.5, 2.0};
+  c.rate_noise.measured_s = 600.0;
+  KalmanEstimator e(cfg);
+  ASSERT_TRUE(e.import_calibration(c));
+  EXPECT_EQ(e.calibration().rate_noise.variance_ratio, c.rate_noise.variance_ratio);
+  EXPECT_EQ(e.calibration().rate_noise.measured_s, 600.0);
+  const World w;
+  feed(e, w, cfg, 0.0, 20.0, 1.0);
+  feed(fresh, w, cfg, 0.0, 20.0, 1.0);
+  // Taken at once (counted in seconds with the model raised: from the first block on), where a
+  // fresh start measures for 20 s before it may move.
+  EXPECT_GE(e.counters().kalman_rate_noise_raised, 18u);
+  EXPECT_EQ(fresh.counters().kalman_rate_noise_raised, 0u);
+  // Noise-free sensors: the 600 s mean goes on, down by about 3 % in 18 s of new terms.
+  const RateNoiseState after = e.calibration().rate_noise;
+  EXPECT_GT(after.measured_s, 615.0);
+  EXPECT_LT(after.measured_s, 620.0);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_LT(after.variance_ratio[i], c.rate_noise.variance_ratio[i]) << i;
+    EXPECT_GT(after.variance_ratio[i], 0.95 * c.rate_noise.variance_ratio[i]) << i;
+  }
+  CalibrationState reset;  // what a reset command imports: the ground values, no noise measured
+  reset.params = c.params;
+  ASSERT_TRUE(e.import_calibration(reset));
+  EXPECT_EQ(e.calibration().rate_noise.variance_ratio, after.variance_ratio);
+  EXPECT_EQ(e.calibration().rate_noise.measured_s, after.measured_s);
+  for (const double bad : {0.0, -1.0, 101.0, std::nan("")}) {
+    CalibrationState b = c;
+    b.rate_noise.variance_ratio[2] = bad;
+    EXPECT_FALSE(e.import_calibration(b)) << bad;
+  }
+  CalibrationState b = c;
+  b.rate_noise.measured_s = -1.0;
+  EXPECT_FALSE(e.import_calibration(b));
+  JointEstimator joint(cfg);
+  ASSERT_TRUE(joint.import_calibration(c));
+  EXPECT_EQ(joint.calibration().rate_noise.variance_ratio, c.rate_noise.variance_ratio);
+  EXPECT_EQ(joint.calibration().rate_noise.measured_s, 600.0);
 }
 
 // A calibration imported in flight reaches the outputs: every filter that runs takes it (with the

@@ -374,6 +374,52 @@ TEST_F(KalmanBadInput, RateSensorsALittleNoisierThanConfigured) {
   }
 }
 
+// The first 5 min after a start (30-300 s) of units whose rate sensors are 1.2× noisier than
+// configured, from the state an earlier 10 min run of them ended with (calibration, Λ and, when
+// `keep_noise`, the noise it measured), as the daemon restores its state file. Counts the
+// manoeuvre starts in those minutes over the seeds.
+struct Restarted {
+  Pooled p;
+  std::uint64_t starts = 0;
+};
+Restarted restarted_noisier(double factor, bool keep_noise) {
+  char what[96];
+  std::snprintf(what, sizeof what, "kalman restart, rate sensors %.1fx, %s, 30-300 s", factor, keep_noise ? "noise kept" : "noise forgotten");
+  Restarted out;
+  out.p = pooled(what, [&](std::uint64_t s) {
+    auto first = orbital600(s);
+    first.noise = sim::scaled(first.noise, factor);
+    const auto ended = sim::run_scenario(first, 120);
+    auto again = first;
+    again.duration_s = 300;
+    again.restored = sim::RestoredState{ended.calibration_end, ended.lambda_end};
+    if (!keep_noise) again.restored->calibration.rate_noise = RateNoiseState{};
+    return again;
+  }, "all", 30, [&](const sim::ScenarioRun& r) { out.starts += r.counters.kalman_manoeuvre_starts; });
+  std::printf("%s: %llu manoeuvre starts\n", what, static_cast<unsigned long long>(out.starts));
+  return out;
+}
+
+// The noise measured in flight is kept with the calibration (the state file's rate_noise line),
+// so a restart does not learn it again: with the sensors 1.2× noisier than configured, the
+// minutes before it is taken in again are the ones in which the detector starts on noise. From
+// the state with the noise, 30-300 s within 1.1× of the same restart on sensors as configured,
+// with about as many manoeuvre starts (measured: 1.38 / 1.80 / 3.38″ and 0.59 / 0.58 / 0.66 ″/s,
+// 0 starts, against 1.38 / 1.80 / 3.38″, 0.60 / 0.59 / 0.69 ″/s and 1 start as configured); the
+// same state with the noise left out (what a restart did before the state file kept it) gave
+// 1.85 / 2.23 / 3.59″ and 2.45 / 2.37 / 2.02 ″/s, with 15 starts on noise.
+TEST_F(KalmanBadInput, RestartKeepsTheMeasuredNoise) {
+  const auto kept = restarted_noisier(1.2, true);
+  const auto as_configured = restarted_noisier(1.0, true);
+  const auto forgotten = restarted_noisier(1.2, false);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_LE(kept.p.attitude_arcsec[a], 1.1 * as_configured.p.attitude_arcsec[a]) << "axis " << a;
+    EXPECT_LE(kept.p.rate_arcsec_s[a], 1.1 * as_configured.p.rate_arcsec_s[a]) << "axis " << a;
+  }
+  EXPECT_LE(kept.starts, as_configured.starts + 2);
+  EXPECT_GE(forgotten.starts, kept.starts + 5);  // the case is one that needs the noise kept
+}
+
 TEST_F(KalmanBadInput, TrackerTwoDead) {
   const auto p = pooled("kalman tracker 2 dead, from 30 s after", [](std::uint64_t s) {
     auto spec = orbital600(s);
