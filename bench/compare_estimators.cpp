@@ -137,6 +137,11 @@ int main(int argc, char** argv) {
   app.add_option("--gyro-lost", gyro_lost, "simulator: probability that a rate-sensor sample is missing (default: the simulator's)")
       ->check(CLI::Range(0.0, 0.5));
   double gyro_noise_scale = 1.0, tracker_noise_scale = 1.0;
+  std::vector<double> gyro_noise_parts{1.0, 1.0, 1.0};
+  app.add_option("--gyro-noise-parts", gyro_noise_parts,
+                 "simulator: the rate-sensor noise model's parts times these (white, anti-persistent, Gauss-Markov): another "
+                 "shape than the one the estimators are configured for")
+      ->expected(3);
   app.add_option("--gyro-noise-scale", gyro_noise_scale,
                  "simulator: the rate sensors' noise times this (0 shows how much of the error it makes; the estimators' noise model is unchanged)")
       ->check(CLI::NonNegativeNumber);
@@ -184,6 +189,9 @@ int main(int argc, char** argv) {
         if (tracker_lf >= 0.0) s.tracker_lf_sigma_arcsec = tracker_lf;
         if (gyro_lost >= 0.0) s.gyro_missing_probability = gyro_lost;
         s.noise = sim::scaled(s.noise, gyro_noise_scale);
+        s.noise.white_sigma_rad_s *= gyro_noise_parts[0];
+        s.noise.fd_sigma_rad_s *= gyro_noise_parts[1];
+        s.noise.gm_sigma_rad_s *= gyro_noise_parts[2];
         s.tracker_sigma_arcsec *= tracker_noise_scale;
         s.base_config.kind = k;
         s.base_config.predictor.shortest_window = shortest_window;
