@@ -38,10 +38,14 @@ std::string status_json(const StatusReport& r) {
   const auto* sr = r.sigma_rate_arcsec_s;
   std::string s;
   char b[512];
+  // The joint kind's prediction window M; null for a kind without one (kalman), not a 0 that
+  // reads as an empty window.
+  char window[16] = "null";
+  if (r.window_estimator) std::snprintf(window, sizeof window, "%d", o.window);
   std::snprintf(b, sizeof b,
-                "{\"healthy\": %s, \"unhealthy_reason\": \"%s\", \"uptime_s\": %.1f, \"cycles\": %llu, \"source\": \"%s\", \"window\": %d, "
+                "{\"healthy\": %s, \"unhealthy_reason\": \"%s\", \"uptime_s\": %.1f, \"cycles\": %llu, \"source\": \"%s\", \"window\": %s, "
                 "\"epoch_age_s\": %.1f, \"flags\": %u, \"tracker1_in_epoch\": %s, \"tracker2_in_epoch\": %s,\n",
-                r.healthy ? "true" : "false", r.reason.c_str(), r.uptime_s, ull(snap.cycles), source_name(r), o.window, epoch_age_s(r),
+                r.healthy ? "true" : "false", r.reason.c_str(), r.uptime_s, ull(snap.cycles), source_name(r), window, epoch_age_s(r),
                 o.flags, in_epoch(r, 1) ? "true" : "false", in_epoch(r, 2) ? "true" : "false");
   s += b;
   std::snprintf(b, sizeof b, " \"sigma_attitude_arcsec\": [%.2f, %.2f, %.2f], \"sigma_rate_arcsec_s\": [%.2f, %.2f, %.2f],\n", sa[0], sa[1],

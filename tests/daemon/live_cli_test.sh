@@ -138,6 +138,9 @@ done
 "$orientd" status --socket "$work/status.sock" --json > "$work/status.json"
 grep -q '"healthy": true' "$work/status.json" || { kill -9 $pid; fail "status JSON not healthy"; }
 grep -q '"runtime_counters": {"gyro_edges": [1-9]' "$work/status.json" || { kill -9 $pid; fail "status JSON lacks counters"; }
+# The kalman kind has no prediction window: null, not 0; the noise it measures is in the calibration.
+grep -q '"window": null' "$work/status.json" || { kill -9 $pid; fail "status JSON: the kalman kind's window is not null"; }
+grep -Eq '"noise_variance_ratio": [0-9.]+}.*"noise_measured_s": [0-9]' "$work/status.json" || { kill -9 $pid; fail "status JSON lacks the measured noise"; }
 sed -i "s/^seed = .*/seed = 9/" "$cfg"
 printf '\n[persist]\ninterval_s = 5.0\n' >> "$cfg"
 kill -HUP $pid
