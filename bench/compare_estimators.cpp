@@ -212,7 +212,7 @@ int main(int argc, char** argv) {
         c.gm_sigma_rad_s = gm * kRadPerArcsec;
         if (restart) {
           const auto first = sim::run_scenario(s, sc.skip_s);
-          s.restored = sim::RestoredState{first.calibration_end, first.lambda_end};
+          s.restored = PersistentState{first.calibration_end, first.lambda_end};
         }
         return s;
       }, sc.phase, sc.skip_s, [&](const sim::ScenarioRun& r) {

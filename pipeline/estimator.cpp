@@ -21,6 +21,8 @@ std::unique_ptr<Estimator> make_estimator(const EstimatorConfig& cfg) {
   return nullptr;
 }
 
+bool restore_state(Estimator& e, const PersistentState& s) { return e.import_calibration(s.calibration) && e.set_lambda(s.lambda); }
+
 bool estimator_has_window(const EstimatorConfig& cfg) { return cfg.kind == "joint"; }
 
 }  // namespace orientd

@@ -31,6 +31,16 @@ class Estimator {
   [[nodiscard]] virtual bool set_lambda(const Quat& lambda_st2_from_st1) = 0;
 };
 
+// What the daemon's state file keeps of an estimator (persist.*), and what a simulated restart
+// gives one: its calibration (the rate sensors' measured noise in it) and Λ.
+struct PersistentState {
+  CalibrationState calibration{};
+  Quat lambda = quat_identity();
+};
+// Gives `e` a saved state, calibration then Λ. False if either is refused; the calibration may
+// then already be taken, so a caller that refuses the state starts from a new estimator.
+[[nodiscard]] bool restore_state(Estimator& e, const PersistentState& s);
+
 // Builds the estimator named by cfg.kind; nullptr for an unknown kind (the loader rejects those).
 std::unique_ptr<Estimator> make_estimator(const EstimatorConfig& cfg);
 

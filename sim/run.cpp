@@ -13,7 +13,7 @@ ScenarioRun run_scenario(const ScenarioSpec& spec, double skip_s,
   ScenarioRun r;
   r.data = generate(spec);
   auto est = make_estimator(r.data.config);
-  if (spec.restored && !(est->import_calibration(spec.restored->calibration) && est->set_lambda(spec.restored->lambda)))
+  if (spec.restored && !restore_state(*est, *spec.restored))
     throw std::invalid_argument("run_scenario: the estimator refused the restored state");
   replay(*est, r.data.gyro, r.data.trackers, r.data.feed, [&](const EstimatorOutput& o) {
     r.outputs.push_back(o);

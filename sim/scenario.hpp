@@ -10,7 +10,7 @@
 
 #include "io/csv.hpp"
 #include "config/orientd_config.hpp"
-#include "pipeline/calibration.hpp"
+#include "pipeline/estimator.hpp"  // PersistentState
 #include "pipeline/estimator_config.hpp"
 #include "pipeline/feed_rule.hpp"
 #include "pipeline/samples.hpp"
@@ -39,12 +39,6 @@ struct GyroGap {
 inline constexpr double kControlResidualLowHz = 0.005;
 inline constexpr double kControlResidualHighHz = 0.1;
 inline constexpr int kControlResidualTerms = 6;
-
-// What the daemon's state file carries (persist.*): the calibration and Λ.
-struct RestoredState {
-  CalibrationState calibration{};
-  Quat lambda = quat_identity();
-};
 
 // Defaults draw the errors wider than the estimator assumes (its ground values, its white
 // tracker noise, its exact timing), so that a test on them shows what a user would get.
@@ -96,7 +90,7 @@ struct ScenarioSpec {
   EstimatorConfig base_config{};
   // Not simulated: a state the estimator is given before the run (run_scenario), as the daemon
   // restores its state file; e.g. what an earlier run of the same units ended with.
-  std::optional<RestoredState> restored;
+  std::optional<PersistentState> restored;
   // Polled during generation (may be null, not owned): once true, generate() returns early with
   // ScenarioData::cancelled set. The daemon sets it when SIGTERM arrives during start-up.
   const std::atomic<bool>* cancel = nullptr;

@@ -18,7 +18,7 @@ RunEstimator make_run_estimator(const OrientdConfig& cfg, const EstimatorConfig&
   std::string why;
   switch (load_state(path, est_cfg, st, why)) {
     case StateLoad::kLoaded:
-      if (r.estimator->import_calibration(st.calibration) && r.estimator->set_lambda(st.lambda)) {
+      if (restore_state(*r.estimator, st)) {
         const auto& n = st.calibration.rate_noise;
         char noise[128] = "";
         if (n.measured_s > 0.0)

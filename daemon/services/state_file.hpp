@@ -21,16 +21,11 @@
 #include <string>
 #include <string_view>
 
-#include "pipeline/calibration.hpp"
+#include "pipeline/estimator.hpp"  // PersistentState
 #include "pipeline/estimator_config.hpp"
 #include "pipeline/status.hpp"
 
 namespace orientd {
-
-struct PersistentState {
-  CalibrationState calibration{};
-  Quat lambda = quat_identity();
-};
 
 // Identifies the ground values (k, b, axes, Λ) a state was learned against.
 std::uint32_t ground_fingerprint(const EstimatorConfig& cfg);

@@ -392,7 +392,7 @@ Restarted restarted_noisier(double factor, bool keep_noise) {
     const auto ended = sim::run_scenario(first, 120);
     auto again = first;
     again.duration_s = 300;
-    again.restored = sim::RestoredState{ended.calibration_end, ended.lambda_end};
+    again.restored = PersistentState{ended.calibration_end, ended.lambda_end};
     if (!keep_noise) again.restored->calibration.rate_noise = RateNoiseState{};
     return again;
   }, "all", 30, [&](const sim::ScenarioRun& r) { out.starts += r.counters.kalman_manoeuvre_starts; });
