@@ -79,6 +79,12 @@ std::vector<Scenario> scenarios() {
                  s.gyro_steps.push_back({300.0, 0, 100.0 * kRadPerArcsec});
                  return s;
                }, "all", 120});
+  v.push_back({"mount_shift", [](std::uint64_t k) {
+                 auto s = base("orbital", 900, k);
+                 s.tracker2_shift_at_s = 300;
+                 s.tracker2_shift_arcsec = Vec3(30.0, 30.0, 30.0);
+                 return s;
+               }, "shifted", 0});
   v.push_back({"gap1s", [](std::uint64_t k) {
                  auto s = base("orbital", 600, k);
                  s.gyro_gaps.push_back({300.0, 1.0});
@@ -173,7 +179,7 @@ int main(int argc, char** argv) {
         "of the truth. At constant rate a lag cannot be told from a constant attitude error along the slew axis (Λ "
         "about tracker 1's boresight, the trackers' slow error), so one seed's figure can be ±0.5 ms off the mean. "
         "Cost: wall time per simulated run on this machine (one run, both kinds in it). Phases: \"all\" "
-        "is the whole run; slews are evaluated over the slew; a dead tracker from 30 s after its death.\n\n"
+        "is the whole run; slews are evaluated over the slew; a dead tracker from 30 s after its death; a mount shift (tracker 2's mounting turned by 30″ about each axis at 300 s of 900) from 30 s after it.\n\n"
         "| scenario | phase | kind | attitude X / Y / Z, ″ | rate X / Y / Z, ″/s | NEES attitude / rate | lag, ms | s per run |\n"
         "|---|---|---|---|---|---|---|---|\n";
   std::vector<std::string> kinds = kind == "both" ? std::vector<std::string>{"joint", "kalman"} : std::vector<std::string>{kind};

@@ -38,6 +38,7 @@ namespace orientd {
   X(epochs_out_of_order) \
   X(lambda_updates) \
   X(lambda_rejected) /* candidate Λ too far from the current one */ \
+  X(lambda_steps) /* Λ started again after a step (mount shift) */ \
   X(lambda_samples_rejected) /* single Λ̃ outside the gate */ \
   /* calibration */ \
   X(offset_estimates) \

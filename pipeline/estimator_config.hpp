@@ -61,6 +61,11 @@ struct FusionConfig {
   int lambda_window_pairs = 1800;            // window of recent pairs: grows from the first, then slides
   int lambda_update_every = 60;              // once the window is full, re-estimate every N pairs
   double lambda_accept_rad = 120.0 * kRadPerArcsec;  // a new Λ within this of the prior (ground) value
+  // A step of Λ in flight (tracker 2's mount shifted: a shock, a thermal snap): the per-axis
+  // median of the newest `lambda_step_pairs` samples, gated or not, against the current Λ; beyond
+  // χ² `lambda_step_chi2` (3 dof) Λ starts again from that median (pipeline/lambda_estimator.hpp).
+  int lambda_step_pairs = 20;
+  double lambda_step_chi2 = 40.0;
   double pair_gate_sigma = 6.0;              // pair disagreement gate (Mahalanobis, σ)
   Duration pair_tolerance = Duration::from_ms(2);    // "simultaneous" exposures
   Duration pair_wait = Duration::from_ms(200);       // wait for the partner after arrival

@@ -27,7 +27,7 @@ JointEstimator::JointEstimator(const EstimatorConfig& cfg)
       triad_(cfg.gyro),
       rates_(cfg.gyro.filter, samples_for(cfg.gyro.filter.window + cfg.gyro.filter.ma_window, cfg.gyro.nominal_rate_hz)),
       history_(samples_for(cfg.gyro_history, cfg.gyro.nominal_rate_hz)),
-      lambda_(cfg.fusion),
+      lambda_(cfg.fusion, cfg.tracker.slow_sigma_rad),
       calibration_(cfg.calibration, triad_),
       predictor_(cfg.predictor) {}
 
@@ -163,16 +163,20 @@ void JointEstimator::resolve_tracker2_alone(const TrackerSample& s2) {
   process_epoch(Epoch{s2.t_exposure, f.q_inertial_from_st1, f.sigma_st1_rad, EpochKind::kSingle2});
 }
 
-bool JointEstimator::add_lambda_sample(const Quat& q1, const Quat& q2, const Vec3& sigma, double extra_rad) {
-  // One Λ̃'s 1σ per st1 axis: tracker 1's own, tracker 2's seen in st1 axes, and any isotropic
-  // extra noise (a propagation).
+// One Λ̃'s 1σ per st1 axis: tracker 1's own, tracker 2's seen in st1 axes, and any isotropic
+// extra noise (a propagation).
+Vec3 JointEstimator::lambda_sample_sigma(const Vec3& sigma, double extra_rad) const {
   const Mat3 st1_from_st2 = lambda_.lambda().toRotationMatrix().transpose();
-  const Vec3 var = sigma.cwiseAbs2() + st1_from_st2.cwiseAbs2() * sigma.cwiseAbs2() + Vec3::Constant(2.0 * extra_rad * extra_rad);
-  const Vec3 sample_sigma = var.cwiseSqrt();
+  return (sigma.cwiseAbs2() + st1_from_st2.cwiseAbs2() * sigma.cwiseAbs2() + Vec3::Constant(2.0 * extra_rad * extra_rad)).cwiseSqrt();
+}
+
+bool JointEstimator::add_lambda_sample(const Quat& q1, const Quat& q2, const Vec3& sigma, double extra_rad) {
+  const Vec3 sample_sigma = lambda_sample_sigma(sigma, extra_rad);
   switch (lambda_.add_pair(q1, q2, cfg_.fusion.pair_gate_sigma * sample_sigma.norm(), sample_sigma)) {
     case LambdaEstimator::Result::kGated: ++counters_.lambda_samples_rejected; break;
     case LambdaEstimator::Result::kUpdated: ++counters_.lambda_updates; return true;
     case LambdaEstimator::Result::kUpdateRejected: ++counters_.lambda_rejected; break;
+    case LambdaEstimator::Result::kStep: ++counters_.lambda_steps; return true;
     case LambdaEstimator::Result::kUsed: break;
   }
   return false;
@@ -189,6 +193,15 @@ void JointEstimator::fuse(const TrackerSample& s1, const Quat& q2) {
     // (20″ about its boresight) in a window of fused epochs; only when pairs keep disagreeing
     // does the tracker that agrees with the gyro carry on alone.
     ++counters_.pairs_rejected;
+    // Pairs that keep disagreeing may be a step of Λ itself (tracker 2's mount shifted): the
+    // pair is offered to Λ's step test, which starts Λ again from the newest pairs if so.
+    const auto step = lambda_.add_rejected_pair(s1.q_inertial_from_st, q2, lambda_sample_sigma(sigma, 0.0));
+    if (step == LambdaEstimator::Result::kUpdateRejected) ++counters_.lambda_rejected;
+    if (step == LambdaEstimator::Result::kStep) {
+      ++counters_.lambda_steps;
+      consecutive_pair_rejections_ = 0;
+      return;
+    }
     if (++consecutive_pair_rejections_ < 3 || !last_epoch_) return;
     const auto d = gyro_delta(last_epoch_->t, s1.t_exposure);
     if (!d) return;

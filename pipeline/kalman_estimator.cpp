@@ -56,7 +56,7 @@ constexpr double kRateNoiseStep_s = 1.02;  // the most the scale moves in a seco
 }  // namespace
 
 KalmanEstimator::KalmanEstimator(const EstimatorConfig& cfg)
-    : cfg_(cfg), kcfg_(cfg.kalman), triad_(cfg.gyro), ground_(triad_.ground()), lambda_(cfg.fusion) {
+    : cfg_(cfg), kcfg_(cfg.kalman), triad_(cfg.gyro), ground_(triad_.ground()), lambda_(cfg.fusion, cfg.tracker.slow_sigma_rad) {
   const double block_s = kcfg_.block.to_seconds();
   min_block_samples_ = std::max(1, static_cast<int>(std::ceil(0.5 * block_s * cfg.gyro.nominal_rate_hz)));
   detector_blocks_ = std::clamp(static_cast<int>(std::lround(kcfg_.detector_window.to_seconds() / block_s)), 2, 64);
@@ -166,10 +166,13 @@ void KalmanEstimator::add_lambda_pair(const Quat& q1, const Quat& q2, double ext
   const Vec3 sample_sigma =
       (sigma.cwiseAbs2() + st1_from_st2.cwiseAbs2() * sigma.cwiseAbs2() + Vec3::Constant(extra_rad * extra_rad)).cwiseSqrt();
   if (extra_rad > 0.0) ++counters_.pairs_propagated; else ++counters_.pairs_simultaneous;
-  switch (lambda_.add_pair(q1, q2, cfg_.fusion.pair_gate_sigma * sample_sigma.norm(), sample_sigma)) {
+  // A carried pair shares each result with the pair before or after it (propagated_pair()).
+  const double shared = extra_rad > 0.0 ? 2.0 : 1.0;
+  switch (lambda_.add_pair(q1, q2, cfg_.fusion.pair_gate_sigma * sample_sigma.norm(), sample_sigma, shared)) {
     case LambdaEstimator::Result::kGated: ++counters_.lambda_samples_rejected; break;
     case LambdaEstimator::Result::kUpdated: ++counters_.lambda_updates; break;
     case LambdaEstimator::Result::kUpdateRejected: ++counters_.lambda_rejected; break;
+    case LambdaEstimator::Result::kStep: ++counters_.lambda_steps; break;
     case LambdaEstimator::Result::kUsed: break;
   }
 }

@@ -1,34 +1,95 @@
 #include "pipeline/lambda_estimator.hpp"
 
+#include <algorithm>
+
 namespace orientd {
 
-LambdaEstimator::LambdaEstimator(const FusionConfig& cfg)
+namespace {
+// The variance of a median of K normal samples, over the mean's (large K).
+constexpr double kMedianVarianceFactor = 1.5707963267948966;
+}  // namespace
+
+LambdaEstimator::LambdaEstimator(const FusionConfig& cfg, double slow_sigma_rad)
     : cfg_(cfg),
-      prior_(cfg.lambda_ground.normalized()),
+      slow_var_(slow_sigma_rad * slow_sigma_rad),
+      anchor_(cfg.lambda_ground.normalized()),
+      prior_(anchor_),
       lambda_(prior_),
       information_(Vec3::Constant(1.0 / (cfg.lambda_ground_sigma_rad * cfg.lambda_ground_sigma_rad))),
-      ring_(static_cast<std::size_t>(cfg.lambda_window_pairs)) {}
+      ring_(static_cast<std::size_t>(cfg.lambda_window_pairs)),
+      recent_(static_cast<std::size_t>(std::max(cfg.lambda_step_pairs, 1))),
+      scratch_(recent_.size()) {}
 
-bool LambdaEstimator::set_lambda(const Quat& l) {
-  if (!is_unit_quaternion(l, 1e-6)) return false;
-  prior_ = l.normalized();
-  lambda_ = prior_;
+void LambdaEstimator::clear_window() {
   information_ = Vec3::Constant(1.0 / (cfg_.lambda_ground_sigma_rad * cfg_.lambda_ground_sigma_rad));
   sum_wd_ = sum_w_ = Vec3::Zero();
   since_recompute_ = 0;
   size_ = 0;
   head_ = 0;
   since_update_ = 0;
+  recent_size_ = 0;
+  recent_head_ = 0;
+}
+
+bool LambdaEstimator::set_lambda(const Quat& l) {
+  if (!is_unit_quaternion(l, 1e-6)) return false;
+  anchor_ = prior_ = lambda_ = l.normalized();
+  clear_window();
   return true;
 }
 
-LambdaEstimator::Result LambdaEstimator::add_pair(const Quat& q1, const Quat& q2, double gate_rad,
-                                                  const Vec3& sample_sigma) {
-  Quat sample = q2.conjugate() * q1;
+LambdaEstimator::Result LambdaEstimator::step_test() {
+  const std::size_t k = recent_.size();
+  if (recent_size_ < k) return Result::kUsed;
+  // The recent samples are deviations from prior_; the current Λ is prior_ ⊗ exp(δ̂).
+  const Vec3 current = log_rotvec(prior_.conjugate() * lambda_);
+  Vec3 median = Vec3::Zero(), var = Vec3::Zero();
+  for (int a = 0; a < 3; ++a) {
+    double mean_var = 0.0;
+    for (std::size_t i = 0; i < k; ++i) {
+      scratch_[i] = recent_[i].delta_rad[a];
+      mean_var += 1.0 / recent_[i].weight[a];
+    }
+    const auto mid = scratch_.begin() + static_cast<std::ptrdiff_t>(k / 2);
+    std::nth_element(scratch_.begin(), mid, scratch_.end());
+    median[a] = *mid;
+    var[a] = kMedianVarianceFactor * mean_var / static_cast<double>(k * k) + 1.0 / information_[a] + 2.0 * slow_var_;
+  }
+  const Vec3 off = median - current;
+  if (off.cwiseAbs2().cwiseQuotient(var).sum() <= cfg_.lambda_step_chi2) return Result::kUsed;
+  const Quat stepped = (prior_ * exp_rotvec(median)).normalized();
+  if (angle_between(stepped, anchor_) > cfg_.lambda_accept_rad) return Result::kUpdateRejected;
+  prior_ = lambda_ = stepped;
+  clear_window();
+  in_flight_ = true;
+  return Result::kStep;
+}
+
+LambdaEstimator::Sample LambdaEstimator::observe(const Quat& q1, const Quat& q2, const Vec3& sample_sigma,
+                                                 double shared, Quat& sample) {
+  sample = q2.conjugate() * q1;
   sample.normalize();
   sample = align_hemisphere(sample, lambda_);
-  if (angle_between(sample, lambda_) > gate_rad) return Result::kGated;
   const Sample added{log_rotvec(prior_.conjugate() * sample), sample_sigma.cwiseProduct(sample_sigma).cwiseInverse()};
+  recent_[recent_head_] = Sample{added.delta_rad, added.weight / shared};
+  recent_head_ = (recent_head_ + 1) % recent_.size();
+  recent_size_ = std::min(recent_size_ + 1, recent_.size());
+  return added;
+}
+
+LambdaEstimator::Result LambdaEstimator::add_rejected_pair(const Quat& q1, const Quat& q2, const Vec3& sample_sigma) {
+  Quat sample;
+  observe(q1, q2, sample_sigma, 1.0, sample);
+  const Result step = step_test();
+  return step == Result::kUsed ? Result::kGated : step;
+}
+
+LambdaEstimator::Result LambdaEstimator::add_pair(const Quat& q1, const Quat& q2, double gate_rad,
+                                                  const Vec3& sample_sigma, double shared) {
+  Quat sample;
+  const Sample added = observe(q1, q2, sample_sigma, shared, sample);
+  if (const Result step = step_test(); step != Result::kUsed) return step;
+  if (angle_between(sample, lambda_) > gate_rad) return Result::kGated;
   const bool growing = size_ < ring_.size();
   if (!growing) {  // the oldest leaves the window
     sum_wd_ -= ring_[head_].weight.cwiseProduct(ring_[head_].delta_rad);
@@ -55,8 +116,9 @@ LambdaEstimator::Result LambdaEstimator::add_pair(const Quat& q1, const Quat& q2
   const Vec3 num = sum_wd_;
   const Vec3 den = sum_w_ + Vec3::Constant(prior_weight);
   const Vec3 delta = num.cwiseQuotient(den);
-  if (delta.norm() > cfg_.lambda_accept_rad) return Result::kUpdateRejected;
-  lambda_ = (prior_ * exp_rotvec(delta)).normalized();
+  const Quat candidate = (prior_ * exp_rotvec(delta)).normalized();
+  if (angle_between(candidate, anchor_) > cfg_.lambda_accept_rad) return Result::kUpdateRejected;
+  lambda_ = candidate;
   information_ = den;
   in_flight_ = true;
   return Result::kUpdated;

@@ -15,6 +15,17 @@
 // re-estimated after every pair while the window grows, then every `update_every` pairs. A
 // candidate further than `accept_rad` from the prior is refused and counted (a corrupted window
 // or a wrong ground value, not a drift).
+//
+// A step in flight (tracker 2's mount shifted by a shock or a thermal snap) would otherwise be
+// followed only as the window turns over (30 min), or not at all where the step is beyond the
+// gate: so every sample, gated or not, also joins a short ring of the newest `lambda_step_pairs`,
+// and the ring's per-axis median (robust to the outliers a tracker flags valid) is tested
+// against the current Λ at χ² `lambda_step_chi2`, with the median's own variance (π/2·σp²/K),
+// Λ's, and the two trackers' slow error (tracker.slow_sigma per axis and tracker: it does not
+// average over the ring's seconds). Beyond it, Λ starts again as at start-up: the median as the
+// prior with the ground value's 1σ, an empty window (counted: Result::kStep). A step that would
+// take Λ further than `accept_rad` from the ground (or restored, or commanded) value is refused
+// like any such candidate.
 #pragma once
 
 #include <cstdint>
@@ -26,13 +37,19 @@ namespace orientd {
 
 class LambdaEstimator {
  public:
-  explicit LambdaEstimator(const FusionConfig& cfg);
+  // slow_sigma_rad: 1σ per axis of each tracker's slowly varying error (tracker.slow_sigma).
+  LambdaEstimator(const FusionConfig& cfg, double slow_sigma_rad);
 
-  enum class Result { kUsed, kGated, kUpdated, kUpdateRejected };
+  enum class Result { kUsed, kGated, kUpdated, kUpdateRejected, kStep };
   // Feeds one simultaneous pair: the gate angle for a single sample, and that sample's 1σ per
-  // st1 axis.
+  // st1 axis. `shared`: 2 when each tracker result is in two consecutive pairs (the kalman kind's
+  // carried pairs), so the step test counts the newest samples as half as many independent ones.
   Result add_pair(const Quat& q_inertial_from_st1, const Quat& q_inertial_from_st2, double gate_rad,
-                  const Vec3& sample_sigma_st1_rad);
+                  const Vec3& sample_sigma_st1_rad, double shared = 1.0);
+
+  // A pair the caller refused before Λ (the joint kind's pair gate): it joins the step test only
+  // (kStep, kUpdateRejected, or kGated).
+  Result add_rejected_pair(const Quat& q1, const Quat& q2, const Vec3& sample_sigma_st1_rad);
 
   const Quat& lambda() const { return lambda_; }
   // A new prior (restored state or a command); clears the window. Refused (false) unless a unit
@@ -47,7 +64,16 @@ class LambdaEstimator {
     Vec3 delta_rad;   // log(prior⁻¹ ⊗ Λ̃), st1 axes
     Vec3 weight;      // 1/σp² per axis
   };
+  // The sample Λ̃ of a pair (hemisphere of the current Λ), joined to the step test's ring.
+  Sample observe(const Quat& q1, const Quat& q2, const Vec3& sample_sigma, double shared, Quat& sample);
+  // Whether the newest samples say Λ stepped; if so, starts again from their median (kStep), or
+  // refuses a median beyond accept_rad (kUpdateRejected); kUsed: no step.
+  Result step_test();
+  void clear_window();
+
   FusionConfig cfg_;
+  double slow_var_ = 0.0;  // rad², per axis and tracker
+  Quat anchor_;            // the ground, restored or commanded value: what accept_rad is from
   Quat prior_;
   Quat lambda_;
   bool in_flight_ = false;
@@ -57,6 +83,10 @@ class LambdaEstimator {
   int since_update_ = 0;
   int since_recompute_ = 0;
   Vec3 sum_wd_ = Vec3::Zero(), sum_w_ = Vec3::Zero();  // Σ w·δ and Σ w over the window
+  // The newest samples for the step test, gated or not (allocated once).
+  std::vector<Sample> recent_;
+  std::size_t recent_head_ = 0, recent_size_ = 0;
+  std::vector<double> scratch_;  // one axis of recent_, for the median
 };
 
 }  // namespace orientd

@@ -167,7 +167,9 @@ ScenarioData generate(const ScenarioSpec& s) {
       ts.t_arrival = at_seconds(ta);
       ts.tracker = id;
       const Quat q_body = truth.q_at(te);
-      const Quat q_st = id == 1 ? q_body : (q_body * st1_from_st2).normalized();
+      Quat q_st = id == 1 ? q_body : (q_body * st1_from_st2).normalized();
+      if (id == 2 && s.tracker2_shift_at_s >= 0.0 && te >= s.tracker2_shift_at_s)
+        q_st = (q_st * exp_rotvec(s.tracker2_shift_arcsec * kRadPerArcsec)).normalized();
       const double rate_deg_s = truth.omega_at(te).norm() / kRadPerDeg;
       const Vec3 sigma = s.tracker_sigma_arcsec * kRadPerArcsec * (1.0 + s.tracker_sigma_growth_per_deg_s * rate_deg_s);
       Vec3 xi = tracker_error_rotvec(sigma, trk) + lf_error(id, te);
@@ -182,6 +184,8 @@ ScenarioData generate(const ScenarioSpec& s) {
       if (!lost) out.trackers.push_back(ts);
     }
   }
+  if (s.tracker2_shift_at_s >= 0.0 && s.tracker2_shift_at_s <= s.duration_s)  // Λ at the end of the run
+    out.true_lambda = (st1_from_st2 * exp_rotvec(s.tracker2_shift_arcsec * kRadPerArcsec)).conjugate().normalized();
   std::stable_sort(out.trackers.begin(), out.trackers.end(),
                    [](const TrackerSample& a, const TrackerSample& b) { return a.t_arrival < b.t_arrival; });
 
@@ -196,6 +200,11 @@ ScenarioData generate(const ScenarioSpec& s) {
     phase("coast", t1, t2);
     phase("decel", t2, t3);
     phase("after", t3, s.duration_s + 1.0);
+  }
+  if (s.tracker2_shift_at_s >= 0.0) {
+    // The 30 s after tracker 2's mount shift, and the rest of the run.
+    phase("shift", s.tracker2_shift_at_s, s.tracker2_shift_at_s + 30.0);
+    phase("shifted", s.tracker2_shift_at_s + 30.0, s.duration_s + 1.0);
   }
   if (s.dropout_start_s >= 0.0) {
     phase("dropout", s.dropout_start_s, s.dropout_start_s + s.dropout_length_s);

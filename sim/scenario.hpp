@@ -66,6 +66,10 @@ struct ScenarioSpec {
   double dropout_length_s = 0.0;
   double tracker2_dead_after_s = -1.0;  // tracker 2 silent from then on
   double tracker2_back_after_s = -1.0;  // ... and back from then (≥ 0: an outage, not a death)
+  // Tracker 2's mounting turns by this rotation vector (its own axes, arcsec) from then on (≥ 0):
+  // a mount shift after a shock or a thermal snap, so the true Λ steps.
+  double tracker2_shift_at_s = -1.0;
+  Vec3 tracker2_shift_arcsec = Vec3::Zero();
   std::vector<GyroStep> gyro_steps;
   std::vector<GyroGap> gyro_gaps;
   double gyro_time_jitter_s = 20e-6;        // each sample taken up to ± this off its stamp
@@ -105,7 +109,7 @@ struct ScenarioData {
   // Truth of what calibration should find, for evaluation.
   std::array<double, 3> true_scale_per_rad_s{};
   std::array<double, 3> true_offset_end{};   // offsets at the end of the run
-  Quat true_lambda = quat_identity();
+  Quat true_lambda = quat_identity();  // at the end of the run (after a mount shift, the new one)
   std::vector<Phase> phases;            // named intervals for evaluation (slew phases, faults)
   bool cancelled = false;               // spec.cancel was set: the data is incomplete
 };

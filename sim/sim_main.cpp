@@ -2,6 +2,7 @@
 //   orientd-sim --motion slew --duration 400 --seed 1 --out DIR
 // DIR gets gyro.csv, trackers.csv, truth.csv, phases.csv and config.toml.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -34,6 +35,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 86400.0))
       ->needs(dead2);
   app.add_option("--gyro-step", steps, "T:SENSOR:ARCSEC_S offset step of a sensor (1..3)");
+  std::string shift;
+  app.add_option("--tracker2-shift", shift, "T:X:Y:Z tracker 2's mount turns by this rotation vector (its axes, arcsec) at T s");
   app.add_option("--scale-error", s.scale_error_rel, "1 sigma relative scale error vs ground");
   app.add_option("--offset-error", s.offset_error_arcsec_s, "1 sigma offset error vs ground, arcsec/s");
   app.add_option("--lambda-error", s.lambda_ground_error_arcsec, "1 sigma per axis of the ground Lambda's error, arcsec")
@@ -62,6 +65,17 @@ int main(int argc, char** argv) {
       return 2;
     }
     s.gyro_steps.push_back({t, sensor - 1, a * kRadPerArcsec});
+  }
+  if (!shift.empty()) {
+    double t = 0, x = 0, y = 0, z = 0;
+    if (std::sscanf(shift.c_str(), "%lf:%lf:%lf:%lf", &t, &x, &y, &z) != 4 || !(t >= 0) || !std::isfinite(t) ||
+        !(Vec3(x, y, z).norm() <= 3600.0)) {
+      std::fprintf(stderr, "orientd-sim: --tracker2-shift '%s': expected T:X:Y:Z (T >= 0 s, the rotation at most 3600 arcsec)\n",
+                   shift.c_str());
+      return 2;
+    }
+    s.tracker2_shift_at_s = t;
+    s.tracker2_shift_arcsec = Vec3(x, y, z);
   }
   for (const auto& g : gaps) {
     double t = 0, len = 0;
