@@ -13,8 +13,8 @@
 // So after N pairs an axis is known to about σp/√N, as the data allow, and a ground value far
 // outside its uncertainty is forgotten within a few pairs. There is no waiting period: Λ is
 // re-estimated after every pair while the window grows, then every `update_every` pairs. A
-// candidate further than `accept_rad` from the prior is refused and counted (a corrupted window
-// or a wrong ground value, not a drift).
+// candidate further than `accept_rad` from the ground (or restored, or commanded) value is
+// refused and counted (a corrupted window or a wrong ground value, not a drift).
 //
 // A step in flight (tracker 2's mount shifted by a shock or a thermal snap) would otherwise be
 // followed only as the window turns over (30 min), or not at all where the step is beyond the
