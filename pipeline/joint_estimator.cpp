@@ -163,15 +163,9 @@ void JointEstimator::resolve_tracker2_alone(const TrackerSample& s2) {
   process_epoch(Epoch{s2.t_exposure, f.q_inertial_from_st1, f.sigma_st1_rad, EpochKind::kSingle2});
 }
 
-// One Λ̃'s 1σ per st1 axis: tracker 1's own, tracker 2's seen in st1 axes, and any isotropic
-// extra noise (a propagation).
-Vec3 JointEstimator::lambda_sample_sigma(const Vec3& sigma, double extra_rad) const {
-  const Mat3 st1_from_st2 = lambda_.lambda().toRotationMatrix().transpose();
-  return (sigma.cwiseAbs2() + st1_from_st2.cwiseAbs2() * sigma.cwiseAbs2() + Vec3::Constant(2.0 * extra_rad * extra_rad)).cwiseSqrt();
-}
-
 bool JointEstimator::add_lambda_sample(const Quat& q1, const Quat& q2, const Vec3& sigma, double extra_rad) {
-  const Vec3 sample_sigma = lambda_sample_sigma(sigma, extra_rad);
+  // The propagation's extra variance as 2·extra² (the joint kind's figure, as before).
+  const Vec3 sample_sigma = lambda_.sample_sigma(sigma, 2.0 * extra_rad * extra_rad);
   switch (lambda_.add_pair(q1, q2, cfg_.fusion.pair_gate_sigma * sample_sigma.norm(), sample_sigma)) {
     case LambdaEstimator::Result::kGated: ++counters_.lambda_samples_rejected; break;
     case LambdaEstimator::Result::kUpdated: ++counters_.lambda_updates; return true;
@@ -195,7 +189,7 @@ void JointEstimator::fuse(const TrackerSample& s1, const Quat& q2) {
     ++counters_.pairs_rejected;
     // Pairs that keep disagreeing may be a step of Λ itself (tracker 2's mount shifted): the
     // pair is offered to Λ's step test, which starts Λ again from the newest pairs if so.
-    const auto step = lambda_.add_rejected_pair(s1.q_inertial_from_st, q2, lambda_sample_sigma(sigma, 0.0));
+    const auto step = lambda_.add_rejected_pair(s1.q_inertial_from_st, q2, lambda_.sample_sigma(sigma, 0.0));
     if (step == LambdaEstimator::Result::kUpdateRejected) ++counters_.lambda_rejected;
     if (step == LambdaEstimator::Result::kStep) {
       ++counters_.lambda_steps;

@@ -54,7 +54,6 @@ class JointEstimator final : public Estimator {
   void fuse(const TrackerSample& s1, const Quat& q2);
   // True when it re-estimated Λ.
   bool add_lambda_sample(const Quat& q1, const Quat& q2, const Vec3& tracker_sigma_rad, double extra_rad);
-  Vec3 lambda_sample_sigma(const Vec3& tracker_sigma_rad, double extra_rad) const;
   void process_epoch(const Epoch& e);
   double rate_scale() const;  // tracker accuracy growth factor at the current (filtered) rate
   // Rotation between two instants from the rate sensors, only on a clean path (no gap).

@@ -162,9 +162,7 @@ void KalmanEstimator::on_tracker(const TrackerSample& s_in) {
 // its 1σ per st1 axis is tracker 1's, tracker 2's seen in st1 axes and the carrying's (isotropic).
 void KalmanEstimator::add_lambda_pair(const Quat& q1, const Quat& q2, double extra_rad) {
   const Vec3 sigma = cfg_.tracker.sigma_rad * (1.0 + cfg_.tracker.sigma_growth_per_deg_s * horizon_.f.rate().norm() / kRadPerDeg);
-  const Mat3 st1_from_st2 = lambda_.lambda().toRotationMatrix().transpose();
-  const Vec3 sample_sigma =
-      (sigma.cwiseAbs2() + st1_from_st2.cwiseAbs2() * sigma.cwiseAbs2() + Vec3::Constant(extra_rad * extra_rad)).cwiseSqrt();
+  const Vec3 sample_sigma = lambda_.sample_sigma(sigma, extra_rad * extra_rad);
   if (extra_rad > 0.0) ++counters_.pairs_propagated; else ++counters_.pairs_simultaneous;
   // A carried pair shares each result with the pair before or after it (propagated_pair()).
   const double shared = extra_rad > 0.0 ? 2.0 : 1.0;

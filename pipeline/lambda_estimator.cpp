@@ -20,6 +20,11 @@ LambdaEstimator::LambdaEstimator(const FusionConfig& cfg, double slow_sigma_rad)
       recent_(static_cast<std::size_t>(std::max(cfg.lambda_step_pairs, 1))),
       scratch_(recent_.size()) {}
 
+Vec3 LambdaEstimator::sample_sigma(const Vec3& sigma, double extra_var) const {
+  const Mat3 st1_from_st2 = lambda_.toRotationMatrix().transpose();
+  return (sigma.cwiseAbs2() + st1_from_st2.cwiseAbs2() * sigma.cwiseAbs2() + Vec3::Constant(extra_var)).cwiseSqrt();
+}
+
 void LambdaEstimator::clear_window() {
   information_ = Vec3::Constant(1.0 / (cfg_.lambda_ground_sigma_rad * cfg_.lambda_ground_sigma_rad));
   sum_wd_ = sum_w_ = Vec3::Zero();

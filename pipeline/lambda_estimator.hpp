@@ -51,6 +51,11 @@ class LambdaEstimator {
   // (kStep, kUpdateRejected, or kGated).
   Result add_rejected_pair(const Quat& q1, const Quat& q2, const Vec3& sample_sigma_st1_rad);
 
+  // One Λ̃'s 1σ per st1 axis from the trackers' 1σ (each in its own axes, the same for both):
+  // tracker 1's own, tracker 2's seen in st1 axes through the current Λ, and an isotropic extra
+  // variance (a propagation's).
+  Vec3 sample_sigma(const Vec3& tracker_sigma_rad, double extra_var_rad2) const;
+
   const Quat& lambda() const { return lambda_; }
   // A new prior (restored state or a command); clears the window. Refused (false) unless a unit
   // quaternion.
