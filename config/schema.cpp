@@ -191,7 +191,7 @@ const std::vector<KeySpec>& key_specs() {
       {"calibration.offset_interval_s", Kind::kDuration, "s", 1.0, 120.0, 1, "span of one offset estimate",
        FIELD(estimator.calibration.offset_interval)},
       {"calibration.scale_min_rate_deg_s", Kind::kDouble, "deg/s", 0.0, 100.0, kRadPerDeg,
-       "scale factors are estimated only above this rate on the sensor's axis", FIELD(estimator.calibration.scale_min_rate_rad_s)},
+       "scale factors are estimated only above this rate on the sensor's axis (both kinds)", FIELD(estimator.calibration.scale_min_rate_rad_s)},
       {"calibration.scale_interval_s", Kind::kDuration, "s", 0.5, 10.0, 1, "span of one scale estimate",
        FIELD(estimator.calibration.scale_interval)},
       {"calibration.average_count", Kind::kInt, "estimates", 1, 32, 1, "moving mean of this many instantaneous estimates",

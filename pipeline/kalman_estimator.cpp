@@ -71,11 +71,14 @@ KalmanEstimator::KalmanEstimator(const EstimatorConfig& cfg)
   ref_from_sensor_rates_ = sensor_from_ref.inverse();  // the triad is checked non-degenerate at config load
   horizon_.f.set_axes(axes);
   pass_.f.set_axes(axes);
+  horizon_.f.set_scale_min_rate(cfg.calibration.scale_min_rate_rad_s);
+  pass_.f.set_scale_min_rate(cfg.calibration.scale_min_rate_rad_s);
   const int terms = std::clamp(kcfg_.residual_terms, 0, kKfResidualTerms);
   std::array<double, kKfResidualTerms> f0{}, sigma{};
   residual_terms(cfg.predictor.residual_rms_rad, cfg.predictor.residual_band_hz, terms, f0.data(), sigma.data());
   for (int k = 0; k < terms; ++k) residual_model_[k] = KalmanResidualTerm{f0[k], sigma[k]};
   companion_.f.set_axes(axes);
+  companion_.f.set_scale_min_rate(cfg.calibration.scale_min_rate_rad_s);
   companion_.f.set_residual(residual_model_);
   companion_on_ = companion_.f.has_residual();
 }
@@ -836,6 +839,8 @@ void KalmanEstimator::advance_horizon(Timestamp t_target) {
     }
     if (shadow_.active && (!horizon_.det.manoeuvre || horizon_.t - horizon_.det.entered_at > kcfg_.change_window)) shadow_.active = false;
     ++counters_.kalman_gyro_blocks;
+    const auto held = horizon_.f.scale_considered();
+    for (int i = 0; i < 3; ++i) scale_blocks_[i] += held[i] ? 0 : 1;
     if (change_ahead_ && horizon_.t >= *change_ahead_) change_ahead_.reset();
   }
 }
@@ -1062,7 +1067,7 @@ CalibrationState KalmanEstimator::calibration() const {
     c.params.scale_per_rad_s[i] = k_g * (1.0 + horizon_.f.scale()[i]);
     c.params.offset[i] = ground_.offset[i] + k_g * horizon_.f.bias()[i];
     c.offset_updates[i] = static_cast<std::uint32_t>(std::min<std::uint64_t>(counters_.kalman_gyro_blocks, 0xffffffffu));
-    c.scale_updates[i] = c.offset_updates[i];
+    c.scale_updates[i] = static_cast<std::uint32_t>(std::min<std::uint64_t>(scale_blocks_[i], 0xffffffffu));
   }
   return c;
 }

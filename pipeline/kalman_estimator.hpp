@@ -213,6 +213,9 @@ class KalmanEstimator final : public Estimator {
   Step step_;  // scratch for the step hypothesis (run_step_hypothesis)
   // Each tracker's results in a row the horizon took and companion_ or chosen_ refused.
   std::array<int, 2> companion_refusals_{};
+  // Per sensor, the horizon's blocks in which its scale factor was estimated, not held (the
+  // calibration's scale_updates; KalmanFilter::set_scale_min_rate).
+  std::array<std::uint64_t, 3> scale_blocks_{};
   int consecutive_gated_ = 0;       // tracker results refused in a row ...
   unsigned gated_trackers_ = 0;     // ... and from which trackers (bit 0: 1, bit 1: 2)
   // A change of motion the output pass detected ahead of the horizon (a manoeuvre's start, or a

@@ -202,6 +202,24 @@ void KalmanFilter::predict(double dt, const KalmanProcessNoise& n) {
   predict_residual(dt);
 }
 
+std::array<bool, 3> KalmanFilter::scale_considered() const {
+  std::array<bool, 3> c{};
+  for (int i = 0; i < 3; ++i) c[i] = std::fabs(axes_[i].dot(omega_)) < scale_min_rate_rad_s_;
+  return c;
+}
+
+// With the gain K' = K except zero rows for the consider states c, Joseph's form
+// (I − K'H)P(I − K'H)ᵀ + K'RK'ᵀ equals the optimal update P − K·H·P everywhere but the c × c
+// block, which stays as it was: so the optimal update is made, then that block put back.
+void KalmanFilter::keep_considered(const std::array<bool, 3>& considered, const Mat3& before, KfVec& dx) {
+  for (int a = 0; a < 3; ++a) {
+    if (!considered[a]) continue;
+    dx[kScale + a] = 0.0;
+    for (int b = 0; b < 3; ++b)
+      if (considered[b]) P_(kScale + a, kScale + b) = before(a, b);
+  }
+}
+
 void KalmanFilter::inject(const KfVec& dx) {
   q_ = (q_ * exp_rotvec(dx.segment<3>(kTheta))).normalized();
   omega_ += dx.segment<3>(kOmega);
@@ -221,6 +239,7 @@ KalmanFilter::Innovation KalmanFilter::update_gyro(const Vec3& z, double lag_s, 
   // The residual's rate counts at the block's end (its change over the block's lag, about
   // 2″/s² × 25 ms, is left out).
   Innovation out;
+  const auto considered = scale_considered();
   for (int i = 0; i < 3; ++i) {
     const Vec3& ax = axes_[i];
     const Vec3 w_mean = omega_ - alpha_ * lag_s + residual_rate_sum();
@@ -237,8 +256,11 @@ KalmanFilter::Innovation KalmanFilter::update_gyro(const Vec3& z, double lag_s, 
     const double s = hph + r_var[i];
     const double nu = z[i] - h;
     const KfVec k = ph / s;
+    const Mat3 scale_cov = P_.block<3, 3>(kScale, kScale);
     P_.noalias() -= k * ph.transpose();
-    inject(k * nu);
+    KfVec dx = k * nu;
+    keep_considered(considered, scale_cov, dx);
+    inject(dx);
     out.nu[i] = nu;
     out.s_diag[i] = s;
     out.nis += nu * nu / s;
@@ -273,9 +295,13 @@ bool KalmanFilter::update_tracker(const Quat& q_meas, const Quat& c, const Mat3&
   }
   if (!(nis <= gate_nis)) return false;
   const Eigen::Matrix<double, kKfN, 3> k = ldlt.solve(ph.transpose()).transpose();
+  const auto considered = scale_considered();
+  const Mat3 scale_cov = P_.block<3, 3>(kScale, kScale);
   P_.noalias() -= k * ph.transpose();
+  KfVec dx = ph * s_inv_r;
+  keep_considered(considered, scale_cov, dx);
   P_ = 0.5 * (P_ + P_.transpose()).eval();
-  inject(ph * s_inv_r);
+  inject(dx);
   return true;
 }
 

@@ -65,6 +65,15 @@ class KalmanFilter {
 
   // Sensitive axes of the three rate sensors in the reference frame.
   void set_axes(const std::array<Vec3, 3>& axes) { axes_ = axes; }
+  // Sensor i's scale-factor error is observable only through s_i·a_iᵀω, and at a small rate it
+  // cannot be told from the offset; there the filter would still move it, on the innovations'
+  // slight biases (a tracker's slowly varying error), far beyond what the data say (−6 % in 30 min
+  // of orbital flight with that error at 3″). So while |a_iᵀω| is below this rate, s_i is a
+  // "consider" state (Schmidt–Kalman): it keeps its value and its variance, and its covariance
+  // with the other states still shapes their gains. 0: always estimated.
+  void set_scale_min_rate(double rad_s) { scale_min_rate_rad_s_ = rad_s; }
+  // Which scale factors the next update holds (at the filter's current rate).
+  std::array<bool, 3> scale_considered() const;
 
   // The residual model (all terms zero: none). Set before reset().
   void set_residual(const KalmanResidualModel& m) { residual_ = m; }
@@ -125,6 +134,10 @@ class KalmanFilter {
 
  private:
   void inject(const KfVec& dx);
+  // The Schmidt update's two changes to an optimal one for the scale factors held now
+  // (scale_considered()): their rows of the correction zeroed, and their own covariance block
+  // (saved before the update as `before`) put back.
+  void keep_considered(const std::array<bool, 3>& considered, const Mat3& before, KfVec& dx);
   void predict_residual(double dt_s);
   // Axis a's residual states get the stationary variance (their rows and columns zero before).
   void set_residual_stationary(int a);
@@ -137,6 +150,7 @@ class KalmanFilter {
   Vec3 omega_ = Vec3::Zero(), alpha_ = Vec3::Zero(), bias_ = Vec3::Zero(), gm_ = Vec3::Zero(), scale_ = Vec3::Zero();
   KfMat P_ = KfMat::Identity();
   std::array<Vec3, 3> axes_{Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()};
+  double scale_min_rate_rad_s_ = 0.0;
 };
 
 }  // namespace orientd

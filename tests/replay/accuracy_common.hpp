@@ -92,6 +92,18 @@ struct LagPool {
   }
 };
 
+// Per-axis RMS pooled over seeds (root of the mean of their squares), and one phase's attitude RMS.
+struct RmsPool {
+  Vec3 sum2 = Vec3::Zero();
+  int n = 0;
+  void add(const Vec3& rms) { sum2 += rms.cwiseAbs2(), ++n; }
+  Vec3 rms() const { return (sum2 / n).cwiseSqrt(); }
+};
+
+inline Vec3 rms_of(const sim::PhaseResult& p) {
+  return Vec3(p.attitude_arcsec.rms[0], p.attitude_arcsec.rms[1], p.attitude_arcsec.rms[2]);
+}
+
 inline void expect_within(const Vec3& v, double bound, const std::string& what) {
   for (int a = 0; a < 3; ++a) EXPECT_LE(v[a], bound) << what << " axis " << a;
 }

@@ -27,19 +27,8 @@ sim::ScenarioSpec shifted(std::uint64_t seed, const char* kind, const Vec3& shif
   return s;
 }
 
-struct Pool {
-  Vec3 sum2 = Vec3::Zero();
-  int n = 0;
-  void add(const Vec3& rms) { sum2 += rms.cwiseAbs2(), ++n; }
-  Vec3 rms() const { return (sum2 / n).cwiseSqrt(); }
-};
-
-Vec3 rms_of(const sim::PhaseResult& p) {
-  return Vec3(p.attitude_arcsec.rms[0], p.attitude_arcsec.rms[1], p.attitude_arcsec.rms[2]);
-}
-
 void expect_follows_a_shift(const char* kind) {
-  Pool after, reference, first30, without;
+  RmsPool after, reference, first30, without;
   for (const auto seed : kSeeds) {
     double step_at_s = -1.0;
     const auto run = sim::run_scenario(shifted(seed, kind, kShift_arcsec), 120.0, [&](const EstimatorOutput& o, const Estimator& e) {
