@@ -122,6 +122,46 @@ TEST(KalmanFilter, GateRefusesAFarTrackerAndLeavesTheStateAlone) {
   EXPECT_EQ((f.P() - p_before).norm(), 0.0);
 }
 
+// Below set_scale_min_rate on a sensor's axis its scale factor is a consider state: an update
+// leaves its value and its own variance exactly as they were (gyro and tracker updates alike),
+// while its covariance with the rest still changes; above that rate it is estimated.
+TEST(KalmanFilter, ScaleFactorsBelowTheRateAreHeld) {
+  const Mat3 r = Vec3(2, 2, 20).cwiseProduct(Vec3(2, 2, 20)).asDiagonal() * (kRadPerArcsec * kRadPerArcsec);
+  const int s0 = KalmanFilter::kScale;
+  for (const double rate_deg_s : {0.05, 1.0}) {
+    KalmanFilter f;
+    f.set_scale_min_rate(0.2 * kRadPerDeg);
+    f.reset(kQ0, sigma0());
+    // ω about sensor 1's axis only (the default axes are the reference axes).
+    const Vec3 w(rate_deg_s * kRadPerDeg, 0.0, 0.0);
+    f.update_gyro(w, 0.0, Vec3::Constant(1e-12));
+    const bool held = rate_deg_s < 0.2;
+    EXPECT_EQ(f.scale_considered()[0], held) << rate_deg_s;
+    EXPECT_TRUE(f.scale_considered()[1] && f.scale_considered()[2]) << rate_deg_s;  // no rate on their axes
+    const Vec3 s_before = f.scale();
+    const Mat3 pss_before = f.P().block<3, 3>(s0, s0);
+    const double cross_before = f.P()(KalmanFilter::kBias, s0);
+    // A gyro block 20 ″/s off the prediction on every sensor, then a tracker 5″ off.
+    f.update_gyro(f.omega() + Vec3::Constant(20 * kRadPerArcsec), 0.0, Vec3::Constant(1e-12));
+    EXPECT_TRUE(f.update_tracker(f.q() * exp_rotvec(Vec3(5, -3, 4) * kRadPerArcsec), quat_identity(), r, 1e6, nullptr));
+    for (int i = 1; i < 3; ++i) {
+      EXPECT_EQ(f.scale()[i], s_before[i]) << rate_deg_s << " sensor " << i;
+      EXPECT_EQ(f.P()(s0 + i, s0 + i), pss_before(i, i)) << rate_deg_s << " sensor " << i;
+    }
+    if (held) {
+      EXPECT_EQ(f.scale()[0], s_before[0]);
+      EXPECT_EQ(f.P()(s0, s0), pss_before(0, 0));
+      EXPECT_NE(f.P()(KalmanFilter::kBias, s0), cross_before);  // its covariance with the offset still moves
+    } else {
+      EXPECT_NE(f.scale()[0], s_before[0]);
+      EXPECT_LT(f.P()(s0, s0), pss_before(0, 0));
+    }
+    // Still a covariance: symmetric, positive on the diagonal.
+    EXPECT_LT((f.P() - f.P().transpose()).norm(), 1e-18);
+    EXPECT_GT(f.P().diagonal().head<18>().minCoeff(), 0.0);
+  }
+}
+
 TEST(KalmanEstimator, FindsOffsetsAndFollowsTheMotionExactly) {
   const auto cfg = kalman_config();
   KalmanEstimator e(cfg);
