@@ -69,16 +69,14 @@ KalmanEstimator::KalmanEstimator(const EstimatorConfig& cfg)
   Mat3 sensor_from_ref;
   for (int i = 0; i < 3; ++i) sensor_from_ref.row(i) = axes[i].transpose();
   ref_from_sensor_rates_ = sensor_from_ref.inverse();  // the triad is checked non-degenerate at config load
-  horizon_.f.set_axes(axes);
-  pass_.f.set_axes(axes);
-  horizon_.f.set_scale_min_rate(cfg.calibration.scale_min_rate_rad_s);
-  pass_.f.set_scale_min_rate(cfg.calibration.scale_min_rate_rad_s);
+  for (KalmanFilter* f : {&horizon_.f, &pass_.f, &companion_.f}) {
+    f->set_axes(axes);
+    f->set_scale_min_rate(cfg.calibration.scale_min_rate_rad_s);
+  }
   const int terms = std::clamp(kcfg_.residual_terms, 0, kKfResidualTerms);
   std::array<double, kKfResidualTerms> f0{}, sigma{};
   residual_terms(cfg.predictor.residual_rms_rad, cfg.predictor.residual_band_hz, terms, f0.data(), sigma.data());
   for (int k = 0; k < terms; ++k) residual_model_[k] = KalmanResidualTerm{f0[k], sigma[k]};
-  companion_.f.set_axes(axes);
-  companion_.f.set_scale_min_rate(cfg.calibration.scale_min_rate_rad_s);
   companion_.f.set_residual(residual_model_);
   companion_on_ = companion_.f.has_residual();
 }

@@ -24,6 +24,17 @@ sim::ScenarioSpec quiet(std::uint64_t seed) {
   return s;
 }
 
+// A 300 s slew to 1.5 °/s from 120 s, with the trackers' slow error `lf_arcsec`.
+sim::ScenarioSpec slew(std::uint64_t seed, double lf_arcsec) {
+  sim::ScenarioSpec s;
+  s.base_config.kind = "kalman";
+  s.motion = "slew";
+  s.duration_s = 300;
+  s.seed = seed;
+  s.tracker_lf_sigma_arcsec = lf_arcsec;
+  return s;
+}
+
 // The quiet runs, once for the tests that use them.
 const std::vector<sim::ScenarioRun>& quiet_runs() {
   static const std::vector<sim::ScenarioRun> runs = [] {
@@ -63,12 +74,7 @@ TEST(KalmanScale, HeldInQuietFlight) {
 TEST(KalmanScale, LearntInASlew) {
   double ground2 = 0.0, end2 = 0.0;
   for (const auto seed : kSeeds) {
-    sim::ScenarioSpec s;
-    s.base_config.kind = "kalman";
-    s.motion = "slew";
-    s.duration_s = 300;
-    s.seed = seed;
-    const auto run = sim::run_scenario(s, 0.0);
+    const auto run = sim::run_scenario(slew(seed, sim::ScenarioSpec{}.tracker_lf_sigma_arcsec), 0.0);
     std::printf("seed %llu  blocks that estimated each scale factor: %u %u %u\n", static_cast<unsigned long long>(seed),
                 run.calibration_end.scale_updates[0], run.calibration_end.scale_updates[1], run.calibration_end.scale_updates[2]);
     for (int i = 0; i < 3; ++i) {
@@ -94,12 +100,7 @@ TEST(KalmanScale, RestoredIntoASlew) {
   for (std::size_t n = 0; n < kSeeds.size(); ++n) {
     const auto seed = kSeeds[n];
     const auto& q = quiet_runs()[n];
-    sim::ScenarioSpec s;
-    s.base_config.kind = "kalman";
-    s.motion = "slew";
-    s.duration_s = 300;
-    s.seed = seed;
-    s.tracker_lf_sigma_arcsec = kSlowErrorArcsec;
+    auto s = slew(seed, kSlowErrorArcsec);
     s.restored = PersistentState{q.calibration_end, q.lambda_end};
     const auto with_drift = sim::run_scenario(s, 0.0);
     for (int i = 0; i < 3; ++i) s.restored->calibration.params.scale_per_rad_s[i] = q.data.config.gyro.sensors[i].scale_per_rad_s;
