@@ -92,8 +92,9 @@ const std::vector<KeySpec>& key_specs() {
       {"tracker.sigma_growth_per_deg_s", Kind::kDouble, "1/(deg/s)", 0.0, 100.0, 1,
        "accuracy growth with rate: sigma(w) = sigma (1 + growth |w|)", FIELD(estimator.tracker.sigma_growth_per_deg_s)},
       {"tracker.slow_sigma_arcsec", Kind::kDouble, "arcsec", 0.0, 3600.0, kAs,
-       "1 sigma per axis of each tracker's slowly varying error (minutes: optics, thermal), part of the 1 sigma either "
-       "estimator states with each output; the kalman kind also matches its quiet motion model to the innovations it makes",
+       "1 sigma per axis of each tracker's slowly varying error (minutes: optics, thermal), a floor: both kinds measure it "
+       "from the pairs in flight and use the larger (in the 1 sigma they state, Lambda's step test, the kalman kind's "
+       "motion-model matching)",
        FIELD(estimator.tracker.slow_sigma_rad)},
 
       {"fusion.lambda_ground", Kind::kQuat, "-", -1, 1, 1, "ground relative orientation Lambda = Q2^-1 Q1 (q_st2_from_st1)",

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "pipeline/calibration.hpp"
@@ -29,6 +30,9 @@ class Estimator {
   [[nodiscard]] virtual bool import_calibration(const CalibrationState& s) = 0;
   virtual Quat lambda() const = 0;
   [[nodiscard]] virtual bool set_lambda(const Quat& lambda_st2_from_st1) = 0;
+  // The trackers' slowly varying error (1σ per axis and tracker) as measured in flight from the
+  // pairs (pipeline/lambda_estimator.hpp); none until enough pairs are in.
+  virtual std::optional<double> measured_slow_sigma_rad() const = 0;
 };
 
 // What the daemon's state file keeps of an estimator (persist.*), and what a simulated restart

@@ -50,7 +50,8 @@ struct TrackerConfig {
   // 1σ per axis of the part of each tracker's error that changes over minutes, not seconds
   // (low spatial frequency, thermal): it does not average out over a fit of a few seconds, so
   // both kinds add it to the 1σ they state with each output, and the kalman kind matches its
-  // quiet motion model to the tracker innovations this error makes expected (adapt()).
+  // quiet motion model to the tracker innovations this error makes expected (adapt()). A floor:
+  // both measure it from Λ's pairs and use the larger (pipeline/lambda_estimator.hpp).
   double slow_sigma_rad = 1.0 * kRadPerArcsec;
 };
 

@@ -33,6 +33,7 @@ class JointEstimator final : public Estimator {
   bool import_calibration(const CalibrationState& s) override { return calibration_.import_state(s); }
   Quat lambda() const override { return lambda_.lambda(); }
   bool set_lambda(const Quat& l) override { return lambda_.set_lambda(l); }
+  std::optional<double> measured_slow_sigma_rad() const override { return lambda_.measured_slow_sigma_rad(); }
 
  private:
   enum class EpochKind { kFused, kSingle1, kSingle2 };

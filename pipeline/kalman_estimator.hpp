@@ -34,6 +34,7 @@ class KalmanEstimator final : public Estimator {
   bool import_calibration(const CalibrationState& s) override;
   Quat lambda() const override { return lambda_.lambda(); }
   bool set_lambda(const Quat& l) override { return lambda_.set_lambda(l); }
+  std::optional<double> measured_slow_sigma_rad() const override { return lambda_.measured_slow_sigma_rad(); }
 
  private:
   struct Block {

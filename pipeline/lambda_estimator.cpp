@@ -11,7 +11,8 @@ constexpr double kMedianVarianceFactor = 1.5707963267948966;
 
 LambdaEstimator::LambdaEstimator(const FusionConfig& cfg, double slow_sigma_rad)
     : cfg_(cfg),
-      slow_var_(slow_sigma_rad * slow_sigma_rad),
+      configured_slow_var_(slow_sigma_rad * slow_sigma_rad),
+      slow_var_(configured_slow_var_),
       anchor_(cfg.lambda_ground.normalized()),
       prior_(anchor_),
       lambda_(prior_),
@@ -61,13 +62,34 @@ LambdaEstimator::Result LambdaEstimator::step_test() {
     var[a] = kMedianVarianceFactor * mean_var / static_cast<double>(k * k) + 1.0 / information_[a] + 2.0 * slow_var_;
   }
   const Vec3 off = median - current;
-  if (off.cwiseAbs2().cwiseQuotient(var).sum() <= cfg_.lambda_step_chi2) return Result::kUsed;
+  const double chi2 = off.cwiseAbs2().cwiseQuotient(var).sum();
+  if (chi2 <= cfg_.lambda_step_chi2) {  // not a step: the median's departure measures the slow error
+    measure_slow(off, var - Vec3::Constant(2.0 * slow_var_));
+    return Result::kUsed;
+  }
   const Quat stepped = (prior_ * exp_rotvec(median)).normalized();
   if (angle_between(stepped, anchor_) > cfg_.lambda_accept_rad) return Result::kUpdateRejected;
   prior_ = lambda_ = stepped;
   clear_window();
   in_flight_ = true;
   return Result::kStep;
+}
+
+// One step-test median's departure `off` from Λ, less its white variance (the median's and Λ's),
+// estimates twice the slow variance on each axis; the axes are combined by inverse variance (the
+// axis both trackers see well carries nearly all of it: about the two others one median is ±5″
+// of white scatter against the slow error's 1.4″), then averaged over the newest pairs.
+void LambdaEstimator::measure_slow(const Vec3& off, const Vec3& white_var) {
+  const Vec3 w = (white_var + Vec3::Constant(2.0 * configured_slow_var_)).cwiseAbs2().cwiseInverse();
+  const double twice_slow_var = w.cwiseProduct(off.cwiseAbs2() - white_var).sum() / w.sum();
+  slow_pairs_ = std::min(slow_pairs_ + 1, kSlowMemoryPairs);
+  twice_slow_var_mean_ += (twice_slow_var - twice_slow_var_mean_) / slow_pairs_;
+  if (slow_pairs_ >= kSlowFirstPairs) slow_var_ = std::max(configured_slow_var_, 0.5 * twice_slow_var_mean_);
+}
+
+std::optional<double> LambdaEstimator::measured_slow_sigma_rad() const {
+  if (slow_pairs_ < kSlowFirstPairs) return std::nullopt;
+  return std::sqrt(std::max(0.0, 0.5 * twice_slow_var_mean_));
 }
 
 LambdaEstimator::Sample LambdaEstimator::observe(const Quat& q1, const Quat& q2, const Vec3& sample_sigma,

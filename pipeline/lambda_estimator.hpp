@@ -26,9 +26,21 @@
 // prior with the ground value's 1σ, an empty window (counted: Result::kStep). A step that would
 // take Λ further than `accept_rad` from the ground (or restored, or commanded) value is refused
 // like any such candidate.
+//
+// The same medians measure the trackers' slow error (tracker.slow_sigma: periods of minutes,
+// which Λ's 30 min window averages and a 20-pair median does not): the median's departure from
+// Λ has the variance above, so its square less the white part is 2σ_slow² per axis (both
+// trackers' errors are in Λ). Averaged over the newest 1800 medians (the step test's steps
+// left out) and used from 120 on, in the step test and by both estimators wherever they use
+// tracker.slow_sigma, when larger than the configured value: with the trackers' slow error
+// beyond the configured 1″ the step test fired on it (2–8 false steps per 30 min at 3–4″), and
+// the kalman kind's quiet motion model, matched to the innovations a 1″ slow error makes,
+// grew to follow it (docs/estimator.md, "The trackers' slow error, measured").
 #pragma once
 
+#include <cmath>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "pipeline/estimator_config.hpp"
@@ -63,6 +75,11 @@ class LambdaEstimator {
   bool in_flight() const { return in_flight_; }
   // 1σ of the current Λ per st1 axis: the prior's and the window's information together.
   Vec3 sigma_st1_rad() const { return information_.cwiseSqrt().cwiseInverse(); }
+  // The trackers' slow error, 1σ per axis and tracker, as the estimators use it: the configured
+  // value, or the measured one where that is larger (the class comment says how).
+  double slow_sigma_rad() const { return std::sqrt(slow_var_); }
+  // The measurement itself, once kSlowFirstPairs medians are in (for status).
+  std::optional<double> measured_slow_sigma_rad() const;
 
  private:
   struct Sample {
@@ -75,9 +92,19 @@ class LambdaEstimator {
   // refuses a median beyond accept_rad (kUpdateRejected); kUsed: no step.
   Result step_test();
   void clear_window();
+  // Adds one step-test median to the slow error's measurement (white_var: its variance less the
+  // slow error's, per axis).
+  void measure_slow(const Vec3& off, const Vec3& white_var);
 
   FusionConfig cfg_;
-  double slow_var_ = 0.0;  // rad², per axis and tracker
+  // The trackers' slow error: measured over the newest kSlowMemoryPairs medians (a mean that
+  // grows from the first until it is that long), used once kSlowFirstPairs are in.
+  static constexpr int kSlowMemoryPairs = 1800;
+  static constexpr int kSlowFirstPairs = 120;
+  double configured_slow_var_ = 0.0;  // rad², per axis and tracker (tracker.slow_sigma)
+  double slow_var_ = 0.0;             // what is used: the larger of the configured and measured
+  double twice_slow_var_mean_ = 0.0;  // 2σ_slow² per axis: Λ carries both trackers' slow errors
+  int slow_pairs_ = 0;
   Quat anchor_;            // the ground, restored or commanded value: what accept_rad is from
   Quat prior_;
   Quat lambda_;

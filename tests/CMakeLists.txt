@@ -69,9 +69,9 @@ option(ORIENTD_ACCURACY_TESTS "Build the accuracy suite (label accuracy)" ON)
 if(NOT ORIENTD_SANITIZE AND ORIENTD_ACCURACY_TESTS)
   orientd_tests(orientd_sim sim/paper_tables_test replay/accuracy_orbital_test replay/accuracy_slew_test replay/accuracy_gap_test
                 replay/accuracy_bad_input_test replay/accuracy_kalman_test replay/lambda_startup_test replay/lambda_step_test
-                replay/kalman_scale_test)
+                replay/kalman_scale_test replay/tracker_slow_error_test)
   set_tests_properties(accuracy_orbital_test accuracy_slew_test accuracy_gap_test accuracy_bad_input_test accuracy_kalman_test
-                       lambda_startup_test lambda_step_test kalman_scale_test paper_tables_test PROPERTIES LABELS accuracy TIMEOUT 1200)
+                       lambda_startup_test lambda_step_test kalman_scale_test tracker_slow_error_test paper_tables_test PROPERTIES LABELS accuracy TIMEOUT 1200)
 endif()
 
 # Real-time threads allocate nothing after start-up (62 s live run). The sanitizers interpose the
@@ -130,7 +130,7 @@ add_test(NAME daemon_layout_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon/layo
 set(long_tests live_cli_test 55 replay_streaming_cli 11 estimator_input_test 1 golden_test 1)
 if(NOT ORIENTD_SANITIZE)
   list(APPEND long_tests rt_alloc_test 125 accuracy_kalman_test 112 accuracy_orbital_test 75 accuracy_gap_test 33
-                         lambda_step_test 48 kalman_scale_test 17 accuracy_bad_input_test 26 paper_tables_test 10 lambda_startup_test 9 accuracy_slew_test 6)
+                         lambda_step_test 48 kalman_scale_test 17 tracker_slow_error_test 30 accuracy_bad_input_test 26 paper_tables_test 10 lambda_startup_test 9 accuracy_slew_test 6)
 endif()
 while(long_tests)
   list(POP_FRONT long_tests test_name test_cost)

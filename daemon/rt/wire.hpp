@@ -95,6 +95,7 @@ struct EstimatorSnapshot {
   EstimatorCounters counters{};
   CalibrationState calibration{};
   double lambda[4] = {1, 0, 0, 0};
+  double tracker_slow_sigma_arcsec = -1.0;  // measured from the pairs; negative: not yet
   OutputWire last{};
   std::uint64_t cycles = 0;
   std::uint8_t tracker_mode = 0;  // io::TrackerMode in effect (command 0x04)

@@ -73,6 +73,7 @@ void OutputCycle::publish_snapshot(const OutputWire& last) noexcept {
   s.calibration = est_.calibration();
   const Quat l = est_.lambda();
   s.lambda[0] = l.w(), s.lambda[1] = l.x(), s.lambda[2] = l.y(), s.lambda[3] = l.z();
+  s.tracker_slow_sigma_arcsec = est_.measured_slow_sigma_rad().value_or(-kRadPerArcsec) * kArcsecPerRad;
   s.last = last;
   s.cycles = cycles_;
   s.tracker_mode = static_cast<std::uint8_t>(mode_);

@@ -71,9 +71,15 @@ std::string status_json(const StatusReport& r) {
   }
   std::snprintf(b, sizeof b, ", \"noise_measured_s\": %.0f", cal.rate_noise.measured_s);
   s += b;
-  std::snprintf(b, sizeof b, "},\n \"lambda\": [%.12f, %.12f, %.12f, %.12f],\n \"runtime_counters\": {", snap.lambda[0], snap.lambda[1],
-                snap.lambda[2], snap.lambda[3]);
+  std::snprintf(b, sizeof b, "},\n \"lambda\": [%.12f, %.12f, %.12f, %.12f],\n", snap.lambda[0], snap.lambda[1], snap.lambda[2],
+                snap.lambda[3]);
   s += b;
+  if (snap.tracker_slow_sigma_arcsec >= 0.0)
+    std::snprintf(b, sizeof b, " \"tracker_slow_sigma_measured_arcsec\": %.3f,\n", snap.tracker_slow_sigma_arcsec);
+  else
+    std::snprintf(b, sizeof b, " \"tracker_slow_sigma_measured_arcsec\": null,\n");
+  s += b;
+  s += " \"runtime_counters\": {";
   const char* sep = "\"";
 #define ORIENTD_STATUS_JSON(name) s += sep + std::string(#name) + "\": " + std::to_string(r.counters.name), sep = ", \"";
   ORIENTD_RUNTIME_COUNTERS(ORIENTD_STATUS_JSON)
@@ -134,8 +140,14 @@ std::string status_text(const StatusReport& r) {
     }
     s += "\n";
   }
-  std::snprintf(b, sizeof b, "  lambda     [%.9f, %.9f, %.9f, %.9f]\n  latency\n", snap.lambda[0], snap.lambda[1], snap.lambda[2], snap.lambda[3]);
+  std::snprintf(b, sizeof b, "  lambda     [%.9f, %.9f, %.9f, %.9f]\n", snap.lambda[0], snap.lambda[1], snap.lambda[2], snap.lambda[3]);
   s += b;
+  if (snap.tracker_slow_sigma_arcsec >= 0.0)
+    std::snprintf(b, sizeof b, "  trackers   slow error %.2f\" per axis, measured from the pairs\n", snap.tracker_slow_sigma_arcsec);
+  else
+    std::snprintf(b, sizeof b, "  trackers   slow error not measured yet (fewer than 120 pairs)\n");
+  s += b;
+  s += "  latency\n";
   s += latency_text("send - t_j", r.send_minus_tj) + latency_text("trigger wake", r.trigger_wake) + latency_text("output wake", r.output_wake);
   s += r.time_sync;
   s += "  runtime counters\n";

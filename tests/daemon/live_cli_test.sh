@@ -141,6 +141,9 @@ grep -q '"runtime_counters": {"gyro_edges": [1-9]' "$work/status.json" || { kill
 # The kalman kind has no prediction window: null, not 0; the noise it measures is in the calibration.
 grep -q '"window": null' "$work/status.json" || { kill -9 $pid; fail "status JSON: the kalman kind's window is not null"; }
 grep -Eq '"noise_variance_ratio": [0-9.]+}.*"noise_measured_s": [0-9]' "$work/status.json" || { kill -9 $pid; fail "status JSON lacks the measured noise"; }
+# 4 s in, too few pairs to measure the trackers' slow error: null, and the text says so.
+grep -q '"tracker_slow_sigma_measured_arcsec": null' "$work/status.json" || { kill -9 $pid; fail "status JSON: the slow error is not null 4 s in"; }
+grep -q "slow error not measured yet" "$work/status.txt" || { kill -9 $pid; fail "status text lacks the slow error's line"; }
 sed -i "s/^seed = .*/seed = 9/" "$cfg"
 printf '\n[persist]\ninterval_s = 5.0\n' >> "$cfg"
 kill -HUP $pid

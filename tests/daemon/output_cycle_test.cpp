@@ -30,6 +30,7 @@ class FakeEstimator final : public Estimator {
   CalibrationState calibration() const override { return {}; }
   bool import_calibration(const CalibrationState&) override { return ++imports, accept; }
   Quat lambda() const override { return lambda_; }
+  std::optional<double> measured_slow_sigma_rad() const override { return std::nullopt; }
   bool set_lambda(const Quat& q) override {
     if (accept) lambda_ = q;
     return accept;
