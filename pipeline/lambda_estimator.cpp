@@ -1,6 +1,7 @@
 #include "pipeline/lambda_estimator.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace orientd {
 
@@ -82,6 +83,7 @@ LambdaEstimator::Result LambdaEstimator::step_test() {
 void LambdaEstimator::measure_slow(const Vec3& off, const Vec3& white_var) {
   const Vec3 w = (white_var + Vec3::Constant(2.0 * configured_slow_var_)).cwiseAbs2().cwiseInverse();
   const double twice_slow_var = w.cwiseProduct(off.cwiseAbs2() - white_var).sum() / w.sum();
+  if (!std::isfinite(twice_slow_var)) return;  // one bad median must not end the measurement
   slow_pairs_ = std::min(slow_pairs_ + 1, kSlowMemoryPairs);
   twice_slow_var_mean_ += (twice_slow_var - twice_slow_var_mean_) / slow_pairs_;
   if (slow_pairs_ >= kSlowFirstPairs) slow_var_ = std::max(configured_slow_var_, 0.5 * twice_slow_var_mean_);
