@@ -535,8 +535,9 @@ void KalmanEstimator::propagated_pair(const TrackerSample& s, const Quat& q_ref_
 // value Λ's pairs measure where larger; not a state: it cannot be told from the attitude over
 // minutes) adds to it; matched to 3 alone, α grew until the motion model's own spread had taken
 // the slow error's place, and the filter, trusting its motion less, passed more of the
-// trackers' white noise (orbital 1.34 / 1.81 / 2.07″; docs/estimator.md). Both means are leaky over about `adapt_updates` results, and the
-// RMS moves by at most ±2 % per result, so a few outliers or a noisy minute do not swing it.
+// trackers' white noise (orbital 1.34 / 1.81 / 2.07″; docs/estimator.md). Both means are leaky
+// over about `adapt_updates` results, and the RMS moves by at most ±2 % per result, so a few
+// outliers or a noisy minute do not swing it.
 // From a start the means grow over the results seen so far (at least kAdaptFirstResults) until
 // they reach `adapt_updates`: over a fixed 100 from the first result, α took most of ten minutes
 // to come down from its 1 ″/s² start (a ratio of 0.8 moved α² 0.45 % per result), and the 600 s
@@ -938,12 +939,12 @@ KalmanEstimator::StepHypothesis KalmanEstimator::run_step_hypothesis() {
 // What the filter's covariance leaves out of the attitude's: the trackers' slow error
 // (tracker.slow_sigma_arcsec per axis, minutes, or as measured: LambdaEstimator::slow_sigma_rad),
 // which it follows instead of averaging, and Λ's error, a constant it takes for white
-// (tracker_covariance). Both come in each tracker's share
-// per reference axis (inverse-variance weights of one result of each, diagonal; tracker 2's share
-// is all of it when only its results are recent, none when only tracker 1's are): the slow error
-// in full (the shares sum to one), and in tracker 2's share Λ's 1σ and both trackers' slow
-// error once more (Λ is their difference), as the joint kind states it. Neither tracker recent
-// (a dropout): the estimate still carries what both put in it.
+// (tracker_covariance). Both come in each tracker's share per reference axis (inverse-variance
+// weights of one result of each, diagonal; tracker 2's share is all of it when only its results
+// are recent, none when only tracker 1's are): the slow error in full (the shares sum to one),
+// and in tracker 2's share Λ's 1σ and both trackers' slow error once more (Λ is their
+// difference), as the joint kind states it. Neither tracker recent (a dropout): the estimate
+// still carries what both put in it.
 Mat3 KalmanEstimator::slow_attitude_cov(bool has1, bool has2) const {
   const double slow2 = lambda_.slow_sigma_rad() * lambda_.slow_sigma_rad();
   if (!has1 && !has2) has1 = has2 = true;

@@ -33,9 +33,11 @@
 // trackers' errors are in Λ). Averaged over the newest 1800 medians (the step test's steps
 // left out) and used from 120 on, in the step test and by both estimators wherever they use
 // tracker.slow_sigma, when larger than the configured value: with the trackers' slow error
-// beyond the configured 1″ the step test fired on it (2–8 false steps per 30 min at 3–4″), and
-// the kalman kind's quiet motion model, matched to the innovations a 1″ slow error makes,
-// grew to follow it (docs/estimator.md, "The trackers' slow error, measured").
+// beyond the configured 1″ the step test fired on it (at 3″ 2–4 false steps in 4 of 5 runs of
+// 30 min, up to 8 at 4″), and the kalman kind's quiet motion model, matched to the innovations
+// a 1″ slow error makes, grew to follow it (docs/estimator.md, "The trackers' slow error,
+// measured"). The price: a step just below the test raises the measurement while it lasts, and
+// so the test's threshold (docs/estimator.md gives the figures).
 #pragma once
 
 #include <cmath>
