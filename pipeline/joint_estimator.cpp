@@ -371,7 +371,7 @@ void JointEstimator::state_sigma(EstimatorOutput& out, const RateEstimate& rate,
                         .cwiseMax(gyro_path_sigma_rad(out.t - last_epoch_->t).cwiseAbs2());
     }
   } else {
-    att_var_ref = predictor_.stated_variance_at(out.t) + Vec3::Constant(lambda_.slow_sigma_rad() * lambda_.slow_sigma_rad());
+    att_var_ref = predictor_.stated_variance_at(out.t) + Vec3::Constant(lambda_.slow_var_rad2());
     if (const auto newest = predictor_.newest_time()) {
       const double h_s = std::max(0.0, (out.t - *newest).to_seconds());
       att_var_ref += unmodelled_rad2_per_s_.cwiseMax(0.0) * h_s;
@@ -387,7 +387,7 @@ void JointEstimator::state_sigma(EstimatorOutput& out, const RateEstimate& rate,
       // do not average there, and Λ carries both trackers' (it is their difference): twice
       // tracker.slow_sigma_arcsec² more in tracker 2's share. Without it the slew attitude NEES
       // was 6.09 / 6.02 (1.5 / 2 °/s; 5.12 / 5.10 with it) and orbital 2.86 (2.30).
-      att_var_ref += w2.cwiseAbs2() * (2.0 * lambda_.slow_sigma_rad() * lambda_.slow_sigma_rad());
+      att_var_ref += w2.cwiseAbs2() * (2.0 * lambda_.slow_var_rad2());
     }
   }
   const Mat3 body_from_ref = cfg_.q_ref_from_body.conjugate().toRotationMatrix();

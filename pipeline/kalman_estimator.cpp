@@ -369,7 +369,7 @@ bool KalmanEstimator::apply_tracker(Step& st, const TrackerSample& s, double* ni
   st.t = std::max(st.t, s.t_exposure);
   if (q_ref_pred != nullptr) *q_ref_pred = st.f.attitude();
   const Quat c = ref_from_st(s.tracker);
-  const Mat3 r_slow = Mat3::Identity() * (lambda_.slow_sigma_rad() * lambda_.slow_sigma_rad());
+  const Mat3 r_slow = Mat3::Identity() * lambda_.slow_var_rad2();
   const bool ok = st.f.update_tracker(s.q_inertial_from_st, c, tracker_covariance(s.tracker, st.f.rate()), kcfg_.gate_nis, nis,
                                       axis_log_lik, &r_slow, nis_expected);
   if (ok) st.newest_exposure[s.tracker - 1] = s.t_exposure;
@@ -937,7 +937,7 @@ KalmanEstimator::StepHypothesis KalmanEstimator::run_step_hypothesis() {
 }
 
 // What the filter's covariance leaves out of the attitude's: the trackers' slow error
-// (tracker.slow_sigma_arcsec per axis, minutes, or as measured: LambdaEstimator::slow_sigma_rad),
+// (tracker.slow_sigma_arcsec per axis, minutes, or as measured: LambdaEstimator::slow_var_rad2),
 // which it follows instead of averaging, and Λ's error, a constant it takes for white
 // (tracker_covariance). Both come in each tracker's share per reference axis (inverse-variance
 // weights of one result of each, diagonal; tracker 2's share is all of it when only its results
@@ -946,7 +946,7 @@ KalmanEstimator::StepHypothesis KalmanEstimator::run_step_hypothesis() {
 // difference), as the joint kind states it. Neither tracker recent (a dropout): the estimate
 // still carries what both put in it.
 Mat3 KalmanEstimator::slow_attitude_cov(bool has1, bool has2) const {
-  const double slow2 = lambda_.slow_sigma_rad() * lambda_.slow_sigma_rad();
+  const double slow2 = lambda_.slow_var_rad2();
   if (!has1 && !has2) has1 = has2 = true;
   Vec3 w2 = Vec3::Zero();
   if (has2 && !has1) w2.setOnes();

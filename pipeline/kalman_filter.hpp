@@ -68,9 +68,9 @@ class KalmanFilter {
   // Sensor i's scale-factor error is observable only through s_i·a_iᵀω, and at a small rate it
   // cannot be told from the offset; there the filter would still move it, on the innovations'
   // slight biases (a tracker's slowly varying error), far beyond what the data say (by up to
-  // 8.7 % in 30 min of orbital flight with that error at 3″). So while |a_iᵀω| is below this rate, s_i is a
-  // "consider" state (Schmidt–Kalman): it keeps its value and its variance, and its covariance
-  // with the other states still shapes their gains. 0: always estimated.
+  // 8.7 % in 30 min of orbital flight with that error at 3″). So while |a_iᵀω| is below this
+  // rate, s_i is a "consider" state (Schmidt–Kalman): it keeps its value and its variance, and
+  // its covariance with the other states still shapes their gains. 0: always estimated.
   void set_scale_min_rate(double rad_s) { scale_min_rate_rad_s_ = rad_s; }
   // Which scale factors the next update holds (at the filter's current rate).
   std::array<bool, 3> scale_considered() const;

@@ -13,7 +13,6 @@ constexpr double kMedianVarianceFactor = 1.5707963267948966;
 LambdaEstimator::LambdaEstimator(const FusionConfig& cfg, double slow_sigma_rad)
     : cfg_(cfg),
       configured_slow_var_(slow_sigma_rad * slow_sigma_rad),
-      slow_var_(configured_slow_var_),
       anchor_(cfg.lambda_ground.normalized()),
       prior_(anchor_),
       lambda_(prior_),
@@ -60,12 +59,12 @@ LambdaEstimator::Result LambdaEstimator::step_test() {
     const auto mid = scratch_.begin() + static_cast<std::ptrdiff_t>(k / 2);
     std::nth_element(scratch_.begin(), mid, scratch_.end());
     median[a] = *mid;
-    var[a] = kMedianVarianceFactor * mean_var / static_cast<double>(k * k) + 1.0 / information_[a] + 2.0 * slow_var_;
+    var[a] = kMedianVarianceFactor * mean_var / static_cast<double>(k * k) + 1.0 / information_[a] + 2.0 * slow_var_rad2();
   }
   const Vec3 off = median - current;
   const double chi2 = off.cwiseAbs2().cwiseQuotient(var).sum();
   if (chi2 <= cfg_.lambda_step_chi2) {  // not a step: the median's departure measures the slow error
-    measure_slow(off, var - Vec3::Constant(2.0 * slow_var_));
+    measure_slow(off, var - Vec3::Constant(2.0 * slow_var_rad2()));
     return Result::kUsed;
   }
   const Quat stepped = (prior_ * exp_rotvec(median)).normalized();
@@ -86,7 +85,6 @@ void LambdaEstimator::measure_slow(const Vec3& off, const Vec3& white_var) {
   if (!std::isfinite(twice_slow_var)) return;  // one bad median must not end the measurement
   slow_pairs_ = std::min(slow_pairs_ + 1, kSlowMemoryPairs);
   twice_slow_var_mean_ += (twice_slow_var - twice_slow_var_mean_) / slow_pairs_;
-  if (slow_pairs_ >= kSlowFirstPairs) slow_var_ = std::max(configured_slow_var_, 0.5 * twice_slow_var_mean_);
 }
 
 std::optional<double> LambdaEstimator::measured_slow_sigma_rad() const {

@@ -40,6 +40,7 @@
 // so the test's threshold (docs/estimator.md gives the figures).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -77,9 +78,11 @@ class LambdaEstimator {
   bool in_flight() const { return in_flight_; }
   // 1σ of the current Λ per st1 axis: the prior's and the window's information together.
   Vec3 sigma_st1_rad() const { return information_.cwiseSqrt().cwiseInverse(); }
-  // The trackers' slow error, 1σ per axis and tracker, as the estimators use it: the configured
-  // value, or the measured one where that is larger (the class comment says how).
-  double slow_sigma_rad() const { return std::sqrt(slow_var_); }
+  // The trackers' slow error, variance per axis and tracker, as the estimators use it: the
+  // configured value, or the measured one where that is larger (the class comment says how).
+  double slow_var_rad2() const {
+    return slow_pairs_ >= kSlowFirstPairs ? std::max(configured_slow_var_, 0.5 * twice_slow_var_mean_) : configured_slow_var_;
+  }
   // The measurement itself, once kSlowFirstPairs medians are in (for status).
   std::optional<double> measured_slow_sigma_rad() const;
 
@@ -104,7 +107,6 @@ class LambdaEstimator {
   static constexpr int kSlowMemoryPairs = 1800;
   static constexpr int kSlowFirstPairs = 120;
   double configured_slow_var_ = 0.0;  // rad², per axis and tracker (tracker.slow_sigma)
-  double slow_var_ = 0.0;             // what is used: the larger of the configured and measured
   double twice_slow_var_mean_ = 0.0;  // 2σ_slow² per axis: Λ carries both trackers' slow errors
   int slow_pairs_ = 0;
   Quat anchor_;            // the ground, restored or commanded value: what accept_rad is from

@@ -120,4 +120,13 @@ inline sim::ScenarioSpec orbital(std::uint64_t seed, double duration_s = 1800) {
   return s;
 }
 
+// 30 min of orbital flight for `kind`, the trackers' slow error set to `lf_arcsec` (the config
+// still says tracker.slow_sigma 1″).
+inline sim::ScenarioSpec orbital_slow_error(std::uint64_t seed, const char* kind, double lf_arcsec) {
+  auto s = orbital(seed, 1800);
+  s.base_config.kind = kind;
+  s.tracker_lf_sigma_arcsec = lf_arcsec;
+  return s;
+}
+
 }  // namespace orientd::accuracy

@@ -17,12 +17,7 @@ namespace {
 
 constexpr double kSlowErrorArcsec = 3.0;  // 3× the configured tracker.slow_sigma
 
-sim::ScenarioSpec quiet(std::uint64_t seed) {
-  auto s = orbital(seed, 1800);
-  s.base_config.kind = "kalman";
-  s.tracker_lf_sigma_arcsec = kSlowErrorArcsec;
-  return s;
-}
+sim::ScenarioSpec quiet(std::uint64_t seed) { return orbital_slow_error(seed, "kalman", kSlowErrorArcsec); }
 
 // A 300 s slew to 1.5 °/s from 120 s, with the trackers' slow error `lf_arcsec`.
 sim::ScenarioSpec slew(std::uint64_t seed, double lf_arcsec) {

@@ -16,13 +16,6 @@ using namespace orientd::accuracy;
 
 namespace {
 
-sim::ScenarioSpec slow_error(std::uint64_t seed, const char* kind, double lf_arcsec) {
-  auto s = orbital(seed, 1800);
-  s.base_config.kind = kind;
-  s.tracker_lf_sigma_arcsec = lf_arcsec;
-  return s;
-}
-
 struct SlowRun {
   sim::ScenarioRun run;
   std::optional<double> measured_arcsec;  // at the end of the run
@@ -30,7 +23,7 @@ struct SlowRun {
 
 SlowRun run_slow(std::uint64_t seed, const char* kind, double lf_arcsec) {
   std::optional<double> measured;
-  auto run = sim::run_scenario(slow_error(seed, kind, lf_arcsec), 120.0, [&](const EstimatorOutput&, const Estimator& e) {
+  auto run = sim::run_scenario(orbital_slow_error(seed, kind, lf_arcsec), 120.0, [&](const EstimatorOutput&, const Estimator& e) {
     measured = e.measured_slow_sigma_rad();
   });
   if (measured) *measured *= kArcsecPerRad;
